@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(canopy VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: robotics code is measured, and Debug timings mislead.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+find_program(MOLD_PROGRAM mold)
+if(MOLD_PROGRAM)
+  add_link_options(-fuse-ld=mold)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# One output layout for everything: executables in bin/, libraries in lib/,
+# component plugins in lib/canopy/ (the host's default plugin path).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CANOPY_PLUGIN_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/canopy)
+set(CANOPY_TEST_PLUGIN_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/canopy-test)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+include(framework/cmake/CanopyPlugin.cmake)
+
+add_subdirectory(framework)
+add_subdirectory(components)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

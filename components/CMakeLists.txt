@@ -1,0 +1,3 @@
+# One folder per component family: src/ is the algorithm core (plain C++, no
+# framework types), plugin/ the adapter registered with the host.
+add_subdirectory(example)

@@ -1,0 +1,15 @@
+# A tiny signal-processing family that exercises the framework end to end: a
+# seeded signal source (can own the sim clock), a moving-average filter, a CSV recorder.
+add_library(canopy_example_core STATIC
+  src/moving_average.cpp
+  src/sample_csv.cpp
+  src/signal_generator.cpp
+)
+target_include_directories(canopy_example_core PUBLIC include)
+
+canopy_add_plugin(canopy_example
+  SOURCES
+    plugin/moving_average_component.cpp
+    plugin/recorder_component.cpp
+    plugin/signal_component.cpp
+  LINK canopy_example_core)

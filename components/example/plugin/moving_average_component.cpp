@@ -1,0 +1,34 @@
+// example.moving_average — smooths samples.
+//   inputs:  in  (canopy_example/Sample)
+//   outputs: out (canopy_example/Sample), same stamp, mean of the last `window` values
+#include "canopy/component.hpp"
+#include "canopy/example/moving_average.hpp"
+#include "sample_message.hpp"
+
+namespace canopy::example {
+
+class MovingAverageComponent final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    window_ = static_cast<std::size_t>(
+        ctx.param<std::int64_t>("window", 5, "number of samples averaged", Bounds::range(1, 100000)));
+    out_ = ctx.publisher<Sample>("out", "smoothed samples");
+    ctx.subscribe<Sample>(
+        "in", [this](const Sample& s) { on_sample(s); },
+        SubscribeOptions{.queue_depth = 100, .description = "raw samples"});
+  }
+
+  void start() override { filter_.emplace(window_); }
+
+ private:
+  void on_sample(const Sample& sample) { out_.publish(Sample{sample.stamp_ns, filter_->add(sample.value)}); }
+
+  std::size_t window_ = 5;
+  std::optional<MovingAverage> filter_;
+  Publisher<Sample> out_;
+};
+
+}  // namespace canopy::example
+
+CANOPY_REGISTER_COMPONENT(canopy::example::MovingAverageComponent, "example.moving_average",
+                          "Moving average of samples over a window");

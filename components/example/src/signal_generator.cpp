@@ -1,0 +1,33 @@
+#include "canopy/example/signal_generator.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace canopy::example {
+
+bool SignalOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error != nullptr) *error = what;
+    return false;
+  };
+  if (!(amplitude >= 0)) return fail("SignalOptions::amplitude must be >= 0");
+  if (!(frequency_hz >= 0)) return fail("SignalOptions::frequency_hz must be >= 0");
+  if (!(noise_stddev >= 0)) return fail("SignalOptions::noise_stddev must be >= 0");
+  if (!std::isfinite(offset)) return fail("SignalOptions::offset must be finite");
+  return true;
+}
+
+SignalGenerator::SignalGenerator(const SignalOptions& options)
+    : options_(options), rng_(options.seed), noise_(0.0, 1.0) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+}
+
+double SignalGenerator::value_at(double t_seconds) {
+  const double clean = options_.offset + options_.amplitude * std::sin(2.0 * std::numbers::pi *
+                                                                       options_.frequency_hz * t_seconds);
+  return options_.noise_stddev > 0 ? clean + options_.noise_stddev * noise_(rng_) : clean;
+}
+
+}  // namespace canopy::example

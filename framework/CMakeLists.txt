@@ -1,0 +1,41 @@
+# The host library every component links, and the `canopy` executable.
+add_library(canopy_framework SHARED
+  src/component_runtime.cpp
+  src/context.cpp
+  src/diagnostics.cpp
+  src/graph_builder.cpp
+  src/graph_loader.cpp
+  src/host.cpp
+  src/job_pool.cpp
+  src/lockstep_executor.cpp
+  src/log_output.cpp
+  src/message.cpp
+  src/params.cpp
+  src/plugin_loader.cpp
+  src/ports.cpp
+  src/registry.cpp
+  src/threaded_executor.cpp
+  src/time.cpp
+  src/topic.cpp
+  src/transport_bench.cpp
+  src/yaml_values.cpp
+)
+add_library(canopy::framework ALIAS canopy_framework)
+target_include_directories(canopy_framework
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  # Internal headers, for the CLI and the framework's own tests only.
+  INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(canopy_framework PRIVATE yaml-cpp PUBLIC Threads::Threads ${CMAKE_DL_LIBS})
+set_target_properties(canopy_framework PROPERTIES OUTPUT_NAME canopy)
+
+# Compiled into every plugin by canopy_add_plugin.
+set(CANOPY_PLUGIN_ENTRY_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/plugin_entry.cpp CACHE INTERNAL "")
+
+add_executable(canopy
+  cli/main.cpp
+  cli/command_line.cpp
+  cli/commands.cpp
+  cli/describe.cpp
+)
+target_link_libraries(canopy PRIVATE canopy_framework yaml-cpp)
+set_target_properties(canopy PROPERTIES BUILD_RPATH "$ORIGIN/../lib")

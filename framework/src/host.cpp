@@ -1,0 +1,100 @@
+#include "host.hpp"
+
+#include <future>
+#include <iomanip>
+#include <sstream>
+#include <thread>
+
+#include "log_output.hpp"
+
+namespace canopy::detail {
+
+namespace {
+
+// stop() of every component, last first, each on a helper thread with a deadline.
+void stop_components(BuiltGraph& graph, RunSummary& summary) {
+  for (auto it = graph.components.rbegin(); it != graph.components.rend(); ++it) {
+    ComponentRuntime* runtime = it->get();
+    auto done = std::make_shared<std::promise<void>>();
+    auto finished = done->get_future();
+    std::thread([runtime, done] {
+      runtime->stop();
+      done->set_value();
+    }).detach();
+    if (finished.wait_for(graph.spec.stop_timeout) != std::future_status::ready) {
+      summary.stuck.push_back(
+          "instance '" + runtime->spec().name + "' (stop() did not return within " +
+          std::to_string(
+              std::chrono::duration_cast<std::chrono::milliseconds>(graph.spec.stop_timeout).count()) +
+          " ms)");
+    }
+  }
+}
+
+}  // namespace
+
+RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits& limits, bool log_stats) {
+  auto executor =
+      graph.spec.executor == ExecutorKind::lockstep ? make_lockstep_executor() : make_threaded_executor();
+  RunSummary summary;
+  ExecutionReport report = executor->run(graph, stop, limits);
+  summary.stuck = std::move(report.stuck);
+  if (summary.stuck.empty()) stop_components(graph, summary);
+  summary.ending = stop.ending();
+  summary.reason = stop.reason();
+  for (const auto& s : summary.stuck) {
+    write_log_line(LogLevel::error, "host", std::nullopt, "did not stop in time: " + s);
+  }
+  if (log_stats && log_enabled(LogLevel::info)) {
+    write_log_line(LogLevel::info, "host", std::nullopt,
+                   "graph '" + graph.spec.name + "' ended: " + summary.reason + "\n" +
+                       format_topic_stats(topic_stats(graph)));
+  }
+  return summary;
+}
+
+std::vector<TopicStatsRow> topic_stats(const BuiltGraph& graph) {
+  std::vector<TopicStatsRow> rows;
+  for (const Topic* topic : graph.bus->topics()) {
+    TopicStatsRow row{topic->name(), topic->type(), topic->published(), topic->rate_hz(), {}};
+    for (const auto& runtime : graph.components) {
+      for (const auto& input : runtime->input_queues()) {
+        if (input.queue->topic() == topic->name()) {
+          row.subscribers.push_back({runtime->spec().name + "." + input.port, input.queue->stats()});
+        }
+      }
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string format_topic_stats(const std::vector<TopicStatsRow>& rows) {
+  std::ostringstream out;
+  out << std::left << std::setw(24) << "topic" << std::right << std::setw(10) << "published" << std::setw(10)
+      << "rate_hz"
+      << "  " << std::left << std::setw(24) << "subscriber" << std::right << std::setw(10) << "delivered"
+      << std::setw(9) << "dropped" << std::setw(12) << "mean_lat_us" << std::setw(12) << "max_lat_us" << '\n';
+  out << std::fixed << std::setprecision(1);
+  for (const auto& row : rows) {
+    auto head = [&] {
+      out << std::left << std::setw(24) << row.topic << std::right << std::setw(10) << row.published
+          << std::setw(10) << row.rate_hz << "  ";
+    };
+    if (row.subscribers.empty()) {
+      head();
+      out << "(no subscriber)\n";
+    }
+    for (const auto& s : row.subscribers) {
+      head();
+      const double mean =
+          s.queue.delivered > 0 ? s.queue.latency_sum_us / static_cast<double>(s.queue.delivered) : 0.0;
+      out << std::left << std::setw(24) << s.subscriber << std::right << std::setw(10) << s.queue.delivered
+          << std::setw(9) << s.queue.dropped << std::setw(12) << mean << std::setw(12)
+          << s.queue.latency_max_us << '\n';
+    }
+  }
+  return out.str();
+}
+
+}  // namespace canopy::detail

@@ -1,0 +1,39 @@
+// Runs a built graph to its end: executor loop, then every component's stop() with
+// a deadline (a component that does not return is reported by name), then the
+// per-topic statistics. The CLI's `run` and the tests use this.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "executor.hpp"
+#include "graph_builder.hpp"
+#include "stop_control.hpp"
+
+namespace canopy::detail {
+
+struct RunSummary {
+  Ending ending = Ending::finished;
+  std::string reason;
+  std::vector<std::string> stuck;  // not finished within stop_timeout: the process must not wait
+};
+
+// `log_stats`: log the per-topic statistics table at the end (info level).
+RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits& limits = {},
+                     bool log_stats = true);
+
+struct SubscriberStats {
+  std::string subscriber;  // "instance.port"
+  QueueStats queue;
+};
+struct TopicStatsRow {
+  std::string topic;
+  std::string type;
+  std::uint64_t published = 0;
+  double rate_hz = 0;
+  std::vector<SubscriberStats> subscribers;
+};
+std::vector<TopicStatsRow> topic_stats(const BuiltGraph& graph);
+std::string format_topic_stats(const std::vector<TopicStatsRow>& rows);
+
+}  // namespace canopy::detail
