@@ -1,1 +1,51 @@
-# tests come next
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(components)
+
+# canopy_add_test(NAME LABEL SOURCES... [LINK ...]): one GoogleTest executable,
+# its tests registered with ctest under LABEL (unit | integration | e2e).
+function(canopy_add_test name label)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main canopy_test_support ${ARG_LINK})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 30)
+endfunction()
+
+add_library(canopy_test_support STATIC test_support.cpp)
+target_include_directories(canopy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(canopy_test_support PUBLIC canopy::framework yaml-cpp GTest::gtest)
+target_compile_definitions(canopy_test_support PUBLIC
+  CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CANOPY_BINARY="$<TARGET_FILE:canopy>"
+  CANOPY_PLUGIN_DIR="${CANOPY_PLUGIN_OUTPUT_DIRECTORY}"
+  CANOPY_TEST_PLUGIN_DIR="${CANOPY_TEST_PLUGIN_OUTPUT_DIRECTORY}"
+  CANOPY_BAD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib/canopy-bad"
+  CANOPY_README_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib/canopy-readme")
+
+canopy_add_test(framework_unit_tests unit SOURCES
+  framework/diagnostics_test.cpp
+  framework/params_test.cpp
+  framework/yaml_values_test.cpp
+  framework/topic_test.cpp
+  framework/graph_loader_test.cpp
+  framework/time_test.cpp)
+
+canopy_add_test(framework_integration_tests integration SOURCES
+  framework/graph_builder_test.cpp
+  framework/plugin_loader_test.cpp
+  framework/lockstep_executor_test.cpp
+  framework/threaded_executor_test.cpp
+  framework/component_runtime_test.cpp
+  framework/conformance_test.cpp
+  framework/cli_test.cpp
+  framework/readme_test.cpp)
+add_dependencies(framework_integration_tests canopy canopy_example canopy_test_components
+                 canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
+
+canopy_add_test(example_unit_tests unit SOURCES
+  example/moving_average_test.cpp
+  example/sample_csv_test.cpp
+  example/signal_generator_test.cpp
+  LINK canopy_example_core)

@@ -7,9 +7,14 @@ add_library(canopy_example_core STATIC
 )
 target_include_directories(canopy_example_core PUBLIC include)
 
+# The topic type name of canopy::example::Sample, for plugins that use the type.
+add_library(canopy_example_messages INTERFACE)
+target_include_directories(canopy_example_messages INTERFACE plugin)
+target_link_libraries(canopy_example_messages INTERFACE canopy_example_core canopy::framework)
+
 canopy_add_plugin(canopy_example
   SOURCES
     plugin/moving_average_component.cpp
     plugin/recorder_component.cpp
     plugin/signal_component.cpp
-  LINK canopy_example_core)
+  LINK canopy_example_messages)

@@ -1,0 +1,127 @@
+// Components that exercise the framework in tests (not shipped on the plugin path).
+//   test.worker      in: Sample -> out: Sample, seeded work inline or as background jobs,
+//                    plus a timer output `ticks` (interleaves timers and messages)
+//   test.faulty      in: Sample -> out: Sample (value = its message count), throws on every `fail_every`-th
+//   test.slow_stop   stop() takes `stop_delay_s`
+//   test.text_sink   in: std::string (a second message type, for type checks)
+//   test.stopper     in: Sample, ends the run after `count` messages
+#include <chrono>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "canopy/component.hpp"
+#include "sample_message.hpp"
+
+namespace canopy::testing {
+
+using example::Sample;
+
+// Seeded busy work whose result depends on every draw.
+double seeded_work(double input, std::int64_t seed, std::int64_t iterations) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed) ^ std::hash<double>{}(input));
+  std::uniform_real_distribution<double> draw(-1.0, 1.0);
+  double acc = input;
+  for (std::int64_t i = 0; i < iterations; ++i) acc = 0.5 * acc + draw(rng);
+  return acc;
+}
+
+class Worker final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    seed_ = ctx.param<std::int64_t>("seed", 7, "seed of the work", Bounds::at_least(0));
+    iterations_ = ctx.param<std::int64_t>("iterations", 100, "draws per message", Bounds::range(0, 10'000'000));
+    background_ = ctx.param("background", false, "do the work in background jobs");
+    jitter_us_ = ctx.param<std::int64_t>("jitter_us", 0, "random wall-clock sleep per job (unseeded)",
+                                         Bounds::range(0, 100000));
+    out_ = ctx.publisher<Sample>("out", "work results");
+    ticks_ = ctx.publisher<Sample>("ticks", "timer firings");
+    ctx.subscribe<Sample>("in", [this](const Sample& s) { on_sample(s); },
+                          SubscribeOptions{.queue_depth = 1000, .policy = QueuePolicy::block, .description = "inputs"});
+    ctx.timer("tick", std::chrono::milliseconds(7), [this] { ticks_.publish(Sample{ctx_->now().ns, ++tick_count_}); });
+  }
+
+ private:
+  void on_sample(const Sample& s) {
+    if (!background_) {
+      out_.publish(Sample{s.stamp_ns, seeded_work(s.value, seed_, iterations_)});
+      return;
+    }
+    const auto seed = seed_, iterations = iterations_, jitter = jitter_us_;
+    ctx_->run_in_background(
+        "work",
+        [value = s.value, seed, iterations, jitter] {
+          if (jitter > 0) {
+            std::random_device entropy;  // deliberately unseeded: shakes thread timing
+            std::this_thread::sleep_for(std::chrono::microseconds(entropy() % static_cast<unsigned>(jitter)));
+          }
+          return seeded_work(value, seed, iterations);
+        },
+        [this, stamp = s.stamp_ns](double result) { out_.publish(Sample{stamp, result}); });
+  }
+
+  Context* ctx_ = nullptr;
+  std::int64_t seed_ = 7, iterations_ = 100, jitter_us_ = 0;
+  bool background_ = false;
+  double tick_count_ = 0;
+  Publisher<Sample> out_, ticks_;
+};
+
+class Faulty final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    fail_every_ = ctx.param<std::int64_t>("fail_every", 3, "throw on every N-th message", Bounds::at_least(1));
+    out_ = ctx.publisher<Sample>("out");
+    ctx.subscribe<Sample>("in", [this](const Sample& s) {
+      if (++count_ % fail_every_ == 0) throw std::runtime_error("deliberate failure #" + std::to_string(count_));
+      out_.publish(Sample{s.stamp_ns, static_cast<double>(count_)});
+    });
+  }
+
+ private:
+  std::int64_t fail_every_ = 3, count_ = 0;
+  Publisher<Sample> out_;
+};
+
+class SlowStop final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    delay_s_ = ctx.param("stop_delay_s", 0.0, "how long stop() takes", Bounds::range(0, 60));
+  }
+  void stop() override { std::this_thread::sleep_for(std::chrono::duration<double>(delay_s_)); }
+
+ private:
+  double delay_s_ = 0;
+};
+
+class TextSink final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx.subscribe<std::string>("in", [](const std::string&) {},
+                               SubscribeOptions{.required = false, .description = "any text"});
+  }
+};
+
+class Stopper final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    count_ = ctx.param<std::int64_t>("count", 10, "messages before ending the run", Bounds::at_least(1));
+    ctx.subscribe<Sample>("in", [this](const Sample&) {
+      if (++seen_ == count_) ctx_->request_stop("received " + std::to_string(seen_) + " messages");
+    });
+  }
+
+ private:
+  Context* ctx_ = nullptr;
+  std::int64_t count_ = 10, seen_ = 0;
+};
+
+}  // namespace canopy::testing
+
+CANOPY_REGISTER_COMPONENT(canopy::testing::Worker, "test.worker", "Seeded work, inline or in background jobs");
+CANOPY_REGISTER_COMPONENT(canopy::testing::Faulty, "test.faulty", "Throws on every N-th message");
+CANOPY_REGISTER_COMPONENT(canopy::testing::SlowStop, "test.slow_stop", "stop() takes a while");
+CANOPY_REGISTER_COMPONENT(canopy::testing::TextSink, "test.text_sink", "Subscribes to std::string");
+CANOPY_REGISTER_COMPONENT(canopy::testing::Stopper, "test.stopper", "Ends the run after N messages");

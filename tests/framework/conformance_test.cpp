@@ -1,0 +1,98 @@
+// The conformance suite every component type on the build's plugin path passes:
+// its defaults are valid, configure is harmless to repeat, its declarations are
+// complete, and it starts, runs and stops promptly in a graph.
+#include <gtest/gtest.h>
+
+#include "context_state.hpp"
+#include "host.hpp"
+#include "plugin_loader.hpp"
+
+namespace canopy::detail {
+namespace {
+
+const ComponentRegistry& shipped_components() {
+  static const ComponentRegistry registry = [] {
+    ComponentRegistry r;
+    load_plugins({CANOPY_PLUGIN_DIR}, r);
+    return r;
+  }();
+  return registry;
+}
+
+// A configured instance and its Context (the instance dies first).
+struct Configured {
+  std::unique_ptr<Context> context;
+  std::unique_ptr<Component> instance;
+  const ContextState& state() const { return context->state(); }
+};
+
+Configured configure_with_defaults(const RegisteredType& type) {
+  Configured c;
+  c.context = std::make_unique<Context>(std::make_unique<ContextState>(
+      "conformance", type.entry.type_name, std::map<std::string, ProvidedParam>{}, false));
+  c.instance = type.entry.create();
+  c.instance->configure(*c.context);
+  c.context->state().finish_configure({"conformance", 0, 0});
+  return c;
+}
+
+class Conformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  const RegisteredType& type() const { return *shipped_components().find(GetParam()); }
+};
+
+TEST_P(Conformance, DefaultsAreValidAndDocumented) {
+  const auto configured = configure_with_defaults(type());
+  const auto* state = &configured.state();
+  EXPECT_TRUE(state->diagnostics.ok()) << state->diagnostics.format();
+  EXPECT_FALSE(type().entry.description.empty());
+  for (const auto& p : state->params) {
+    EXPECT_FALSE(p.spec.description.empty()) << "parameter " << p.spec.name << " has no description";
+  }
+  EXPECT_TRUE(!state->inputs.empty() || !state->outputs.empty()) << "a component without ports";
+}
+
+TEST_P(Conformance, ConfigureTwiceDeclaresTheSame) {
+  const auto a = configure_with_defaults(type());
+  const auto b = configure_with_defaults(type());
+  const auto* first = &a.state();
+  const auto* second = &b.state();
+  ASSERT_EQ(first->params.size(), second->params.size());
+  for (std::size_t i = 0; i < first->params.size(); ++i) {
+    EXPECT_EQ(first->params[i].spec.name, second->params[i].spec.name);
+    EXPECT_EQ(first->params[i].value, second->params[i].value);
+  }
+  ASSERT_EQ(first->inputs.size(), second->inputs.size());
+  ASSERT_EQ(first->outputs.size(), second->outputs.size());
+}
+
+// Bound on every port, the component runs for a moment and stops within the timeout.
+TEST_P(Conformance, StartsAndStopsPromptly) {
+  const auto configured = configure_with_defaults(type());
+  const auto* declared = &configured.state();
+  GraphSpec graph;
+  graph.name = "conformance";
+  graph.stop_timeout = std::chrono::milliseconds(500);
+  ComponentSpec spec;
+  spec.name = "under_test";
+  spec.type = GetParam();
+  spec.where = {"conformance", 0, 0};
+  for (const auto& in : declared->inputs) spec.inputs.push_back({in.port, "/in/" + in.port, {}, {}, spec.where});
+  for (const auto& out : declared->outputs) spec.outputs.push_back({out.port, "/out/" + out.port, spec.where});
+  graph.components.push_back(spec);
+  auto built = build_graph(graph, shipped_components());
+  StopControl stop;
+  const auto summary = run_graph(*built, stop, ExecutionLimits{std::chrono::milliseconds(200)}, false);
+  EXPECT_TRUE(summary.stuck.empty());
+  EXPECT_EQ(summary.ending, Ending::finished) << summary.reason;
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedComponents, Conformance, ::testing::ValuesIn(shipped_components().type_names()),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '.', '_');
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace canopy::detail

@@ -1,0 +1,122 @@
+#include "test_support.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "plugin_loader.hpp"
+
+namespace canopy::test {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir() {
+  std::random_device entropy;
+  path_ = fs::temp_directory_path() / ("canopy-test-" + std::to_string(getpid()) + "-" + std::to_string(entropy()));
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+std::string TempDir::write(const std::string& name, const std::string& content) const {
+  const fs::path file = path_ / name;
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << content;
+  return file.string();
+}
+
+std::string TempDir::read(const std::string& name) const { return read_file((path_ / name).string()); }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+const detail::ComponentRegistry& test_registry() {
+  static const detail::ComponentRegistry registry = [] {
+    detail::ComponentRegistry r;
+    detail::load_plugins({CANOPY_PLUGIN_DIR, CANOPY_TEST_PLUGIN_DIR}, r);
+    return r;
+  }();
+  return registry;
+}
+
+std::unique_ptr<detail::BuiltGraph> build_test_graph(const TempDir& dir, const std::string& yaml) {
+  return detail::build_graph(detail::load_graph(dir.write("graph.yaml", yaml)), test_registry());
+}
+
+std::string build_errors(const TempDir& dir, const std::string& yaml) {
+  try {
+    build_test_graph(dir, yaml);
+  } catch (const detail::ValidationError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s, double timeout_s) {
+  TempDir io;
+  const std::string out_path = (io.path() / "out").string();
+  const std::string err_path = (io.path() / "err").string();
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, 1);
+    dup2(err, 2);
+    setenv("CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR, 1);
+    std::vector<char*> argv;
+    std::string binary = CANOPY_BINARY;
+    argv.push_back(binary.data());
+    std::vector<std::string> copies(args);
+    for (auto& a : copies) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  ProcessResult result;
+  bool interrupted = false;
+  std::chrono::steady_clock::time_point interrupted_at;
+  int status = 0;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (done == pid) break;
+    if (!interrupted && interrupt_after_s >= 0 && elapsed >= interrupt_after_s) {
+      kill(pid, SIGINT);
+      interrupted = true;
+      interrupted_at = std::chrono::steady_clock::now();
+    }
+    if (elapsed > timeout_s) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      result.err = "test harness: canopy did not exit within " + std::to_string(timeout_s) + " s\n";
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const auto end = std::chrono::steady_clock::now();
+  result.seconds = std::chrono::duration<double>(end - start).count();
+  if (interrupted) result.seconds_after_signal = std::chrono::duration<double>(end - interrupted_at).count();
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = read_file(out_path);
+  result.err += read_file(err_path);
+  return result;
+}
+
+}  // namespace canopy::test

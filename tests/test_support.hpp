@@ -1,0 +1,51 @@
+// Helpers shared by Canopy's tests: temporary graph files, the plugin registries
+// of the build, running the `canopy` executable and capturing what it prints.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "graph_builder.hpp"
+#include "registry.hpp"
+
+namespace canopy::test {
+
+// A fresh folder under the system temp dir, removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  // Writes `content` to path()/name and returns the full path.
+  std::string write(const std::string& name, const std::string& content) const;
+  std::string read(const std::string& name) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Example and test component plugins of this build, loaded once per process.
+const detail::ComponentRegistry& test_registry();
+
+// Loads `yaml` (written as dir/graph.yaml) and builds it against test_registry().
+std::unique_ptr<detail::BuiltGraph> build_test_graph(const TempDir& dir, const std::string& yaml);
+// The ValidationError text that building `yaml` throws, or "" when it builds.
+std::string build_errors(const TempDir& dir, const std::string& yaml);
+
+struct ProcessResult {
+  int exit_code = -1;  // 128+N when killed by signal N
+  std::string out;
+  std::string err;
+  double seconds = 0;            // start to exit
+  double seconds_after_signal = 0;  // SIGINT to exit, when interrupted
+};
+
+// Runs build/bin/canopy with `args`, the test plugins on CANOPY_PLUGIN_PATH.
+// `interrupt_after_s` >= 0 sends SIGINT after that many seconds.
+ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s = -1,
+                         double timeout_s = 60);
+
+std::string read_file(const std::string& path);
+
+}  // namespace canopy::test
