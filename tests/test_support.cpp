@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 
 TempDir::TempDir() {
   std::random_device entropy;
-  path_ = fs::temp_directory_path() / ("canopy-test-" + std::to_string(getpid()) + "-" + std::to_string(entropy()));
+  path_ = fs::temp_directory_path() /
+          ("canopy-test-" + std::to_string(getpid()) + "-" + std::to_string(entropy()));
   fs::create_directories(path_);
 }
 

@@ -37,7 +37,7 @@ struct ProcessResult {
   int exit_code = -1;  // 128+N when killed by signal N
   std::string out;
   std::string err;
-  double seconds = 0;            // start to exit
+  double seconds = 0;               // start to exit
   double seconds_after_signal = 0;  // SIGINT to exit, when interrupted
 };
 

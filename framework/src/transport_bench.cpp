@@ -41,7 +41,15 @@ class BenchSource final : public Component {
     subscribers_ = ctx.param<std::int64_t>("subscribers", 1, "subscriber count", Bounds::at_least(1));
     const auto period_us = ctx.param<std::int64_t>("period_us", 500, "pacing", Bounds::at_least(1));
     out_ = ctx.publisher<BenchPayload>("out");
-    ctx.timer("tick", std::chrono::microseconds(period_us), [this] { tick(); });
+    const Duration period = std::chrono::microseconds(period_us);
+    if (ctx.owns_clock()) {
+      ctx.drive_clock([this, period](Time now) {
+        tick();
+        return now + period;
+      });
+    } else {
+      ctx.timer("tick", period, [this] { tick(); });
+    }
   }
 
  private:
@@ -98,10 +106,15 @@ void set_param(ComponentSpec& spec, const std::string& name, const std::string& 
   spec.params[name] = ProvidedParam{YAML::Load(value), spec.where};
 }
 
-void run_case(const ComponentRegistry& registry, std::size_t bytes, int subscribers, int count, int period_us,
-              bool burst) {
+void run_case(const ComponentRegistry& registry, ExecutorKind executor, std::size_t bytes, int subscribers,
+              int count, int period_us, bool burst) {
   GraphSpec graph;
   graph.name = "transport_bench";
+  graph.executor = executor;
+  if (executor == ExecutorKind::lockstep) {
+    graph.clock = ClockKind::sim;
+    graph.realtime_factor = 0;
+  }
   graph.stop_timeout = std::chrono::seconds(5);
   ComponentSpec source = component("source", "bench.source");
   set_param(source, "bytes", std::to_string(bytes));
@@ -110,6 +123,7 @@ void run_case(const ComponentRegistry& registry, std::size_t bytes, int subscrib
   set_param(source, "subscribers", std::to_string(subscribers));
   set_param(source, "period_us", std::to_string(period_us));
   source.outputs.push_back({"out", "/bench", source.where});
+  source.owns_clock = executor == ExecutorKind::lockstep;
   graph.components.push_back(source);
   for (int i = 0; i < subscribers; ++i) {
     ComponentSpec sink = component("sink" + std::to_string(i), "bench.sink");
@@ -138,24 +152,28 @@ void run_transport_bench(const TransportBenchOptions& options, std::ostream& out
   registry.add({"bench.sink", "transport bench subscriber",
                 [] { return std::unique_ptr<Component>(new BenchSink()); }},
                "built-in");
-  for (const std::size_t bytes : options.payload_bytes) {
-    for (const int subscribers : options.subscriber_counts) {
-      BenchRecord latency;
-      g_record = &latency;
-      run_case(registry, bytes, subscribers, options.latency_messages, options.latency_period_us, false);
-      BenchRecord throughput;
-      g_record = &throughput;
-      run_case(registry, bytes, subscribers, options.throughput_messages, 1000, true);
-      g_record = nullptr;
-      const double seconds =
-          static_cast<double>(throughput.last_received_ns.load() - throughput.first_sent_ns) * 1e-9;
-      const double msgs_per_s = seconds > 0 ? options.throughput_messages / seconds : 0.0;
-      out << "{\"bench\":\"transport\",\"transport\":\"intra\",\"executor\":\"threaded\",\"bytes\":" << bytes
-          << ",\"subscribers\":" << subscribers << ",\"samples\":" << latency.latencies_us.size()
-          << ",\"p50_us\":" << percentile(latency.latencies_us, 0.5)
-          << ",\"p99_us\":" << percentile(latency.latencies_us, 0.99) << ",\"msgs_per_s\":" << msgs_per_s
-          << "}\n"
-          << std::flush;
+  for (const ExecutorKind executor : {ExecutorKind::threaded, ExecutorKind::lockstep}) {
+    for (const std::size_t bytes : options.payload_bytes) {
+      for (const int subscribers : options.subscriber_counts) {
+        BenchRecord latency;
+        g_record = &latency;
+        run_case(registry, executor, bytes, subscribers, options.latency_messages, options.latency_period_us,
+                 false);
+        BenchRecord throughput;
+        g_record = &throughput;
+        run_case(registry, executor, bytes, subscribers, options.throughput_messages, 1000, true);
+        g_record = nullptr;
+        const double seconds =
+            static_cast<double>(throughput.last_received_ns.load() - throughput.first_sent_ns) * 1e-9;
+        const double msgs_per_s = seconds > 0 ? options.throughput_messages / seconds : 0.0;
+        out << "{\"bench\":\"transport\",\"transport\":\"intra\",\"executor\":\"" << to_string(executor)
+            << "\",\"bytes\":" << bytes << ",\"subscribers\":" << subscribers
+            << ",\"samples\":" << latency.latencies_us.size()
+            << ",\"p50_us\":" << percentile(latency.latencies_us, 0.5)
+            << ",\"p99_us\":" << percentile(latency.latencies_us, 0.99) << ",\"msgs_per_s\":" << msgs_per_s
+            << "}\n"
+            << std::flush;
+      }
     }
   }
 }

@@ -1,6 +1,8 @@
-// `canopy bench transport`: latency and throughput of the in-process topic hand-off
-// between component threads (threaded executor), for several payload sizes and
-// subscriber counts. Prints one JSON object per case.
+// `canopy bench transport`: latency (publish call to subscriber callback) and
+// throughput of the in-process topic hand-off, for several payload sizes and
+// subscriber counts, under both executors: `threaded` (the hop crosses threads, so
+// it includes waking the subscriber's thread) and `lockstep` (same thread: the
+// hand-off alone). Prints one JSON object per case.
 #pragma once
 
 #include <cstddef>

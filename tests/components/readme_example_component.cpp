@@ -11,7 +11,9 @@ class Scale final : public canopy::Component {
   void configure(canopy::Context& ctx) override {
     gain_ = ctx.param("gain", 2.0, "output = gain * input", canopy::Bounds::range(-100, 100));
     out_ = ctx.publisher<Sample>("out", "scaled samples");
-    ctx.subscribe<Sample>("in", [this](const Sample& s) { out_.publish(Sample{s.stamp_ns, gain_ * s.value}); });
+    ctx.subscribe<Sample>("in", [this](const Sample& s) {
+      out_.publish(Sample{s.stamp_ns, gain_ * s.value});
+    });
   }
 
  private:

@@ -31,15 +31,19 @@ class Worker final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     seed_ = ctx.param<std::int64_t>("seed", 7, "seed of the work", Bounds::at_least(0));
-    iterations_ = ctx.param<std::int64_t>("iterations", 100, "draws per message", Bounds::range(0, 10'000'000));
+    iterations_ =
+        ctx.param<std::int64_t>("iterations", 100, "draws per message", Bounds::range(0, 10'000'000));
     background_ = ctx.param("background", false, "do the work in background jobs");
     jitter_us_ = ctx.param<std::int64_t>("jitter_us", 0, "random wall-clock sleep per job (unseeded)",
                                          Bounds::range(0, 100000));
     out_ = ctx.publisher<Sample>("out", "work results");
     ticks_ = ctx.publisher<Sample>("ticks", "timer firings");
-    ctx.subscribe<Sample>("in", [this](const Sample& s) { on_sample(s); },
-                          SubscribeOptions{.queue_depth = 1000, .policy = QueuePolicy::block, .description = "inputs"});
-    ctx.timer("tick", std::chrono::milliseconds(7), [this] { ticks_.publish(Sample{ctx_->now().ns, ++tick_count_}); });
+    ctx.subscribe<Sample>(
+        "in", [this](const Sample& s) { on_sample(s); },
+        SubscribeOptions{.queue_depth = 1000, .policy = QueuePolicy::block, .description = "inputs"});
+    ctx.timer("tick", std::chrono::milliseconds(7), [this] {
+      ticks_.publish(Sample{ctx_->now().ns, ++tick_count_});
+    });
   }
 
  private:
@@ -58,7 +62,9 @@ class Worker final : public Component {
           }
           return seeded_work(value, seed, iterations);
         },
-        [this, stamp = s.stamp_ns](double result) { out_.publish(Sample{stamp, result}); });
+        [this, stamp = s.stamp_ns](double result) {
+          out_.publish(Sample{stamp, result});
+        });
   }
 
   Context* ctx_ = nullptr;
@@ -71,10 +77,12 @@ class Worker final : public Component {
 class Faulty final : public Component {
  public:
   void configure(Context& ctx) override {
-    fail_every_ = ctx.param<std::int64_t>("fail_every", 3, "throw on every N-th message", Bounds::at_least(1));
+    fail_every_ =
+        ctx.param<std::int64_t>("fail_every", 3, "throw on every N-th message", Bounds::at_least(1));
     out_ = ctx.publisher<Sample>("out");
     ctx.subscribe<Sample>("in", [this](const Sample& s) {
-      if (++count_ % fail_every_ == 0) throw std::runtime_error("deliberate failure #" + std::to_string(count_));
+      if (++count_ % fail_every_ == 0)
+        throw std::runtime_error("deliberate failure #" + std::to_string(count_));
       out_.publish(Sample{s.stamp_ns, static_cast<double>(count_)});
     });
   }
@@ -98,8 +106,8 @@ class SlowStop final : public Component {
 class TextSink final : public Component {
  public:
   void configure(Context& ctx) override {
-    ctx.subscribe<std::string>("in", [](const std::string&) {},
-                               SubscribeOptions{.required = false, .description = "any text"});
+    ctx.subscribe<std::string>(
+        "in", [](const std::string&) {}, SubscribeOptions{.required = false, .description = "any text"});
   }
 };
 
@@ -120,7 +128,8 @@ class Stopper final : public Component {
 
 }  // namespace canopy::testing
 
-CANOPY_REGISTER_COMPONENT(canopy::testing::Worker, "test.worker", "Seeded work, inline or in background jobs");
+CANOPY_REGISTER_COMPONENT(canopy::testing::Worker, "test.worker",
+                          "Seeded work, inline or in background jobs");
 CANOPY_REGISTER_COMPONENT(canopy::testing::Faulty, "test.faulty", "Throws on every N-th message");
 CANOPY_REGISTER_COMPONENT(canopy::testing::SlowStop, "test.slow_stop", "stop() takes a while");
 CANOPY_REGISTER_COMPONENT(canopy::testing::TextSink, "test.text_sink", "Subscribes to std::string");

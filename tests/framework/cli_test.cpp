@@ -52,7 +52,8 @@ TEST(Cli, CheckReportsEveryError) {
 )");
   const auto r = test::run_canopy({"check", path});
   EXPECT_EQ(r.exit_code, 3);
-  EXPECT_THAT(r.err, HasSubstr(path + ":4:23: error: parameter 'rate_hz' of instance 'src' (type example.signal) "
+  EXPECT_THAT(r.err,
+              HasSubstr(path + ":4:23: error: parameter 'rate_hz' of instance 'src' (type example.signal) "
                                "must be in [0.001, 1e+06], got 0"));
   EXPECT_THAT(r.err, HasSubstr(path + ":6:15: error: unknown component type 'example.moving_averag'"));
   EXPECT_THAT(r.err, HasSubstr(path + ":7:3: error: required input 'in'"));
@@ -65,8 +66,10 @@ TEST(Cli, CheckReportsEveryError) {
 TEST(Cli, RunWithOverridesIsRepeatable) {
   test::TempDir dir;
   const std::string graph = std::string(CANOPY_SOURCE_DIR) + "/launch/signal_demo.yaml";
-  const auto a = test::run_canopy({"run", graph, "--set", "recorder.path=" + (dir.path() / "a.csv").string()});
-  const auto b = test::run_canopy({"run", graph, "--set", "recorder.path=" + (dir.path() / "b.csv").string()});
+  const auto a =
+      test::run_canopy({"run", graph, "--set", "recorder.path=" + (dir.path() / "a.csv").string()});
+  const auto b =
+      test::run_canopy({"run", graph, "--set", "recorder.path=" + (dir.path() / "b.csv").string()});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_EQ(dir.read("a.csv"), dir.read("b.csv"));
@@ -111,8 +114,9 @@ TEST(Cli, SigintStopsWithinOneSecond) {
 // A component whose stop() hangs is named, and the process still exits promptly.
 TEST(Cli, HangingStopIsReportedByName) {
   test::TempDir dir;
-  const auto graph = dir.write("slow.yaml", "stop_timeout_s: 0.3\ncomponents:\n"
-                                            "  stubborn: {type: test.slow_stop, params: {stop_delay_s: 30}}\n");
+  const auto graph = dir.write("slow.yaml",
+                               "stop_timeout_s: 0.3\ncomponents:\n"
+                               "  stubborn: {type: test.slow_stop, params: {stop_delay_s: 30}}\n");
   const auto r = test::run_canopy({"run", graph}, /*interrupt_after_s=*/0.3);
   EXPECT_EQ(r.exit_code, 130);
   EXPECT_LT(r.seconds_after_signal, 1.0);
@@ -130,12 +134,14 @@ components:
 )");
   const auto r = test::run_canopy({"run", graph});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, ContainsRegex("instance 'faulty' \\(type test.faulty\\) threw in input 'in' on the message "
-                                   "published at 0.020000000s \\(stamp 0.020000000s\\): deliberate failure #3"));
+  EXPECT_THAT(r.err,
+              ContainsRegex("instance 'faulty' \\(type test.faulty\\) threw in input 'in' on the message "
+                            "published at 0.020000000s \\(stamp 0.020000000s\\): deliberate failure #3"));
 }
 
 TEST(Cli, GraphDot) {
-  const auto r = test::run_canopy({"graph", std::string(CANOPY_SOURCE_DIR) + "/launch/signal_demo.yaml", "--dot"});
+  const auto r =
+      test::run_canopy({"graph", std::string(CANOPY_SOURCE_DIR) + "/launch/signal_demo.yaml", "--dot"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("digraph \"signal_demo\""));
   EXPECT_THAT(r.out, HasSubstr("\"source\" -> \"/signal/raw\" [label=\"out\"];"));
@@ -146,10 +152,13 @@ TEST(Cli, GraphDot) {
 TEST(Cli, BenchTransportJson) {
   const auto r = test::run_canopy({"bench", "transport", "--messages", "50"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 4);
-  EXPECT_THAT(r.out, ContainsRegex("\\{\"bench\":\"transport\",\"transport\":\"intra\",\"executor\":\"threaded\","
-                                   "\"bytes\":1048576,\"subscribers\":3,\"samples\":150,\"p50_us\":[0-9.e+-]+,"
-                                   "\"p99_us\":[0-9.e+-]+,\"msgs_per_s\":[0-9.e+-]+\\}"));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 8);  // 2 executors x 2 sizes x {1, 3} subscribers
+  EXPECT_THAT(r.out,
+              ContainsRegex("\\{\"bench\":\"transport\",\"transport\":\"intra\",\"executor\":\"threaded\","
+                            "\"bytes\":1048576,\"subscribers\":3,\"samples\":150,\"p50_us\":[0-9.e+-]+,"
+                            "\"p99_us\":[0-9.e+-]+,\"msgs_per_s\":[0-9.e+-]+\\}"));
+  EXPECT_THAT(r.out, HasSubstr("{\"bench\":\"transport\",\"transport\":\"intra\",\"executor\":\"lockstep\","
+                               "\"bytes\":64,\"subscribers\":1,\"samples\":50,"));
 }
 
 }  // namespace

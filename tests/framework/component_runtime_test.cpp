@@ -16,13 +16,14 @@ using ::testing::HasSubstr;
 std::vector<std::string> faulty_values(const std::string& policy, RunSummary* summary) {
   test::TempDir dir;
   auto graph = test::build_test_graph(
-      dir, "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\non_error: " + policy +
-               "\ncomponents:\n"
-               "  src: {type: example.signal, owns_clock: true, params: {rate_hz: 10, duration_s: 0.7}, "
-               "outputs: {out: /raw}}\n"
-               "  faulty: {type: test.faulty, params: {fail_every: 3}, inputs: {in: /raw}, outputs: {out: /ok}}\n"
-               "  rec: {type: example.recorder, params: {path: " +
-               (dir.path() / "out.csv").string() + "}, inputs: {in: /ok}}\n");
+      dir,
+      "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\non_error: " + policy +
+          "\ncomponents:\n"
+          "  src: {type: example.signal, owns_clock: true, params: {rate_hz: 10, duration_s: 0.7}, "
+          "outputs: {out: /raw}}\n"
+          "  faulty: {type: test.faulty, params: {fail_every: 3}, inputs: {in: /raw}, outputs: {out: /ok}}\n"
+          "  rec: {type: example.recorder, params: {path: " +
+          (dir.path() / "out.csv").string() + "}, inputs: {in: /ok}}\n");
   StopControl stop;
   *summary = run_graph(*graph, stop, {}, false);
   graph.reset();
@@ -59,8 +60,9 @@ TEST(FailurePolicy, RestartRecreatesTheInstance) {
 // A stop() that does not return within stop_timeout_s is reported by name.
 TEST(StopTimeout, ReportsTheStuckInstance) {
   test::TempDir dir;
-  auto graph = test::build_test_graph(dir, "stop_timeout_s: 0.2\ncomponents:\n"
-                                           "  slow: {type: test.slow_stop, params: {stop_delay_s: 2}}\n");
+  auto graph = test::build_test_graph(dir,
+                                      "stop_timeout_s: 0.2\ncomponents:\n"
+                                      "  slow: {type: test.slow_stop, params: {stop_delay_s: 2}}\n");
   StopControl stop;
   const auto start = std::chrono::steady_clock::now();
   const auto summary = run_graph(*graph, stop, ExecutionLimits{std::chrono::milliseconds(100)}, false);
@@ -68,7 +70,8 @@ TEST(StopTimeout, ReportsTheStuckInstance) {
   ASSERT_EQ(summary.stuck.size(), 1u);
   EXPECT_THAT(summary.stuck[0], HasSubstr("instance 'slow' (stop() did not return within 200 ms)"));
   EXPECT_LT(wall, 1.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2100));  // let the helper thread finish before `graph` dies
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(2100));  // let the helper thread finish before `graph` dies
 }
 
 }  // namespace

@@ -77,8 +77,10 @@ TEST_P(Conformance, StartsAndStopsPromptly) {
   spec.name = "under_test";
   spec.type = GetParam();
   spec.where = {"conformance", 0, 0};
-  for (const auto& in : declared->inputs) spec.inputs.push_back({in.port, "/in/" + in.port, {}, {}, spec.where});
-  for (const auto& out : declared->outputs) spec.outputs.push_back({out.port, "/out/" + out.port, spec.where});
+  for (const auto& in : declared->inputs)
+    spec.inputs.push_back({in.port, "/in/" + in.port, {}, {}, spec.where});
+  for (const auto& out : declared->outputs)
+    spec.outputs.push_back({out.port, "/out/" + out.port, spec.where});
   graph.components.push_back(spec);
   auto built = build_graph(graph, shipped_components());
   StopControl stop;
@@ -87,8 +89,8 @@ TEST_P(Conformance, StartsAndStopsPromptly) {
   EXPECT_EQ(summary.ending, Ending::finished) << summary.reason;
 }
 
-INSTANTIATE_TEST_SUITE_P(ShippedComponents, Conformance, ::testing::ValuesIn(shipped_components().type_names()),
-                         [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(ShippedComponents, Conformance,
+                         ::testing::ValuesIn(shipped_components().type_names()), [](const auto& info) {
                            std::string name = info.param;
                            std::replace(name.begin(), name.end(), '.', '_');
                            return name;

@@ -26,9 +26,10 @@ TEST(BuildGraph, WiresTopicsByName) {
 
 TEST(BuildGraph, UnknownTypeListsKnownTypesNearestFirst) {
   test::TempDir dir;
-  EXPECT_THAT(test::build_errors(dir, "components:\n  src:\n    type: example.signl\n"),
-              ContainsRegex("graph.yaml:3:11: error: unknown component type 'example.signl' for instance 'src'\n"
-                            "    known types: example.signal, "));
+  EXPECT_THAT(
+      test::build_errors(dir, "components:\n  src:\n    type: example.signl\n"),
+      ContainsRegex("graph.yaml:3:11: error: unknown component type 'example.signl' for instance 'src'\n"
+                    "    known types: example.signal, "));
 }
 
 TEST(BuildGraph, ParameterErrors) {
@@ -52,9 +53,10 @@ TEST(BuildGraph, ParameterErrors) {
 
 TEST(BuildGraph, UnboundRequiredInput) {
   test::TempDir dir;
-  EXPECT_THAT(test::build_errors(dir, "components:\n  avg: {type: example.moving_average}\n"),
-              HasSubstr("graph.yaml:2:3: error: required input 'in' (canopy_example/Sample) of instance 'avg' "
-                        "is not bound to a topic"));
+  EXPECT_THAT(
+      test::build_errors(dir, "components:\n  avg: {type: example.moving_average}\n"),
+      HasSubstr("graph.yaml:2:3: error: required input 'in' (canopy_example/Sample) of instance 'avg' "
+                "is not bound to a topic"));
 }
 
 TEST(BuildGraph, UnknownPortNames) {
@@ -63,8 +65,9 @@ TEST(BuildGraph, UnknownPortNames) {
   src: {type: example.signal, outputs: {output: /raw}}
   avg: {type: example.moving_average, inputs: {in: /raw, input2: /x}}
 )");
-  EXPECT_THAT(errors, HasSubstr("graph.yaml:2:41: error: instance 'src' (type example.signal) has no output port "
-                                "'output'\n    output ports: out (canopy_example/Sample)"));
+  EXPECT_THAT(errors,
+              HasSubstr("graph.yaml:2:41: error: instance 'src' (type example.signal) has no output port "
+                        "'output'\n    output ports: out (canopy_example/Sample)"));
   EXPECT_THAT(errors, HasSubstr("has no input port 'input2'\n    input ports: in (canopy_example/Sample)"));
 }
 

@@ -74,12 +74,15 @@ TEST(LoadGraph, UnknownKeysSuggestTheNearest) {
   test::TempDir dir;
   const auto errors = load_errors(dir, "clok: sim\ncomponents:\n  a:\n    type: x\n    parms: {}\n");
   EXPECT_THAT(errors, ContainsRegex("graph.yaml:1:1: error: unknown key 'clok'\n    valid keys: clock,"));
-  EXPECT_THAT(errors, ContainsRegex("graph.yaml:5:5: error: unknown key 'parms' in instance 'a'\n    valid keys: params,"));
+  EXPECT_THAT(
+      errors,
+      ContainsRegex("graph.yaml:5:5: error: unknown key 'parms' in instance 'a'\n    valid keys: params,"));
 }
 
 TEST(LoadGraph, BadSettingValues) {
   test::TempDir dir;
-  const auto errors = load_errors(dir, "clock: simm\non_error: explode\nrealtime_factor: -1\ncomponents: {}\n");
+  const auto errors =
+      load_errors(dir, "clock: simm\non_error: explode\nrealtime_factor: -1\ncomponents: {}\n");
   EXPECT_THAT(errors, HasSubstr("graph.yaml:1:8: error: 'clock' must be one of: system, sim, got 'simm'"));
   EXPECT_THAT(errors, HasSubstr("graph.yaml:2:11: error: 'on_error' must be one of: stop, restart, ignore"));
   EXPECT_THAT(errors, HasSubstr("graph.yaml:3:18: error: 'realtime_factor' must be >= 0, got -1"));
@@ -87,15 +90,17 @@ TEST(LoadGraph, BadSettingValues) {
 
 TEST(LoadGraph, DuplicateInstanceInOneFile) {
   test::TempDir dir;
-  EXPECT_THAT(load_errors(dir, "components:\n  a: {type: x}\n  a: {type: y}\n"),
-              ContainsRegex("graph.yaml:3:3: error: duplicate instance 'a'\n    first defined at .*graph.yaml:2:3"));
+  EXPECT_THAT(
+      load_errors(dir, "components:\n  a: {type: x}\n  a: {type: y}\n"),
+      ContainsRegex("graph.yaml:3:3: error: duplicate instance 'a'\n    first defined at .*graph.yaml:2:3"));
 }
 
 TEST(LoadGraph, DuplicateInstanceAcrossIncludes) {
   test::TempDir dir;
   dir.write("part.yaml", "components:\n  a: {type: x}\n");
-  EXPECT_THAT(load_errors(dir, "include: part.yaml\ncomponents:\n  a: {type: y}\n"),
-              ContainsRegex("graph.yaml:3:3: error: duplicate instance 'a'\n    first defined at .*part.yaml:2:3"));
+  EXPECT_THAT(
+      load_errors(dir, "include: part.yaml\ncomponents:\n  a: {type: y}\n"),
+      ContainsRegex("graph.yaml:3:3: error: duplicate instance 'a'\n    first defined at .*part.yaml:2:3"));
 }
 
 TEST(LoadGraph, IncludesMergeComponentsButNotSettings) {
@@ -104,8 +109,9 @@ TEST(LoadGraph, IncludesMergeComponentsButNotSettings) {
   dir.write("settings.yaml", "clock: sim\n");
   const std::string path = dir.write("ok.yaml", "include: [part.yaml]\ncomponents:\n  a: {type: x}\n");
   EXPECT_EQ(load_graph(path).components.size(), 2u);
-  EXPECT_THAT(load_errors(dir, "include: settings.yaml\n"),
-              HasSubstr("settings.yaml:1:1: error: 'clock' is a graph setting, not allowed in an included file"));
+  EXPECT_THAT(
+      load_errors(dir, "include: settings.yaml\n"),
+      HasSubstr("settings.yaml:1:1: error: 'clock' is a graph setting, not allowed in an included file"));
 }
 
 TEST(LoadGraph, MissingIncludeAndParamsFile) {
@@ -113,7 +119,8 @@ TEST(LoadGraph, MissingIncludeAndParamsFile) {
   const auto errors =
       load_errors(dir, "include: nope.yaml\ncomponents:\n  a:\n    type: x\n    params_file: missing.yaml\n");
   EXPECT_THAT(errors, ContainsRegex("graph.yaml:1:10: error: file not found: .*nope.yaml"));
-  EXPECT_THAT(errors, ContainsRegex("graph.yaml:5:18: error: params file not found: missing.yaml\n    searched: "));
+  EXPECT_THAT(errors,
+              ContainsRegex("graph.yaml:5:18: error: params file not found: missing.yaml\n    searched: "));
 }
 
 TEST(LoadGraph, IncludeCycle) {
@@ -133,8 +140,9 @@ TEST(LoadGraph, InstanceAndTopicNames) {
 
 TEST(LoadGraph, ClockRules) {
   test::TempDir dir;
-  const auto two = load_errors(dir, "clock: sim\nexecutor: lockstep\ncomponents:\n"
-                                    "  a: {type: x, owns_clock: true}\n  b: {type: x, owns_clock: true}\n");
+  const auto two = load_errors(dir,
+                               "clock: sim\nexecutor: lockstep\ncomponents:\n"
+                               "  a: {type: x, owns_clock: true}\n  b: {type: x, owns_clock: true}\n");
   EXPECT_THAT(two, HasSubstr("graph.yaml:5:3: error: two clock owners: 'a'"));
   EXPECT_THAT(load_errors(dir, "clock: sim\ncomponents:\n  a: {type: x}\n"),
               HasSubstr("graph.yaml:1:8: error: clock: sim needs a component with owns_clock: true"));
@@ -155,9 +163,7 @@ TEST(LoadGraph, OverridesNameExistingInstances) {
   EXPECT_THAT(why, HasSubstr("expected --set INSTANCE.PARAM=VALUE"));
 }
 
-TEST(LoadGraph, MissingFile) {
-  EXPECT_THROW(load_graph("/nonexistent/graph.yaml"), ValidationError);
-}
+TEST(LoadGraph, MissingFile) { EXPECT_THROW(load_graph("/nonexistent/graph.yaml"), ValidationError); }
 
 }  // namespace
 }  // namespace canopy::detail

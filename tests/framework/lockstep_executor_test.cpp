@@ -88,8 +88,10 @@ TEST(LockstepExecutor, TimersFireOnSimTime) {
 // A duration limit ends a run whose components never would.
 TEST(LockstepExecutor, DurationLimit) {
   test::TempDir dir;
-  auto graph = test::build_test_graph(dir, "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
-                                           "  src: {type: example.signal, owns_clock: true, outputs: {out: /raw}}\n");
+  auto graph =
+      test::build_test_graph(dir,
+                             "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
+                             "  src: {type: example.signal, owns_clock: true, outputs: {out: /raw}}\n");
   StopControl stop;
   const auto summary = run_graph(*graph, stop, ExecutionLimits{std::chrono::seconds(2)}, false);
   EXPECT_EQ(summary.ending, Ending::finished);
@@ -100,9 +102,10 @@ TEST(LockstepExecutor, DurationLimit) {
 // realtime_factor paces sim time against the wall clock.
 TEST(LockstepExecutor, RealtimeFactorPaces) {
   test::TempDir dir;
-  auto graph = test::build_test_graph(dir, "clock: sim\nexecutor: lockstep\nrealtime_factor: 2\ncomponents:\n"
-                                           "  src:\n    type: example.signal\n    owns_clock: true\n"
-                                           "    params: {duration_s: 0.6}\n    outputs: {out: /raw}\n");
+  auto graph = test::build_test_graph(dir,
+                                      "clock: sim\nexecutor: lockstep\nrealtime_factor: 2\ncomponents:\n"
+                                      "  src:\n    type: example.signal\n    owns_clock: true\n"
+                                      "    params: {duration_s: 0.6}\n    outputs: {out: /raw}\n");
   StopControl stop;
   const auto start = std::chrono::steady_clock::now();
   run_graph(*graph, stop, {}, false);

@@ -31,7 +31,8 @@ TEST(PluginLoader, LoadsTheBuildsPlugins) {
 
 TEST(PluginLoader, MissingFile) {
   ComponentRegistry registry;
-  EXPECT_THAT(load_error("/nonexistent/libx.so", registry), HasSubstr("cannot load plugin /nonexistent/libx.so: "));
+  EXPECT_THAT(load_error("/nonexistent/libx.so", registry),
+              HasSubstr("cannot load plugin /nonexistent/libx.so: "));
 }
 
 TEST(PluginLoader, NotAnElfLibrary) {

@@ -10,8 +10,10 @@ namespace {
 
 TEST(Readme, ComponentExampleIsTheCompiledFile) {
   const auto readme = test::read_file(std::string(CANOPY_SOURCE_DIR) + "/README.md");
-  const auto example = test::read_file(std::string(CANOPY_SOURCE_DIR) + "/tests/components/readme_example_component.cpp");
-  EXPECT_NE(readme.find(example), std::string::npos) << "README.md must contain readme_example_component.cpp verbatim";
+  const auto example =
+      test::read_file(std::string(CANOPY_SOURCE_DIR) + "/tests/components/readme_example_component.cpp");
+  EXPECT_NE(readme.find(example), std::string::npos)
+      << "README.md must contain readme_example_component.cpp verbatim";
 }
 
 TEST(Readme, ExampleComponentRuns) {

@@ -16,10 +16,12 @@ std::size_t lines_in(const std::string& text) {
 // With the system clock, a timer-driven source publishes at its rate until the limit.
 TEST(ThreadedExecutor, SystemClockTimers) {
   test::TempDir dir;
-  auto graph = test::build_test_graph(dir, "components:\n"
-                                           "  src: {type: example.signal, params: {rate_hz: 100}, outputs: {out: /raw}}\n"
-                                           "  rec: {type: example.recorder, params: {path: " +
-                                               (dir.path() / "out.csv").string() + "}, inputs: {in: /raw}}\n");
+  auto graph =
+      test::build_test_graph(dir,
+                             "components:\n"
+                             "  src: {type: example.signal, params: {rate_hz: 100}, outputs: {out: /raw}}\n"
+                             "  rec: {type: example.recorder, params: {path: " +
+                                 (dir.path() / "out.csv").string() + "}, inputs: {in: /raw}}\n");
   StopControl stop;
   const auto summary = run_graph(*graph, stop, ExecutionLimits{std::chrono::milliseconds(500)}, false);
   EXPECT_EQ(summary.ending, Ending::finished);
@@ -67,9 +69,11 @@ components:
 // A component ending the run stops everything promptly.
 TEST(ThreadedExecutor, ComponentRequestsStop) {
   test::TempDir dir;
-  auto graph = test::build_test_graph(dir, "components:\n"
-                                           "  src: {type: example.signal, params: {rate_hz: 1000}, outputs: {out: /raw}}\n"
-                                           "  stopper: {type: test.stopper, params: {count: 20}, inputs: {in: /raw}}\n");
+  auto graph =
+      test::build_test_graph(dir,
+                             "components:\n"
+                             "  src: {type: example.signal, params: {rate_hz: 1000}, outputs: {out: /raw}}\n"
+                             "  stopper: {type: test.stopper, params: {count: 20}, inputs: {in: /raw}}\n");
   StopControl stop;
   const auto summary = run_graph(*graph, stop, ExecutionLimits{std::chrono::seconds(10)}, false);
   EXPECT_THAT(summary.reason, HasSubstr("stopper: received 20 messages"));
