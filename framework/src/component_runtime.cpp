@@ -88,18 +88,16 @@ void ComponentRuntime::post(std::string label, std::function<void()> task) {
   if (hooks_ != nullptr) hooks_->wake(*this);
 }
 
-void ComponentRuntime::post_timer(std::size_t timer_index, std::uint64_t generation,
+void ComponentRuntime::post_timer(std::size_t timer_index, std::uint64_t generation, const std::string& name,
                                   std::shared_ptr<std::atomic<bool>> pending) {
-  const auto& timers = context_->state().timers;
-  const std::string label = "timer '" + (timer_index < timers.size() ? timers[timer_index].name : "?") + "'";
-  post(label, [this, timer_index, generation, pending = std::move(pending)] {
+  post("timer '" + name + "'", [this, timer_index, generation, pending = std::move(pending)] {
     if (pending) pending->store(false);
     if (generation != generation_) return;  // declared by an instance since restarted
     context_->state().timers.at(timer_index).callback();
   });
 }
 
-void ComponentRuntime::post_job_completion(std::uint64_t generation, std::string name,
+void ComponentRuntime::post_job_completion(std::uint64_t generation, const std::string& name,
                                            std::function<void()> done) {
   post("background job '" + name + "'", [this, generation, done = std::move(done)] {
     if (generation == generation_ && done) done();

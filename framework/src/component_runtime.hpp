@@ -68,9 +68,10 @@ class ComponentRuntime : private ContextServices {
   void post(std::string label, std::function<void()> task);
   // `pending`, when given, is cleared as the firing runs (lets an executor skip
   // firings a slow component has not yet caught up with).
-  void post_timer(std::size_t timer_index, std::uint64_t generation,
+  // `name` is the executor's copy (the Context may be replaced by a restart meanwhile).
+  void post_timer(std::size_t timer_index, std::uint64_t generation, const std::string& name,
                   std::shared_ptr<std::atomic<bool>> pending = nullptr);
-  void post_job_completion(std::uint64_t generation, std::string name, std::function<void()> done);
+  void post_job_completion(std::uint64_t generation, const std::string& name, std::function<void()> done);
   bool has_work() const;
   bool run_one();
   // Waits (threaded executor) until there is work or `stop_waiting()` holds.

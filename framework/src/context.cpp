@@ -22,7 +22,9 @@ void ContextState::finish_configure(const SourceLocation& component_location) {
   configuring = false;
   std::vector<std::string> declared;
   for (const auto& p : params) declared.push_back(p.spec.name);
-  for (const auto& [name, value] : provided) {
+  for (const auto& entry : provided) {
+    const std::string& name = entry.first;
+    const ProvidedParam& value = entry.second;
     const bool known =
         std::any_of(params.begin(), params.end(), [&](const ParamRecord& p) { return p.spec.name == name; });
     if (!known) {
@@ -60,7 +62,7 @@ void ContextState::write(LogLevel level, std::string_view line) const {
 
 void BoundOutputPort::publish(std::shared_ptr<const void> message) {
   owner_->require_running("publishing on port '" + port_ + "'");
-  if (topic_ != nullptr) topic_->publish(std::move(message), owner_->services->now());
+  if (topic_ != nullptr) topic_->publish(message, owner_->services->now());
 }
 
 }  // namespace detail
@@ -79,17 +81,19 @@ ParamValue Context::declare_param(ParamSpec spec) {
   if (const std::string why = check_bounds(spec.default_value, spec.bounds); !why.empty()) {
     throw std::logic_error("type " + s.type + ": default of parameter '" + spec.name + "' " + why);
   }
-  detail::ParamRecord record{spec, spec.default_value, false};
-  if (const auto it = s.provided.find(spec.name); it != s.provided.end()) {
+  detail::ParamRecord record{std::move(spec), {}, false};
+  record.value = record.spec.default_value;
+  const ParamSpec& declared = record.spec;
+  if (const auto it = s.provided.find(declared.name); it != s.provided.end()) {
     const std::string what =
-        "parameter '" + spec.name + "' of instance '" + s.instance + "' (type " + s.type + ")";
+        "parameter '" + declared.name + "' of instance '" + s.instance + "' (type " + s.type + ")";
     std::string expected = "expected ";
-    expected += to_string(spec.type);
-    if (!spec.bounds.empty()) expected.append(" ").append(describe(spec.bounds));
-    expected.append(": ").append(spec.description);
+    expected += to_string(declared.type);
+    if (!declared.bounds.empty()) expected.append(" ").append(describe(declared.bounds));
+    expected.append(": ").append(declared.description);
     std::string why;
-    if (auto value = detail::param_value_from_yaml(it->second.value, spec.type, &why)) {
-      why = check_bounds(*value, spec.bounds);
+    if (auto value = detail::param_value_from_yaml(it->second.value, declared.type, &why)) {
+      why = check_bounds(*value, declared.bounds);
       if (why.empty()) {
         record.value = std::move(*value);
         record.from_graph = true;
@@ -100,8 +104,8 @@ ParamValue Context::declare_param(ParamSpec spec) {
       s.diagnostics.error(it->second.where, what + ": " + why, expected);
     }
   }
-  s.params.push_back(record);
-  return record.value;
+  s.params.push_back(std::move(record));
+  return s.params.back().value;
 }
 
 detail::OutputPort* Context::declare_output(std::string_view port, std::string type,

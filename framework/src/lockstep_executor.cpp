@@ -21,6 +21,7 @@ struct ScheduledTimer {
   std::size_t index;
   std::uint64_t generation;
   Duration period;
+  std::string name;
 };
 
 struct PendingJob {
@@ -53,7 +54,7 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
         auto timer = earliest_timer_until(next);
         if (timer == timers_.end()) break;
         now_ = timer->due;
-        timer->runtime->post_timer(timer->index, timer->generation);
+        timer->runtime->post_timer(timer->index, timer->generation, timer->name);
         timer->due = timer->due + timer->period;
         drain();
       }
@@ -109,8 +110,8 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
   void schedule_timers(ComponentRuntime& runtime) {
     const auto& timers = runtime.declared().timers;
     for (std::size_t i = 0; i < timers.size(); ++i) {
-      timers_.push_back(
-          {now_ + timers[i].period, next_order_++, &runtime, i, runtime.generation(), timers[i].period});
+      timers_.push_back({now_ + timers[i].period, next_order_++, &runtime, i, runtime.generation(),
+                         timers[i].period, timers[i].name});
     }
   }
 

@@ -21,6 +21,7 @@ struct ScheduledTimer {
   std::size_t index;
   std::uint64_t generation;
   Duration period;
+  std::string name;
   std::shared_ptr<std::atomic<bool>> pending;
 };
 
@@ -135,7 +136,7 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
     const auto& timers = runtime.declared().timers;
     for (std::size_t i = 0; i < timers.size(); ++i) {
       timers_.push_back({now() + timers[i].period, next_order_++, &runtime, i, runtime.generation(),
-                         timers[i].period, std::make_shared<std::atomic<bool>>(false)});
+                         timers[i].period, timers[i].name, std::make_shared<std::atomic<bool>>(false)});
     }
   }
 
@@ -164,7 +165,7 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
       }
       // A component still busy with its previous firing skips this one.
       if (!best->pending->exchange(true)) {
-        best->runtime->post_timer(best->index, best->generation, best->pending);
+        best->runtime->post_timer(best->index, best->generation, best->name, best->pending);
       }
       best->due = best->due + best->period;
       if (best->due <= now()) best->due = now() + best->period;  // no burst after a stall

@@ -73,7 +73,7 @@ void Topic::attach(InputQueue* queue) {
   subscribers_.push_back(queue);
 }
 
-void Topic::publish(std::shared_ptr<const void> message, Time now) {
+void Topic::publish(const std::shared_ptr<const void>& message, Time now) {
   const auto wall = WallClock::now();
   std::vector<InputQueue*> subscribers;
   {

@@ -76,7 +76,7 @@ class Topic {
   Topic(std::string name, std::string type, std::atomic<std::uint64_t>* sequence);
 
   void attach(InputQueue* queue);
-  void publish(std::shared_ptr<const void> message, Time now);
+  void publish(const std::shared_ptr<const void>& message, Time now);
 
   const std::string& name() const { return name_; }
   const std::string& type() const { return type_; }
