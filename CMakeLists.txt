@@ -36,6 +36,7 @@ find_package(Threads REQUIRED)
 
 include(framework/cmake/CanopyPlugin.cmake)
 
+add_subdirectory(idl)
 add_subdirectory(framework)
 add_subdirectory(components)
 

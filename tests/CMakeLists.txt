@@ -49,3 +49,8 @@ canopy_add_test(example_unit_tests unit SOURCES
   example/sample_csv_test.cpp
   example/signal_generator_test.cpp
   LINK canopy_example_core)
+
+canopy_add_test(msgs_unit_tests unit SOURCES
+  msgs/helpers_test.cpp
+  msgs/type_support_test.cpp
+  LINK canopy::msgs yaml-cpp)

@@ -1,0 +1,43 @@
+// The message catalog at run time: every IDL type by name, with what the DDS
+// transport and the `canopy topic` tools need — creating samples, the Fast DDS type,
+// YAML printing and parsing, validation. Generated from idl/ at build time, so a new
+// IDL file needs no hand-written code.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace YAML {
+class Node;
+}
+namespace eprosima::fastdds::dds {
+class TopicDataType;
+}
+
+namespace canopy::msgs {
+
+struct MessageTypeSupport {
+  std::string name;      // ROS 2 form: "sensor_msgs/msg/Imu"
+  std::string dds_name;  // registered DDS type name: "sensor_msgs::msg::dds_::Imu_"
+  std::shared_ptr<void> (*create)();                         // a default-constructed sample
+  eprosima::fastdds::dds::TopicDataType* (*make_dds_type)();  // caller owns (wrap in TypeSupport)
+  // YAML of every field; numeric lists longer than `max_elements` are cut (0 = never).
+  std::string (*to_yaml)(const void* sample, std::size_t max_elements);
+  // Sets the fields present in `node`; throws std::invalid_argument naming the field.
+  void (*from_yaml)(const YAML::Node& node, void* sample);
+  // "" when the sample is valid, else what is wrong (NaN values, image size ≠ step × height, …).
+  std::string (*validate)(const void* sample);
+  void (*fill_test_pattern)(void* sample, std::uint32_t seed);  // every field set, for tests
+  bool (*equal)(const void* a, const void* b);
+};
+
+// Every catalog type, in name order.
+const std::vector<MessageTypeSupport>& catalog();
+// By ROS name ("sensor_msgs/msg/Imu" or "sensor_msgs/Imu") or DDS name; nullptr if unknown.
+const MessageTypeSupport* find_message_type(std::string_view name);
+std::vector<std::string> catalog_names();
+
+}  // namespace canopy::msgs
