@@ -7,10 +7,10 @@ add_library(canopy_example_core STATIC
 )
 target_include_directories(canopy_example_core PUBLIC include)
 
-# The topic type name of canopy::example::Sample, for plugins that use the type.
+# Sample <-> canopy_msgs/msg/ScalarStamped, for plugins of this family (and tests).
 add_library(canopy_example_messages INTERFACE)
 target_include_directories(canopy_example_messages INTERFACE plugin)
-target_link_libraries(canopy_example_messages INTERFACE canopy_example_core canopy::framework)
+target_link_libraries(canopy_example_messages INTERFACE canopy_example_core canopy::framework canopy::msgs)
 
 canopy_add_plugin(canopy_example
   SOURCES

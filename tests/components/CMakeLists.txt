@@ -8,7 +8,7 @@ canopy_add_plugin(canopy_test_components
 # The README's "write a component" example, compiled as it is printed there.
 canopy_add_plugin(canopy_readme_example
   SOURCES readme_example_component.cpp
-  LINK canopy_example_messages
+  LINK canopy::msgs
   OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/canopy-readme)
 
 # Libraries the plugin loader must refuse, each in its own folder.

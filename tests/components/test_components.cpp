@@ -1,10 +1,9 @@
 // Components that exercise the framework in tests (not shipped on the plugin path).
-//   test.worker      in: Sample -> out: Sample, seeded work inline or as background jobs,
+//   test.worker      in: ScalarStamped -> out: ScalarStamped, seeded work inline or as background jobs,
 //                    plus a timer output `ticks` (interleaves timers and messages)
-//   test.faulty      in: Sample -> out: Sample (value = its message count), throws on every `fail_every`-th
-//   test.slow_stop   stop() takes `stop_delay_s`
-//   test.text_sink   in: std::string (a second message type, for type checks)
-//   test.stopper     in: Sample, ends the run after `count` messages
+//   test.faulty      in: ScalarStamped -> out: ScalarStamped (value = its message count), throws on every
+//   `fail_every`-th test.slow_stop   stop() takes `stop_delay_s` test.text_sink   in: std::string (a second
+//   message type, for type checks) test.stopper     in: ScalarStamped, ends the run after `count` messages
 #include <chrono>
 #include <random>
 #include <stdexcept>
@@ -16,6 +15,9 @@
 namespace canopy::testing {
 
 using example::Sample;
+using example::SampleMessage;
+using example::to_message;
+using example::to_sample;
 
 // Seeded busy work whose result depends on every draw.
 double seeded_work(double input, std::int64_t seed, std::int64_t iterations) {
@@ -36,20 +38,20 @@ class Worker final : public Component {
     background_ = ctx.param("background", false, "do the work in background jobs");
     jitter_us_ = ctx.param<std::int64_t>("jitter_us", 0, "random wall-clock sleep per job (unseeded)",
                                          Bounds::range(0, 100000));
-    out_ = ctx.publisher<Sample>("out", "work results");
-    ticks_ = ctx.publisher<Sample>("ticks", "timer firings");
-    ctx.subscribe<Sample>(
-        "in", [this](const Sample& s) { on_sample(s); },
+    out_ = ctx.publisher<SampleMessage>("out", "work results");
+    ticks_ = ctx.publisher<SampleMessage>("ticks", "timer firings");
+    ctx.subscribe<SampleMessage>(
+        "in", [this](const SampleMessage& m) { on_sample(to_sample(m)); },
         SubscribeOptions{.queue_depth = 1000, .policy = QueuePolicy::block, .description = "inputs"});
     ctx.timer("tick", std::chrono::milliseconds(7), [this] {
-      ticks_.publish(Sample{ctx_->now().ns, ++tick_count_});
+      ticks_.publish(to_message(Sample{ctx_->now().ns, ++tick_count_}));
     });
   }
 
  private:
   void on_sample(const Sample& s) {
     if (!background_) {
-      out_.publish(Sample{s.stamp_ns, seeded_work(s.value, seed_, iterations_)});
+      out_.publish(to_message(Sample{s.stamp_ns, seeded_work(s.value, seed_, iterations_)}));
       return;
     }
     const auto seed = seed_, iterations = iterations_, jitter = jitter_us_;
@@ -63,7 +65,7 @@ class Worker final : public Component {
           return seeded_work(value, seed, iterations);
         },
         [this, stamp = s.stamp_ns](double result) {
-          out_.publish(Sample{stamp, result});
+          out_.publish(to_message(Sample{stamp, result}));
         });
   }
 
@@ -71,7 +73,7 @@ class Worker final : public Component {
   std::int64_t seed_ = 7, iterations_ = 100, jitter_us_ = 0;
   bool background_ = false;
   double tick_count_ = 0;
-  Publisher<Sample> out_, ticks_;
+  Publisher<SampleMessage> out_, ticks_;
 };
 
 class Faulty final : public Component {
@@ -79,17 +81,18 @@ class Faulty final : public Component {
   void configure(Context& ctx) override {
     fail_every_ =
         ctx.param<std::int64_t>("fail_every", 3, "throw on every N-th message", Bounds::at_least(1));
-    out_ = ctx.publisher<Sample>("out");
-    ctx.subscribe<Sample>("in", [this](const Sample& s) {
+    out_ = ctx.publisher<SampleMessage>("out");
+    ctx.subscribe<SampleMessage>("in", [this](const SampleMessage& m) {
+      const Sample s = to_sample(m);
       if (++count_ % fail_every_ == 0)
         throw std::runtime_error("deliberate failure #" + std::to_string(count_));
-      out_.publish(Sample{s.stamp_ns, static_cast<double>(count_)});
+      out_.publish(to_message(Sample{s.stamp_ns, static_cast<double>(count_)}));
     });
   }
 
  private:
   std::int64_t fail_every_ = 3, count_ = 0;
-  Publisher<Sample> out_;
+  Publisher<SampleMessage> out_;
 };
 
 class SlowStop final : public Component {
@@ -116,7 +119,7 @@ class Stopper final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     count_ = ctx.param<std::int64_t>("count", 10, "messages before ending the run", Bounds::at_least(1));
-    ctx.subscribe<Sample>("in", [this](const Sample&) {
+    ctx.subscribe<SampleMessage>("in", [this](const SampleMessage&) {
       if (++seen_ == count_) ctx_->request_stop("received " + std::to_string(seen_) + " messages");
     });
   }

@@ -32,7 +32,7 @@ TEST(Cli, ComponentsListsAndDescribesTypes) {
   EXPECT_THAT(list.out, HasSubstr("test.worker"));
   const auto one = test::run_canopy({"components", "example.moving_average"});
   EXPECT_EQ(one.exit_code, 0);
-  EXPECT_THAT(one.out, HasSubstr("in: canopy_example/Sample, queue 100 drop_oldest"));
+  EXPECT_THAT(one.out, HasSubstr("in: canopy_msgs/msg/ScalarStamped, queue 100 drop_oldest"));
   EXPECT_THAT(one.out, HasSubstr("window: int = 5  (in [1, 100000])"));
   const auto unknown = test::run_canopy({"components", "example.sgnal"});
   EXPECT_NE(unknown.exit_code, 0);

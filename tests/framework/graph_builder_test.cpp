@@ -21,7 +21,7 @@ TEST(BuildGraph, WiresTopicsByName) {
   ASSERT_EQ(graph->components.size(), 2u);
   ASSERT_EQ(graph->bus->topics().size(), 2u);
   EXPECT_EQ(graph->bus->topics()[0]->name(), "/raw");
-  EXPECT_EQ(graph->bus->topics()[0]->type(), "canopy_example/Sample");
+  EXPECT_EQ(graph->bus->topics()[0]->type(), "canopy_msgs/msg/ScalarStamped");
 }
 
 TEST(BuildGraph, UnknownTypeListsKnownTypesNearestFirst) {
@@ -55,8 +55,9 @@ TEST(BuildGraph, UnboundRequiredInput) {
   test::TempDir dir;
   EXPECT_THAT(
       test::build_errors(dir, "components:\n  avg: {type: example.moving_average}\n"),
-      HasSubstr("graph.yaml:2:3: error: required input 'in' (canopy_example/Sample) of instance 'avg' "
-                "is not bound to a topic"));
+      HasSubstr(
+          "graph.yaml:2:3: error: required input 'in' (canopy_msgs/msg/ScalarStamped) of instance 'avg' "
+          "is not bound to a topic"));
 }
 
 TEST(BuildGraph, UnknownPortNames) {
@@ -67,8 +68,9 @@ TEST(BuildGraph, UnknownPortNames) {
 )");
   EXPECT_THAT(errors,
               HasSubstr("graph.yaml:2:41: error: instance 'src' (type example.signal) has no output port "
-                        "'output'\n    output ports: out (canopy_example/Sample)"));
-  EXPECT_THAT(errors, HasSubstr("has no input port 'input2'\n    input ports: in (canopy_example/Sample)"));
+                        "'output'\n    output ports: out (canopy_msgs/msg/ScalarStamped)"));
+  EXPECT_THAT(errors,
+              HasSubstr("has no input port 'input2'\n    input ports: in (canopy_msgs/msg/ScalarStamped)"));
 }
 
 TEST(BuildGraph, OneTypePerTopic) {
@@ -79,7 +81,7 @@ TEST(BuildGraph, OneTypePerTopic) {
 )"),
               ContainsRegex("graph.yaml:3:41: error: topic /raw is bound to input 'in' of 'text' of type "
                             "std::(__cxx11::)?basic_string.*, but also to output 'out' of 'src' of type "
-                            "canopy_example/Sample \\(.*graph.yaml:2:41\\)"));
+                            "canopy_msgs/msg/ScalarStamped \\(.*graph.yaml:2:41\\)"));
 }
 
 TEST(BuildGraph, ClockOwnerMustDriveTheClock) {

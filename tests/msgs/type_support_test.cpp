@@ -1,10 +1,10 @@
 // Every catalog type: serialisation round trip, YAML round trip, names, validation.
 #include "canopy/msgs/type_support.hpp"
 
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include "canopy/msgs/all.hpp"
 
@@ -60,12 +60,13 @@ INSTANTIATE_TEST_SUITE_P(Catalog, CatalogType, ::testing::ValuesIn(catalog_names
 });
 
 TEST(Catalog, HasTheDesignsTypes) {
-  for (const char* name : {"builtin_interfaces/msg/Time", "std_msgs/msg/String", "sensor_msgs/msg/Imu",
-                           "sensor_msgs/msg/PointCloud2", "nav_msgs/msg/Odometry", "rosgraph_msgs/msg/Clock",
-                           "tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray", "octomap_msgs/msg/Octomap",
-                           "canopy_msgs/msg/StereoFrame", "canopy_msgs/msg/EstimatorUpdate", "canopy_msgs/msg/Submap",
-                           "canopy_msgs/msg/SubmapPoses", "canopy_msgs/msg/Trajectory", "canopy_msgs/msg/ReferenceUpdate",
-                           "canopy_msgs/msg/AttitudeThrust", "canopy_msgs/msg/MissionStatus"}) {
+  for (const char* name :
+       {"builtin_interfaces/msg/Time", "std_msgs/msg/String", "sensor_msgs/msg/Imu",
+        "sensor_msgs/msg/PointCloud2", "nav_msgs/msg/Odometry", "rosgraph_msgs/msg/Clock",
+        "tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray", "octomap_msgs/msg/Octomap",
+        "canopy_msgs/msg/StereoFrame", "canopy_msgs/msg/EstimatorUpdate", "canopy_msgs/msg/Submap",
+        "canopy_msgs/msg/SubmapPoses", "canopy_msgs/msg/Trajectory", "canopy_msgs/msg/ReferenceUpdate",
+        "canopy_msgs/msg/AttitudeThrust", "canopy_msgs/msg/MissionStatus"}) {
     EXPECT_NE(find_message_type(name), nullptr) << name;
   }
   EXPECT_EQ(find_message_type("sensor_msgs/Imu"), find_message_type("sensor_msgs/msg/Imu"));
@@ -93,7 +94,9 @@ TEST(Yaml, ParsesPartialSamplesAndNamesBadFields) {
     t.from_yaml(YAML::Load("{angular_velocity: {w: 1}}"), sample.get());
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("unknown field 'angular_velocity.w' of geometry_msgs/msg/Vector3; fields: x, y, z"));
+    EXPECT_THAT(
+        e.what(),
+        HasSubstr("unknown field 'angular_velocity.w' of geometry_msgs/msg/Vector3; fields: x, y, z"));
   }
   try {
     t.from_yaml(YAML::Load("{orientation_covariance: [1, 2]}"), sample.get());

@@ -1,5 +1,5 @@
 // example.recorder — writes every sample it receives as a CSV line (lossless queue).
-//   inputs: in (canopy_example/Sample)
+//   inputs: in (canopy_msgs/msg/ScalarStamped)
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -15,8 +15,8 @@ class RecorderComponent final : public Component {
  public:
   void configure(Context& ctx) override {
     path_ = ctx.param("path", "-", "output CSV file ('-' = standard output)");
-    ctx.subscribe<Sample>(
-        "in", [this](const Sample& s) { write(to_csv_line(s)); },
+    ctx.subscribe<SampleMessage>(
+        "in", [this](const SampleMessage& m) { write(to_csv_line(to_sample(m))); },
         SubscribeOptions{
             .queue_depth = 1000, .policy = QueuePolicy::block, .description = "samples to record"});
   }

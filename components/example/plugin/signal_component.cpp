@@ -1,5 +1,5 @@
 // example.signal — a seeded noisy sine wave.
-//   outputs: out (canopy_example/Sample) at rate_hz
+//   outputs: out (canopy_msgs/msg/ScalarStamped) at rate_hz
 // With `owns_clock: true` it drives the sim clock (one step per sample) and ends
 // the run after duration_s; otherwise it publishes from a timer.
 #include <stdexcept>
@@ -27,7 +27,7 @@ class SignalComponent final : public Component {
                   Bounds::at_least(0));
     period_ = seconds_to_duration(1.0 / rate_hz);
     options_ = options;
-    out_ = ctx.publisher<Sample>("out", "the signal");
+    out_ = ctx.publisher<SampleMessage>("out", "the signal");
     if (ctx.owns_clock()) {
       ctx.drive_clock([this](Time now) { return step(now); });
     } else {
@@ -47,14 +47,14 @@ class SignalComponent final : public Component {
     return now + period_;
   }
 
-  void publish_at(Time t) { out_.publish(Sample{t.ns, generator_->value_at(t.seconds())}); }
+  void publish_at(Time t) { out_.publish(to_message(Sample{t.ns, generator_->value_at(t.seconds())})); }
 
   Context* ctx_ = nullptr;
   SignalOptions options_;
   std::optional<SignalGenerator> generator_;
   Duration period_{};
   double duration_s_ = 0;
-  Publisher<Sample> out_;
+  Publisher<SampleMessage> out_;
 };
 
 }  // namespace canopy::example

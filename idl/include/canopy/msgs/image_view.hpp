@@ -25,7 +25,8 @@ class ImageView {
   std::uint32_t width() const { return width_; }
   std::uint32_t height() const { return height_; }
   const Pixel& at(std::uint32_t row, std::uint32_t column) const {
-    return *reinterpret_cast<const Pixel*>(data_ + static_cast<std::size_t>(row) * step_ + column * sizeof(Pixel));
+    return *reinterpret_cast<const Pixel*>(data_ + static_cast<std::size_t>(row) * step_ +
+                                           column * sizeof(Pixel));
   }
   std::span<const Pixel> row(std::uint32_t r) const {
     return {reinterpret_cast<const Pixel*>(data_ + static_cast<std::size_t>(r) * step_), width_};

@@ -23,7 +23,9 @@ template <class T>
 struct Fields;  // specialised by the generated catalog_registry.cpp
 
 template <class T>
-concept Introspectable = requires { Fields<T>::name; };
+concept Introspectable = requires {
+  Fields<T>::name;
+};
 
 template <class T>
 struct IsVector : std::false_type {};
@@ -113,16 +115,15 @@ void read_yaml_fields(const YAML::Node& node, T& message, const std::string& pat
 
 template <class V>
 void read_yaml_value(const YAML::Node& node, V& value, const std::string& path) {
-  auto fail = [&](const std::string& what) {
-    throw std::invalid_argument("field '" + path + "': " + what);
-  };
+  auto fail = [&](const std::string& what) { throw std::invalid_argument("field '" + path + "': " + what); };
   if constexpr (Introspectable<V>) {
     read_yaml_fields(node, value, path);
   } else if constexpr (IsVector<V>::value || IsArray<V>::value) {
     if (!node.IsSequence()) fail("expected a list");
     if constexpr (IsArray<V>::value) {
       if (node.size() != value.size()) {
-        fail("expected exactly " + std::to_string(value.size()) + " elements, got " + std::to_string(node.size()));
+        fail("expected exactly " + std::to_string(value.size()) + " elements, got " +
+             std::to_string(node.size()));
       }
     } else {
       value.resize(node.size());
@@ -140,7 +141,8 @@ void read_yaml_value(const YAML::Node& node, V& value, const std::string& path) 
         value = node.as<V>();
       } else if constexpr (sizeof(V) == 1) {
         const int wide = node.as<int>();  // yaml-cpp reads 8-bit types as characters
-        if (wide < std::numeric_limits<V>::min() || wide > std::numeric_limits<V>::max()) fail("out of range");
+        if (wide < std::numeric_limits<V>::min() || wide > std::numeric_limits<V>::max())
+          fail("out of range");
         value = static_cast<V>(wide);
       } else {
         value = node.as<V>();
@@ -158,7 +160,8 @@ void read_yaml_fields(const YAML::Node& node, T& message, const std::string& pat
   std::vector<std::string> known;
   Fields<T>::each(message, [&](const char* name, auto& value) {
     known.emplace_back(name);
-    if (const YAML::Node child = node[name]) read_yaml_value(child, value, path.empty() ? name : path + "." + name);
+    if (const YAML::Node child = node[name])
+      read_yaml_value(child, value, path.empty() ? name : path + "." + name);
   });
   for (const auto& entry : node) {
     const std::string key = entry.first.Scalar();
@@ -245,14 +248,18 @@ MessageTypeSupport make_type_support(const char* dds_name) {
     write_yaml_fields(out, *static_cast<const T*>(sample), 0, max_elements);
     return out.str();
   };
-  s.from_yaml = [](const YAML::Node& node, void* sample) { read_yaml_fields(node, *static_cast<T*>(sample), ""); };
+  s.from_yaml = [](const YAML::Node& node, void* sample) {
+    read_yaml_fields(node, *static_cast<T*>(sample), "");
+  };
   s.validate = [](const void* sample) {
     std::string error;
     validate_fields(*static_cast<const T*>(sample), "", error);
     return error;
   };
   s.fill_test_pattern = [](void* sample, std::uint32_t seed) { fill_fields(*static_cast<T*>(sample), seed); };
-  s.equal = [](const void* a, const void* b) { return *static_cast<const T*>(a) == *static_cast<const T*>(b); };
+  s.equal = [](const void* a, const void* b) {
+    return *static_cast<const T*>(a) == *static_cast<const T*>(b);
+  };
   return s;
 }
 

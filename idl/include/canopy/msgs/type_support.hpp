@@ -20,9 +20,9 @@ class TopicDataType;
 namespace canopy::msgs {
 
 struct MessageTypeSupport {
-  std::string name;      // ROS 2 form: "sensor_msgs/msg/Imu"
-  std::string dds_name;  // registered DDS type name: "sensor_msgs::msg::dds_::Imu_"
-  std::shared_ptr<void> (*create)();                         // a default-constructed sample
+  std::string name;                   // ROS 2 form: "sensor_msgs/msg/Imu"
+  std::string dds_name;               // registered DDS type name: "sensor_msgs::msg::dds_::Imu_"
+  std::shared_ptr<void> (*create)();  // a default-constructed sample
   eprosima::fastdds::dds::TopicDataType* (*make_dds_type)();  // caller owns (wrap in TypeSupport)
   // YAML of every field; numeric lists longer than `max_elements` are cut (0 = never).
   std::string (*to_yaml)(const void* sample, std::size_t max_elements);
