@@ -22,6 +22,10 @@ if(MOLD_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict in inlined std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # One output layout for everything: executables in bin/, libraries in lib/,
 # component plugins in lib/canopy/ (the host's default plugin path).

@@ -2,6 +2,10 @@
 add_library(canopy_framework SHARED
   src/component_runtime.cpp
   src/context.cpp
+  src/dds/bridge.cpp
+  src/dds/dds_settings.cpp
+  src/dds/participant.cpp
+  src/dds/topic_tools.cpp
   src/diagnostics.cpp
   src/graph_builder.cpp
   src/graph_loader.cpp
@@ -22,10 +26,11 @@ add_library(canopy_framework SHARED
 )
 add_library(canopy::framework ALIAS canopy_framework)
 target_include_directories(canopy_framework
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  # Internal headers, for the CLI and the framework's own tests only.
-  INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
-target_link_libraries(canopy_framework PRIVATE yaml-cpp PUBLIC Threads::Threads ${CMAKE_DL_LIBS})
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    # Internal headers, for the framework itself, its CLI and its tests only.
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(canopy_framework PRIVATE yaml-cpp fastrtps PUBLIC canopy::msgs Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(canopy_framework PROPERTIES OUTPUT_NAME canopy)
 
 # Compiled into every plugin by canopy_add_plugin.
@@ -33,9 +38,13 @@ set(CANOPY_PLUGIN_ENTRY_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/plugin_entry.cpp 
 
 add_executable(canopy
   cli/main.cpp
+  cli/cli_common.cpp
   cli/command_line.cpp
+  cli/signals.cpp
   cli/commands.cpp
   cli/describe.cpp
+  cli/launch.cpp
+  cli/topic_commands.cpp
 )
-target_link_libraries(canopy PRIVATE canopy_framework yaml-cpp)
+target_link_libraries(canopy PRIVATE canopy_framework yaml-cpp fastrtps)
 set_target_properties(canopy PROPERTIES BUILD_RPATH "$ORIGIN/../lib")

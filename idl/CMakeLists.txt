@@ -46,8 +46,6 @@ add_custom_command(
   VERBATIM)
 
 set_source_files_properties(${generated_sources} PROPERTIES COMPILE_OPTIONS "-w")
-# GCC 12 reports a false -Wrestrict in inlined std::string concatenation (GCC bug 105329).
-set_source_files_properties(${gen}/catalog_registry.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
 add_library(canopy_msgs SHARED
   ${generated_sources}
   ${gen}/catalog_registry.cpp

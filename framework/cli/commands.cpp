@@ -5,95 +5,19 @@
 #include <iostream>
 #include <thread>
 
+#include "cli_common.hpp"
 #include "graph_builder.hpp"
 #include "host.hpp"
-#include "plugin_loader.hpp"
+#include "signals.hpp"
 #include "transport_bench.hpp"
 
 namespace canopy::cli {
 
-namespace {
-
-const OptionSpec kHelp{"--help", false, false, "show this help"};
-const OptionSpec kPluginPath{"--plugin-path", true, true,
-                             "load plugins from DIR too (searched before CANOPY_PLUGIN_PATH)"};
-const OptionSpec kSet{"--set", true, true, "override a parameter: INSTANCE.PARAM=VALUE (a YAML value)"};
-
-bool wants_help(const ParsedArgs& args, const std::string& usage, const std::vector<OptionSpec>& options) {
-  if (!args.has("--help")) return false;
-  std::cout << "usage: " << usage << "\n\noptions:\n" << format_options(options);
-  return true;
-}
-
-detail::ComponentRegistry load_registry(const ParsedArgs& args) {
-  detail::ComponentRegistry registry;
-  auto folders = args.all("--plugin-path");
-  for (auto& folder : detail::default_plugin_path()) folders.push_back(folder);
-  detail::load_plugins(folders, registry);
-  return registry;
-}
-
-std::unique_ptr<detail::BuiltGraph> load_and_build(const ParsedArgs& args,
-                                                   const detail::ComponentRegistry& registry) {
-  if (args.positional.size() != 1) throw UsageError("expected exactly one GRAPH file");
-  detail::LoadOptions options;
-  detail::Diagnostics bad_overrides;
-  for (const auto& text : args.all("--set")) {
-    std::string why;
-    if (auto o = detail::parse_param_override(text, &why)) {
-      options.overrides.push_back(*o);
-    } else {
-      bad_overrides.error({"--set", 0, 0}, why);
-    }
-  }
-  if (!bad_overrides.ok()) throw detail::ValidationError(bad_overrides);
-  return detail::build_graph(detail::load_graph(args.positional[0], options), registry);
-}
-
-// Runs `body`, turning the framework's errors into messages and exit codes.
-ExitCode guarded(const std::string& subject, const std::function<ExitCode()>& body) {
-  try {
-    return body();
-  } catch (const UsageError& e) {
-    std::cerr << "canopy: " << e.what() << " (see --help)\n";
-    return ExitCode::usage;
-  } catch (const detail::ValidationError& e) {
-    const auto count = e.diagnostics().errors().size();
-    std::cerr << e.what() << "canopy: " << subject << ": " << count << " error" << (count == 1 ? "" : "s")
-              << ", nothing was run\n";
-    return ExitCode::invalid_graph;
-  } catch (const std::exception& e) {
-    std::cerr << "canopy: " << subject << ": " << e.what() << '\n';
-    return ExitCode::invalid_graph;
-  }
-}
-
-std::atomic<int> g_signal{0};
-
-// Blocks SIGINT/SIGTERM in every thread created after this call; one thread waits
-// for them and requests the stop. A second signal ends the process at once.
-void handle_stop_signals(detail::StopControl& stop) {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  std::thread([set, &stop] {
-    for (;;) {
-      int signal = 0;
-      if (sigwait(&set, &signal) != 0) continue;
-      if (g_signal.exchange(signal) != 0) std::_Exit(128 + signal);
-      stop.request(std::string("received ") + (signal == SIGINT ? "SIGINT" : "SIGTERM"),
-                   detail::Ending::signalled);
-    }
-  }).detach();
-}
-
-}  // namespace
-
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
-      {"run", "run a graph in this process until it ends or Ctrl-C", run_command},
+      {"run", "run a graph (or one process of it) in this process until it ends or Ctrl-C", run_command},
+      {"launch", "run a graph as one process per `process:` value, connected over DDS", launch_command},
+      {"topic", "list, echo, measure or publish DDS topics (like ros2 topic)", topic_command},
       {"check", "validate a graph (types, parameters, wiring) without running it", check_command},
       {"components", "list component types, or show one type's ports and parameters", components_command},
       {"graph", "print a graph's instances and topics (Graphviz with --dot)", graph_command},
@@ -104,11 +28,16 @@ const std::vector<Command>& commands() {
 
 ExitCode run_command(const std::vector<std::string>& raw) {
   const std::vector<OptionSpec> options = {
-      kSet, {"--duration", true, false, "stop after this many seconds of graph time"}, kPluginPath, kHelp};
+      kSet,
+      {"--duration", true, false, "stop after this many seconds of graph time"},
+      {"--process", true, false, "run only this process's components"},
+      kPluginPath,
+      kHelp};
   static detail::StopControl stop;  // outlives any thread the run leaves behind
   return guarded(raw.empty() ? "run" : raw.front(), [&] {
     const auto args = parse_args(raw, options);
-    if (wants_help(args, "canopy run GRAPH [--set INSTANCE.PARAM=VALUE]... [--duration S]", options)) {
+    if (wants_help(args, "canopy run GRAPH [--set INSTANCE.PARAM=VALUE]... [--duration S] [--process NAME]",
+                   options)) {
       return ExitCode::ok;
     }
     detail::ExecutionLimits limits;
@@ -122,11 +51,11 @@ ExitCode run_command(const std::vector<std::string>& raw) {
     }
     handle_stop_signals(stop);
     const auto registry = load_registry(args);
-    auto graph = load_and_build(args, registry);
+    auto graph = load_and_build(args, registry, detail::BuildOptions{args.value("--process")});
     const auto summary = detail::run_graph(*graph, stop, limits);
     ExitCode code = ExitCode::ok;
     if (summary.ending == detail::Ending::failed || !summary.stuck.empty()) code = ExitCode::runtime_failure;
-    if (summary.ending == detail::Ending::signalled) code = static_cast<ExitCode>(128 + g_signal.load());
+    if (summary.ending == detail::Ending::signalled) code = static_cast<ExitCode>(128 + received_signal());
     if (!summary.stuck.empty()) {
       // Threads are still inside component code: do not run destructors under them.
       std::cerr.flush();

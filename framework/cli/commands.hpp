@@ -18,6 +18,8 @@ struct Command {
 const std::vector<Command>& commands();
 
 ExitCode run_command(const std::vector<std::string>& args);
+ExitCode launch_command(const std::vector<std::string>& args);
+ExitCode topic_command(const std::vector<std::string>& args);
 ExitCode check_command(const std::vector<std::string>& args);
 ExitCode components_command(const std::vector<std::string>& args);
 ExitCode graph_command(const std::vector<std::string>& args);

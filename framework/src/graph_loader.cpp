@@ -216,11 +216,84 @@ class GraphLoader {
           } else if (key == "components") {
             if (expect_map(value, path, "'components'")) load_components(value, path, graph);
           } else if (key == "dds") {
-            diagnostics_.error(location_of(key_node, path),
-                               "'dds' settings need the DDS transport, which this build does not have yet");
+            graph.dds.where = location_of(key_node, path);
+            if (expect_map(value, path, "'dds'")) load_dds(value, path, graph.dds);
           }
         });
     include_stack_.pop_back();
+  }
+
+  void load_dds(const YAML::Node& dds, const std::string& path, DdsSettings& settings) {
+    static const std::vector<std::string> keys = {"discovery", "export", "qos"};
+    for_each_entry(
+        dds, path, "key", [&](const std::string& key, const YAML::Node& key_node, const YAML::Node& value) {
+          if (key == "discovery") {
+            if (const auto d = discovery_from_string(value.Scalar()); d && value.IsScalar()) {
+              settings.discovery = *d;
+            } else {
+              diagnostics_.error(
+                  location_of(value, path),
+                  "'discovery' must be one of: localhost, subnet, off, got " + yaml_excerpt(value));
+            }
+          } else if (key == "export") {
+            if (!value.IsSequence()) {
+              diagnostics_.error(location_of(value, path), "'export' must be a list of topics");
+              return;
+            }
+            for (const auto& topic : value) {
+              if (check_topic(topic.Scalar(), location_of(topic, path)))
+                settings.export_topics.push_back(topic.Scalar());
+            }
+          } else if (key == "qos") {
+            if (expect_map(value, path, "'qos'")) load_qos(value, path, settings);
+          } else {
+            diagnostics_.error(location_of(key_node, path), "unknown key '" + key + "' in 'dds'",
+                               "valid keys: " + join_candidates(key, keys));
+          }
+        });
+  }
+
+  void load_qos(const YAML::Node& qos, const std::string& path, DdsSettings& settings) {
+    static const std::vector<std::string> keys = {"reliability", "depth", "durability"};
+    for_each_entry(qos, path, "topic",
+                   [&](const std::string& topic, const YAML::Node& topic_key, const YAML::Node& body) {
+                     if (!check_topic(topic, location_of(topic_key, path)) ||
+                         !expect_map(body, path, "the QoS of " + topic))
+                       return;
+                     TopicQosOverride q;
+                     for_each_entry(
+                         body, path, "key",
+                         [&](const std::string& key, const YAML::Node& key_node, const YAML::Node& v) {
+                           if (key == "reliability") {
+                             if (v.Scalar() == "reliable") {
+                               q.reliability = Reliability::reliable;
+                             } else if (v.Scalar() == "best_effort") {
+                               q.reliability = Reliability::best_effort;
+                             } else {
+                               diagnostics_.error(
+                                   location_of(v, path),
+                                   "'reliability' must be reliable or best_effort, got " + yaml_excerpt(v));
+                             }
+                           } else if (key == "depth") {
+                             if (auto d = read_number(v, path, key, 1.0))
+                               q.depth = static_cast<std::size_t>(*d);
+                           } else if (key == "durability") {
+                             if (v.Scalar() == "volatile") {
+                               q.durability = Durability::volatile_;
+                             } else if (v.Scalar() == "transient_local") {
+                               q.durability = Durability::transient_local;
+                             } else {
+                               diagnostics_.error(location_of(v, path),
+                                                  "'durability' must be volatile or transient_local, got " +
+                                                      yaml_excerpt(v));
+                             }
+                           } else {
+                             diagnostics_.error(location_of(key_node, path), "unknown QoS key '" + key + "'",
+                                                "valid keys: " + join_candidates(key, keys));
+                           }
+                         });
+                     settings.qos[topic] = q;
+                   });
   }
 
   void load_includes(const YAML::Node& value, const std::string& path, GraphSpec& graph) {
@@ -472,6 +545,15 @@ class GraphLoader {
 };
 
 }  // namespace
+
+std::vector<std::string> GraphSpec::processes() const {
+  std::vector<std::string> names;
+  for (const auto& c : components) {
+    const std::string name = process_of(c);
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return names;
+}
 
 GraphSpec load_graph(const std::string& path, const LoadOptions& options) {
   return GraphLoader(options).load(path);

@@ -11,6 +11,7 @@
 #include "canopy/ports.hpp"
 #include "canopy/time.hpp"
 #include "context_state.hpp"
+#include "dds/dds_settings.hpp"
 #include "diagnostics.hpp"
 
 namespace canopy::detail {
@@ -59,8 +60,18 @@ struct GraphSpec {
   Duration stop_timeout = std::chrono::milliseconds(500);
   SourceLocation clock_where;
   SourceLocation executor_where;
+  DdsSettings dds;
   std::vector<ComponentSpec> components;  // in file order, includes first
+
+  // The distinct `process:` values in graph order ("main" for components without one).
+  std::vector<std::string> processes() const;
 };
+
+inline constexpr const char* kDefaultProcess = "main";
+// The process a component runs in under `canopy launch`.
+inline std::string process_of(const ComponentSpec& c) {
+  return c.process.empty() ? kDefaultProcess : c.process;
+}
 
 // A `--set instance.param=value` from the command line.
 struct ParamOverride {

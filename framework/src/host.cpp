@@ -5,6 +5,7 @@
 #include <sstream>
 #include <thread>
 
+#include "dds/bridge.hpp"
 #include "log_output.hpp"
 
 namespace canopy::detail {
@@ -37,6 +38,11 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
   auto executor =
       graph.spec.executor == ExecutorKind::lockstep ? make_lockstep_executor() : make_threaded_executor();
   RunSummary summary;
+  std::unique_ptr<DdsBridge> bridge;
+  if (!graph.bridged_topics.empty()) {
+    bridge = std::make_unique<DdsBridge>(graph, graph.process);
+    bridge->set_clock([&executor] { return executor->now(); });
+  }
   ExecutionReport report = executor->run(graph, stop, limits);
   summary.stuck = std::move(report.stuck);
   if (summary.stuck.empty()) stop_components(graph, summary);
@@ -46,9 +52,18 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
     write_log_line(LogLevel::error, "host", std::nullopt, "did not stop in time: " + s);
   }
   if (log_stats && log_enabled(LogLevel::info)) {
+    std::string dds;
+    if (bridge) {
+      for (const auto& row : bridge->stats()) {
+        dds += "\n  dds " + std::string(row.outgoing ? "out " : "in  ") + row.topic + ": " +
+               std::to_string(row.outgoing ? row.sent : row.received) +
+               (row.outgoing ? " sent" : " received") +
+               (row.rejected ? ", " + std::to_string(row.rejected) + " rejected" : "");
+      }
+    }
     write_log_line(LogLevel::info, "host", std::nullopt,
-                   "graph '" + graph.spec.name + "' ended: " + summary.reason + "\n" +
-                       format_topic_stats(topic_stats(graph)));
+                   "graph '" + graph.spec.name + "' (process " + graph.process +
+                       ") ended: " + summary.reason + "\n" + format_topic_stats(topic_stats(graph)) + dds);
   }
   return summary;
 }
