@@ -40,7 +40,9 @@ canopy_add_test(framework_integration_tests integration SOURCES
   framework/component_runtime_test.cpp
   framework/conformance_test.cpp
   framework/cli_test.cpp
-  framework/readme_test.cpp)
+  framework/readme_test.cpp
+  framework/dds_test.cpp
+  LINK fastrtps)
 add_dependencies(framework_integration_tests canopy canopy_example canopy_test_components
                  canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
 

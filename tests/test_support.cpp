@@ -69,7 +69,15 @@ std::string build_errors(const TempDir& dir, const std::string& yaml) {
   return "";
 }
 
-ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s, double timeout_s) {
+int isolate_dds_domain() {
+  const int domain = 100 + static_cast<int>(getpid() % 120);
+  setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  return domain;
+}
+
+ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s, double timeout_s,
+                         const std::function<void(int pid)>& probe, double probe_after_s) {
+  isolate_dds_domain();
   TempDir io;
   const std::string out_path = (io.path() / "out").string();
   const std::string err_path = (io.path() / "err").string();
@@ -92,12 +100,17 @@ ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_
   }
   ProcessResult result;
   bool interrupted = false;
+  bool probed = !probe;
   std::chrono::steady_clock::time_point interrupted_at;
   int status = 0;
   for (;;) {
     const pid_t done = waitpid(pid, &status, WNOHANG);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (done == pid) break;
+    if (!probed && elapsed >= probe_after_s) {
+      probe(pid);
+      probed = true;
+    }
     if (!interrupted && interrupt_after_s >= 0 && elapsed >= interrupt_after_s) {
       kill(pid, SIGINT);
       interrupted = true;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,10 +42,16 @@ struct ProcessResult {
   double seconds_after_signal = 0;  // SIGINT to exit, when interrupted
 };
 
-// Runs build/bin/canopy with `args`, the test plugins on CANOPY_PLUGIN_PATH.
-// `interrupt_after_s` >= 0 sends SIGINT after that many seconds.
+// Runs build/bin/canopy with `args`, the test plugins on CANOPY_PLUGIN_PATH and
+// this test's own DDS domain. `interrupt_after_s` >= 0 sends SIGINT after that many
+// seconds; `probe`, when given, is called once with the child's pid after `probe_after_s`.
 ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s = -1,
-                         double timeout_s = 60);
+                         double timeout_s = 60, const std::function<void(int pid)>& probe = {},
+                         double probe_after_s = 1.0);
+
+// A DDS domain of this test process's own (ROS_DOMAIN_ID), so tests running in
+// parallel never see each other's topics. Sets the variable for this process too.
+int isolate_dds_domain();
 
 std::string read_file(const std::string& path);
 

@@ -31,7 +31,8 @@ detail::ComponentRegistry load_registry(const ParsedArgs& args) {
   return registry;
 }
 
-std::unique_ptr<detail::BuiltGraph> load_and_build(const ParsedArgs& args, const detail::ComponentRegistry& registry,
+std::unique_ptr<detail::BuiltGraph> load_and_build(const ParsedArgs& args,
+                                                   const detail::ComponentRegistry& registry,
                                                    const detail::BuildOptions& build) {
   if (args.positional.size() != 1) throw UsageError("expected exactly one GRAPH file");
   detail::LoadOptions options;

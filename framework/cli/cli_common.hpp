@@ -22,7 +22,8 @@ bool wants_help(const ParsedArgs& args, const std::string& usage, const std::vec
 // Plugins from --plugin-path, CANOPY_PLUGIN_PATH and the build's folder.
 detail::ComponentRegistry load_registry(const ParsedArgs& args);
 // The GRAPH positional with --set overrides, loaded and built (ValidationError on problems).
-std::unique_ptr<detail::BuiltGraph> load_and_build(const ParsedArgs& args, const detail::ComponentRegistry& registry,
+std::unique_ptr<detail::BuiltGraph> load_and_build(const ParsedArgs& args,
+                                                   const detail::ComponentRegistry& registry,
                                                    const detail::BuildOptions& build = {});
 // Runs `body`, turning usage errors, validation errors and failures into messages and exit codes.
 ExitCode guarded(const std::string& subject, const std::function<ExitCode()>& body);

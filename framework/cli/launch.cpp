@@ -58,7 +58,8 @@ void say(const std::string& line) {
 
 Child spawn(const std::string& process, const std::vector<std::string>& args) {
   int out[2], err[2];
-  if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error("cannot create pipes for process " + process);
+  if (pipe(out) != 0 || pipe(err) != 0)
+    throw std::runtime_error("cannot create pipes for process " + process);
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("cannot fork process " + process);
@@ -93,7 +94,9 @@ Child spawn(const std::string& process, const std::vector<std::string>& args) {
 
 ExitCode launch_command(const std::vector<std::string>& raw) {
   const std::vector<OptionSpec> options = {
-      kSet, {"--duration", true, false, "stop every process after this many seconds of graph time"}, kPluginPath,
+      kSet,
+      {"--duration", true, false, "stop every process after this many seconds of graph time"},
+      kPluginPath,
       kHelp};
   static detail::StopControl stop;
   return guarded(raw.empty() ? "launch" : raw.front(), [&] {
@@ -107,14 +110,16 @@ ExitCode launch_command(const std::vector<std::string>& raw) {
     const auto processes = graph->spec.processes();
     if (processes.size() > 1 && graph->spec.executor == detail::ExecutorKind::lockstep) {
       detail::Diagnostics d;
-      d.error(graph->spec.executor_where, "executor: lockstep cannot span processes (" +
-                                              std::to_string(processes.size()) + " processes in this graph)",
+      d.error(graph->spec.executor_where,
+              "executor: lockstep cannot span processes (" + std::to_string(processes.size()) +
+                  " processes in this graph)",
               "use `canopy run` to run it in one process, or executor: threaded");
       throw detail::ValidationError(d);
     }
     if (processes.size() > 1 && graph->spec.clock == detail::ClockKind::sim) {
       detail::Diagnostics d;
-      d.error(graph->spec.clock_where, "clock: sim cannot span processes yet (sim time is not shared over DDS)",
+      d.error(graph->spec.clock_where,
+              "clock: sim cannot span processes yet (sim time is not shared over DDS)",
               "use clock: system for multi-process graphs, or `canopy run` for one process");
       throw detail::ValidationError(d);
     }

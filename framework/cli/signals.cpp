@@ -25,7 +25,8 @@ void handle_stop_signals(detail::StopControl& stop) {
       int signal = 0;
       if (sigwait(&set, &signal) != 0) continue;
       if (g_signal.exchange(signal) != 0) std::_Exit(128 + signal);
-      stop.request(std::string("received ") + (signal == SIGINT ? "SIGINT" : "SIGTERM"), detail::Ending::signalled);
+      stop.request(std::string("received ") + (signal == SIGINT ? "SIGINT" : "SIGTERM"),
+                   detail::Ending::signalled);
     }
   }).detach();
 }

@@ -58,8 +58,9 @@ ExitCode topic_command(const std::vector<std::string>& raw) {
     if (verb == "list") {
       if (!rest.empty()) throw UsageError("topic list takes no arguments");
       for (const auto& t : detail::discover_topics(seconds_option(args, "--wait", 2.0), stop)) {
-        std::cout << t.topic << " [" << t.type << "] " << t.publishers << " publisher" << (t.publishers == 1 ? "" : "s")
-                  << ", " << t.subscribers << " subscriber" << (t.subscribers == 1 ? "" : "s") << '\n';
+        std::cout << t.topic << " [" << t.type << "] " << t.publishers << " publisher"
+                  << (t.publishers == 1 ? "" : "s") << ", " << t.subscribers << " subscriber"
+                  << (t.subscribers == 1 ? "" : "s") << '\n';
       }
     } else if (verb == "echo" || verb == "hz") {
       if (rest.empty() || rest.size() > 2) throw UsageError("topic " + verb + " expects TOPIC [TYPE]");

@@ -46,6 +46,7 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
   ExecutionReport report = executor->run(graph, stop, limits);
   summary.stuck = std::move(report.stuck);
   if (summary.stuck.empty()) stop_components(graph, summary);
+  if (bridge) summary.dds = bridge->stats();
   summary.ending = stop.ending();
   summary.reason = stop.reason();
   for (const auto& s : summary.stuck) {
@@ -54,7 +55,7 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
   if (log_stats && log_enabled(LogLevel::info)) {
     std::string dds;
     if (bridge) {
-      for (const auto& row : bridge->stats()) {
+      for (const auto& row : summary.dds) {
         dds += "\n  dds " + std::string(row.outgoing ? "out " : "in  ") + row.topic + ": " +
                std::to_string(row.outgoing ? row.sent : row.received) +
                (row.outgoing ? " sent" : " received") +

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "dds/bridge.hpp"
 #include "executor.hpp"
 #include "graph_builder.hpp"
 #include "stop_control.hpp"
@@ -16,6 +17,7 @@ struct RunSummary {
   Ending ending = Ending::finished;
   std::string reason;
   std::vector<std::string> stuck;  // not finished within stop_timeout: the process must not wait
+  std::vector<BridgeStats> dds;    // per bridged topic
 };
 
 // `log_stats`: log the per-topic statistics table at the end (info level).

@@ -9,7 +9,11 @@
 #include <stdexcept>
 #include <thread>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include "canopy/component.hpp"
+#include "canopy/msgs/sensor_msgs/Image.hpp"
 #include "sample_message.hpp"
 
 namespace canopy::testing {
@@ -129,6 +133,34 @@ class Stopper final : public Component {
   std::int64_t count_ = 10, seen_ = 0;
 };
 
+class ImageSink final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ctx.subscribe<sensor_msgs::msg::Image>("in", [this](const sensor_msgs::msg::Image& image) {
+      ctx_->log().info("image ", ++count_, ": ", image.width(), "x", image.height(), " ", image.encoding());
+    });
+  }
+
+ private:
+  Context* ctx_ = nullptr;
+  int count_ = 0;
+};
+
+class KillSelf final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    count_ =
+        ctx.param<std::int64_t>("count", 5, "messages before the process kills itself", Bounds::at_least(1));
+    ctx.subscribe<SampleMessage>("in", [this](const SampleMessage&) {
+      if (++seen_ == count_) kill(getpid(), SIGKILL);
+    });
+  }
+
+ private:
+  std::int64_t count_ = 5, seen_ = 0;
+};
+
 }  // namespace canopy::testing
 
 CANOPY_REGISTER_COMPONENT(canopy::testing::Worker, "test.worker",
@@ -137,3 +169,6 @@ CANOPY_REGISTER_COMPONENT(canopy::testing::Faulty, "test.faulty", "Throws on eve
 CANOPY_REGISTER_COMPONENT(canopy::testing::SlowStop, "test.slow_stop", "stop() takes a while");
 CANOPY_REGISTER_COMPONENT(canopy::testing::TextSink, "test.text_sink", "Subscribes to std::string");
 CANOPY_REGISTER_COMPONENT(canopy::testing::Stopper, "test.stopper", "Ends the run after N messages");
+CANOPY_REGISTER_COMPONENT(canopy::testing::ImageSink, "test.image_sink", "Logs the images it receives");
+CANOPY_REGISTER_COMPONENT(canopy::testing::KillSelf, "test.kill_self",
+                          "SIGKILLs its process after N messages");

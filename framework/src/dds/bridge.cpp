@@ -60,8 +60,9 @@ struct DdsBridge::Incoming : public dds::DataReaderListener {
 };
 
 DdsBridge::DdsBridge(BuiltGraph& graph, const std::string& process_name) {
-  participant_ = std::make_unique<DdsParticipant>(effective_discovery(graph.spec.dds), dds_domain_from_environment(),
-                                                  "canopy/" + graph.spec.name + "/" + process_name);
+  participant_ =
+      std::make_unique<DdsParticipant>(effective_discovery(graph.spec.dds), dds_domain_from_environment(),
+                                       "canopy/" + graph.spec.name + "/" + process_name);
   for (const auto& bridged : graph.bridged_topics) {
     const auto* type = msgs::find_message_type(bridged.type);
     const TopicQos qos = graph.spec.dds.qos_for(bridged.topic, bridged.type);
@@ -118,7 +119,8 @@ void DdsBridge::write_loop() {
       Envelope envelope;
       while (out->queue->pop(envelope)) {
         // The in-process object is exactly the generated type: written as is.
-        if (out->writer->write(const_cast<void*>(envelope.message.get()), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
+        if (out->writer->write(const_cast<void*>(envelope.message.get()),
+                               eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
             ReturnCode_t::RETCODE_OK) {
           ++out->sent;
         } else if (should_log(++out->rejected)) {
@@ -145,8 +147,10 @@ bool DdsBridge::wait_for_readers(std::chrono::milliseconds timeout) const {
 
 std::vector<BridgeStats> DdsBridge::stats() const {
   std::vector<BridgeStats> rows;
-  for (const auto& out : outgoing_) rows.push_back({out->topic, true, out->sent.load(), 0, out->rejected.load()});
-  for (const auto& in : incoming_) rows.push_back({in->topic, false, 0, in->received.load(), in->rejected.load()});
+  for (const auto& out : outgoing_)
+    rows.push_back({out->topic, true, out->sent.load(), 0, out->rejected.load()});
+  for (const auto& in : incoming_)
+    rows.push_back({in->topic, false, 0, in->received.load(), in->rejected.load()});
   return rows;
 }
 

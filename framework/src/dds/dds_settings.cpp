@@ -8,9 +8,12 @@ namespace canopy::detail {
 
 std::string_view to_string(Discovery discovery) {
   switch (discovery) {
-    case Discovery::localhost: return "localhost";
-    case Discovery::subnet: return "subnet";
-    case Discovery::off: return "off";
+    case Discovery::localhost:
+      return "localhost";
+    case Discovery::subnet:
+      return "subnet";
+    case Discovery::off:
+      return "off";
   }
   return "?";
 }

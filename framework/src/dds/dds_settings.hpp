@@ -43,7 +43,7 @@ struct DdsSettings {
   std::map<std::string, TopicQosOverride> qos;  // per topic
 
   TopicQos qos_for(const std::string& topic, const std::string& type) const;
-  SourceLocation where;                         // of the `dds:` key
+  SourceLocation where;  // of the `dds:` key
 };
 
 // The DDS domain: ROS_DOMAIN_ID, default 0.

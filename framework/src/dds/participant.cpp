@@ -1,5 +1,8 @@
 #include "dds/participant.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -9,9 +12,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <stdexcept>
 
 namespace canopy::detail {
@@ -29,7 +29,8 @@ std::string ros_type_name(const std::string& dds_type) {
   const auto marker = dds_type.find("::dds_::");
   if (marker == std::string::npos || !dds_type.ends_with("_")) return dds_type;
   std::string package = dds_type.substr(0, marker);
-  for (auto pos = package.find("::"); pos != std::string::npos; pos = package.find("::")) package.replace(pos, 2, "/");
+  for (auto pos = package.find("::"); pos != std::string::npos; pos = package.find("::"))
+    package.replace(pos, 2, "/");
   return package + "/" + dds_type.substr(marker + 8, dds_type.size() - marker - 9);
 }
 
@@ -67,8 +68,9 @@ template <class Qos>
 void apply(const TopicQos& topic_qos, Qos& qos) {
   qos.reliability().kind = topic_qos.reliability == Reliability::reliable ? dds::RELIABLE_RELIABILITY_QOS
                                                                           : dds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.durability().kind = topic_qos.durability == Durability::transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                              : dds::VOLATILE_DURABILITY_QOS;
+  qos.durability().kind = topic_qos.durability == Durability::transient_local
+                              ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                              : dds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = static_cast<std::int32_t>(topic_qos.depth);
 }
@@ -91,8 +93,7 @@ DdsParticipant::DdsParticipant(Discovery discovery, int domain, const std::strin
     qos = dds::PARTICIPANT_QOS_DEFAULT;
     qos.name(name);
   }
-  participant_ = factory->create_participant(domain, qos, listener,
-                                             listener ? dds::StatusMask::none() : dds::StatusMask::all());
+  participant_ = factory->create_participant(domain, qos, listener, dds::StatusMask::all());
   if (participant_ == nullptr) {
     throw std::runtime_error("Fast DDS could not create a participant on domain " + std::to_string(domain) +
                              " (discovery " + std::string(to_string(discovery)) + ")");
@@ -122,7 +123,8 @@ dds::Topic* DdsParticipant::topic(const std::string& name, const msgs::MessageTy
   auto& slot = topics_[dds_name];
   if (slot == nullptr) {
     slot = participant_->create_topic(dds_name, type.dds_name, dds::TOPIC_QOS_DEFAULT);
-    if (slot == nullptr) throw std::runtime_error("Fast DDS could not create topic " + dds_name + " (" + type.name + ")");
+    if (slot == nullptr)
+      throw std::runtime_error("Fast DDS could not create topic " + dds_name + " (" + type.name + ")");
   }
   return slot;
 }
@@ -133,7 +135,8 @@ dds::DataWriter* DdsParticipant::create_writer(const std::string& name, const ms
   apply(topic_qos, qos);
   qos.data_sharing().off();  // unbounded types: Fast DDS would fall back anyway; SHM carries them
   auto* writer = publisher_->create_datawriter(topic(name, type), qos);
-  if (writer == nullptr) throw std::runtime_error("Fast DDS could not create a writer on " + dds_topic_name(name));
+  if (writer == nullptr)
+    throw std::runtime_error("Fast DDS could not create a writer on " + dds_topic_name(name));
   return writer;
 }
 
@@ -143,7 +146,8 @@ dds::DataReader* DdsParticipant::create_reader(const std::string& name, const ms
   apply(topic_qos, qos);
   qos.data_sharing().off();
   auto* reader = subscriber_->create_datareader(topic(name, type), qos, listener);
-  if (reader == nullptr) throw std::runtime_error("Fast DDS could not create a reader on " + dds_topic_name(name));
+  if (reader == nullptr)
+    throw std::runtime_error("Fast DDS could not create a reader on " + dds_topic_name(name));
   return reader;
 }
 

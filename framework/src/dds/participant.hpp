@@ -24,7 +24,7 @@ class DataReaderListener;
 
 namespace canopy::detail {
 
-std::string dds_topic_name(const std::string& topic);   // "/a/b" -> "rt/a/b"
+std::string dds_topic_name(const std::string& topic);      // "/a/b" -> "rt/a/b"
 std::string ros_topic_name(const std::string& dds_topic);  // "rt/a/b" -> "/a/b" (others unchanged)
 std::string ros_type_name(const std::string& dds_type);    // "pkg::msg::dds_::T_" -> "pkg/msg/T"
 
@@ -38,10 +38,11 @@ class DdsParticipant {
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
 
-  eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic, const msgs::MessageTypeSupport& type,
+  eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic,
+                                                    const msgs::MessageTypeSupport& type,
                                                     const TopicQos& qos);
-  eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic, const msgs::MessageTypeSupport& type,
-                                                    const TopicQos& qos,
+  eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic,
+                                                    const msgs::MessageTypeSupport& type, const TopicQos& qos,
                                                     eprosima::fastdds::dds::DataReaderListener* listener);
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
 

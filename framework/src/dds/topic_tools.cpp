@@ -1,19 +1,19 @@
 #include "dds/topic_tools.hpp"
 
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <yaml-cpp/yaml.h>
 #include <deque>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <iomanip>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
-#include <yaml-cpp/yaml.h>
 
 #include "dds/participant.hpp"
 #include "diagnostics.hpp"
@@ -26,11 +26,13 @@ namespace {
 
 class DiscoveryListener : public dds::DomainParticipantListener {
  public:
-  void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+  void on_publisher_discovery(dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     record(info.info.topicName().to_string(), info.info.typeName().to_string(), true,
            info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER);
   }
-  void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+  void on_subscriber_discovery(dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     record(info.info.topicName().to_string(), info.info.typeName().to_string(), false,
            info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER);
   }
@@ -65,18 +67,20 @@ class DiscoveryListener : public dds::DomainParticipantListener {
 const msgs::MessageTypeSupport& catalog_type(const std::string& name) {
   const auto* type = msgs::find_message_type(name);
   if (type == nullptr) {
-    throw std::invalid_argument("unknown message type '" + name + "'; catalog types: " +
-                                join_candidates(name, msgs::catalog_names()));
+    throw std::invalid_argument("unknown message type '" + name +
+                                "'; catalog types: " + join_candidates(name, msgs::catalog_names()));
   }
   return *type;
 }
 
 // The catalog type of `topic`: as given, or the type its publishers announce.
-const msgs::MessageTypeSupport& resolve_type(const std::string& topic, const std::optional<std::string>& given,
+const msgs::MessageTypeSupport& resolve_type(const std::string& topic,
+                                             const std::optional<std::string>& given,
                                              std::chrono::milliseconds wait, const StopControl& stop) {
   if (given) return catalog_type(*given);
   DiscoveryListener listener;
-  DdsParticipant participant(effective_discovery({}), dds_domain_from_environment(), "canopy/topic", &listener);
+  DdsParticipant participant(effective_discovery({}), dds_domain_from_environment(), "canopy/topic",
+                             &listener);
   const auto deadline = std::chrono::steady_clock::now() + wait;
   while (std::chrono::steady_clock::now() < deadline && !stop.requested()) {
     if (auto type = listener.publisher_type(topic)) return catalog_type(*type);
@@ -113,7 +117,8 @@ class CallbackReader : public dds::DataReaderListener {
 std::vector<DiscoveredTopic> discover_topics(std::chrono::milliseconds wait, const StopControl& stop) {
   DiscoveryListener listener;
   {
-    DdsParticipant participant(effective_discovery({}), dds_domain_from_environment(), "canopy/topic", &listener);
+    DdsParticipant participant(effective_discovery({}), dds_domain_from_environment(), "canopy/topic",
+                               &listener);
     stop.wait_for(wait);
   }
   return listener.topics();
@@ -187,14 +192,16 @@ void pub_topic(const PubOptions& options, std::ostream& out, const StopControl& 
   for (;;) {
     dds::PublicationMatchedStatus status;
     writer->get_publication_matched_status(status);
-    if (status.current_count > 0 || std::chrono::steady_clock::now() > match_deadline || stop.requested()) break;
+    if (status.current_count > 0 || std::chrono::steady_clock::now() > match_deadline || stop.requested())
+      break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / options.rate_hz));
   auto next = std::chrono::steady_clock::now();
   for (int sent = 0; (options.count == 0 || sent < options.count) && !stop.requested(); ++sent) {
-    if (writer->write(sample.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) != ReturnCode_t::RETCODE_OK) {
+    if (writer->write(sample.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) !=
+        ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("writing " + options.topic + " failed");
     }
     out << "publishing #" << sent + 1 << " on " << options.topic << std::endl;

@@ -48,7 +48,7 @@ struct PubOptions {
   std::string type;
   std::string yaml;  // fields; unspecified ones keep their defaults
   double rate_hz = 1.0;
-  int count = 0;  // 0 = until stopped
+  int count = 0;                               // 0 = until stopped
   std::chrono::milliseconds match_wait{3000};  // wait this long for a subscriber before publishing
 };
 // Throws std::invalid_argument for a bad type or YAML (naming the field).
