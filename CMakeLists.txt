@@ -37,6 +37,7 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 include(framework/cmake/CanopyPlugin.cmake)
 

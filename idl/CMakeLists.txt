@@ -6,7 +6,6 @@
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 file(GLOB CANOPY_IDL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/msg/*.idl)

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_subdirectory(components)
+add_subdirectory(interop)
 
 # canopy_add_test(NAME LABEL SOURCES... [LINK ...]): one GoogleTest executable,
 # its tests registered with ctest under LABEL (unit | integration | e2e).
@@ -56,3 +57,9 @@ canopy_add_test(msgs_unit_tests unit SOURCES
   msgs/helpers_test.cpp
   msgs/type_support_test.cpp
   LINK canopy::msgs yaml-cpp)
+
+canopy_add_test(interop_tests interop SOURCES interop/interop_test.cpp)
+add_dependencies(interop_tests canopy cyclone_peer)
+target_compile_definitions(interop_tests PRIVATE
+  CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>"
+  CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/interop/cyclonedds_localhost.xml")

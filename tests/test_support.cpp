@@ -75,8 +75,12 @@ int isolate_dds_domain() {
   return domain;
 }
 
-ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s, double timeout_s,
-                         const std::function<void(int pid)>& probe, double probe_after_s) {
+namespace {
+
+ProcessResult run_process(const std::string& program, const std::vector<std::string>& args,
+                          const std::vector<std::pair<std::string, std::string>>& env,
+                          double interrupt_after_s, double timeout_s,
+                          const std::function<void(int pid)>& probe, double probe_after_s) {
   isolate_dds_domain();
   TempDir io;
   const std::string out_path = (io.path() / "out").string();
@@ -88,9 +92,9 @@ ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_
     const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(out, 1);
     dup2(err, 2);
-    setenv("CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR, 1);
+    for (const auto& [name, value] : env) setenv(name.c_str(), value.c_str(), 1);
     std::vector<char*> argv;
-    std::string binary = CANOPY_BINARY;
+    std::string binary = program;
     argv.push_back(binary.data());
     std::vector<std::string> copies(args);
     for (auto& a : copies) argv.push_back(a.data());
@@ -131,6 +135,19 @@ ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_
   result.out = read_file(out_path);
   result.err += read_file(err_path);
   return result;
+}
+
+}  // namespace
+
+ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s, double timeout_s,
+                         const std::function<void(int pid)>& probe, double probe_after_s) {
+  return run_process(CANOPY_BINARY, args, {{"CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR}}, interrupt_after_s,
+                     timeout_s, probe, probe_after_s);
+}
+
+ProcessResult run_program(const std::string& binary, const std::vector<std::string>& args,
+                          const std::vector<std::pair<std::string, std::string>>& env, double timeout_s) {
+  return run_process(binary, args, env, -1, timeout_s, {}, 0);
 }
 
 }  // namespace canopy::test

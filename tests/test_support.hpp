@@ -49,6 +49,10 @@ ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_
                          double timeout_s = 60, const std::function<void(int pid)>& probe = {},
                          double probe_after_s = 1.0);
 
+// Runs any program the same way (same DDS domain as run_canopy), with `env` added.
+ProcessResult run_program(const std::string& binary, const std::vector<std::string>& args,
+                          const std::vector<std::pair<std::string, std::string>>& env, double timeout_s = 60);
+
 // A DDS domain of this test process's own (ROS_DOMAIN_ID), so tests running in
 // parallel never see each other's topics. Sets the variable for this process too.
 int isolate_dds_domain();

@@ -3,11 +3,11 @@
 #include <dirent.h>
 #include <unistd.h>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fstream>
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <sstream>
 #include <thread>
 
@@ -47,21 +47,24 @@ sensor_msgs::msg::Image mono_image(std::uint32_t step, std::size_t bytes) {
 TEST(DdsBridge, DropsInvalidSamples) {
   test::isolate_dds_domain();
   test::TempDir dir;
-  auto graph = test::build_test_graph(dir, "dds:\n  export: [/numbers, /images]\n"
-                                           "  qos: {/images: {reliability: reliable}}\n"
-                                           "components:\n"
-                                           "  rec: {type: example.recorder, params: {path: " +
-                                               (dir.path() / "out.csv").string() +
-                                               "}, inputs: {in: /numbers}}\n"
-                                               "  images: {type: test.image_sink, inputs: {in: /images}}\n");
+  auto graph = test::build_test_graph(dir,
+                                      "dds:\n  export: [/numbers, /images]\n"
+                                      "  qos: {/images: {reliability: reliable}}\n"
+                                      "components:\n"
+                                      "  rec: {type: example.recorder, params: {path: " +
+                                          (dir.path() / "out.csv").string() +
+                                          "}, inputs: {in: /numbers}}\n"
+                                          "  images: {type: test.image_sink, inputs: {in: /images}}\n");
   ASSERT_EQ(graph->bridged_topics.size(), 2u);
   EXPECT_TRUE(graph->bridged_topics[0].incoming);
   StopControl stop;
   RunSummary summary;
-  std::thread runner([&] { summary = run_graph(*graph, stop, ExecutionLimits{std::chrono::seconds(30)}, false); });
+  std::thread runner(
+      [&] { summary = run_graph(*graph, stop, ExecutionLimits{std::chrono::seconds(30)}, false); });
 
   DdsParticipant peer(Discovery::localhost, dds_domain_from_environment(), "test/peer");
-  auto* numbers = peer.create_writer("/numbers", *msgs::find_message_type("canopy_msgs/msg/ScalarStamped"), {});
+  auto* numbers =
+      peer.create_writer("/numbers", *msgs::find_message_type("canopy_msgs/msg/ScalarStamped"), {});
   auto* images = peer.create_writer("/images", *msgs::find_message_type("sensor_msgs/msg/Image"), {});
   ASSERT_TRUE(wait_matched(numbers, std::chrono::seconds(10)));
   ASSERT_TRUE(wait_matched(images, std::chrono::seconds(10)));
@@ -102,8 +105,9 @@ TEST(DdsBridge, CrossProcessTopicsNeedCatalogTypes) {
 )");
   // (the type mismatch is reported too; the catalog check names the topic)
   EXPECT_THAT(errors, HasSubstr("topic /raw"));
-  const auto exported = test::build_errors(dir, "dds: {export: [/nowhere]}\ncomponents:\n"
-                                                "  src: {type: example.signal, outputs: {out: /raw}}\n");
+  const auto exported = test::build_errors(dir,
+                                           "dds: {export: [/nowhere]}\ncomponents:\n"
+                                           "  src: {type: example.signal, outputs: {out: /raw}}\n");
   EXPECT_THAT(exported, HasSubstr("dds.export names topic /nowhere, which no port is bound to"));
 }
 
@@ -170,7 +174,8 @@ std::vector<std::string> udp_sockets_of(int pid, bool ipv6) {
     while (const dirent* entry = readdir(dir)) {
       char target[256] = {};
       const std::string link = fd_dir + "/" + entry->d_name;
-      if (readlink(link.c_str(), target, sizeof target - 1) > 0 && std::string(target).starts_with("socket:[")) {
+      if (readlink(link.c_str(), target, sizeof target - 1) > 0 &&
+          std::string(target).starts_with("socket:[")) {
         inodes.insert(std::string(target).substr(8, std::string(target).size() - 9));
       }
     }
@@ -193,8 +198,9 @@ std::vector<std::string> udp_sockets_of(int pid, bool ipv6) {
 // none is IPv6: nothing can be sent beyond loopback.
 TEST(Discovery, LocalhostOpensOnlyLoopbackSockets) {
   test::TempDir dir;
-  const auto graph = dir.write("export.yaml", "dds: {export: [/raw]}\ncomponents:\n"
-                                              "  src: {type: example.signal, outputs: {out: /raw}}\n");
+  const auto graph = dir.write("export.yaml",
+                               "dds: {export: [/raw]}\ncomponents:\n"
+                               "  src: {type: example.signal, outputs: {out: /raw}}\n");
   std::vector<std::string> v4, v6;
   const auto r = test::run_canopy({"run", graph}, /*interrupt_after_s=*/2.0, 30, [&](int pid) {
     v4 = udp_sockets_of(pid, false);
@@ -217,7 +223,8 @@ TEST(TopicTools, PubEchoList) {
     list = test::run_canopy({"topic", "list", "--wait", "3"}, -1, 30);
   });
   const auto pub = test::run_canopy(
-      {"topic", "pub", "/chatter", "std_msgs/msg/String", "data: hello", "--rate", "10", "--count", "50"}, -1, 30);
+      {"topic", "pub", "/chatter", "std_msgs/msg/String", "data: hello", "--rate", "10", "--count", "50"}, -1,
+      30);
   echo_thread.join();
   list_thread.join();
   EXPECT_EQ(pub.exit_code, 0) << pub.err;
@@ -227,10 +234,13 @@ TEST(TopicTools, PubEchoList) {
 }
 
 TEST(TopicTools, ClearErrors) {
-  const auto unknown = test::run_canopy({"topic", "pub", "/x", "std_msgs/msg/Strin", "data: 1", "--count", "1"});
+  const auto unknown =
+      test::run_canopy({"topic", "pub", "/x", "std_msgs/msg/Strin", "data: 1", "--count", "1"});
   EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_THAT(unknown.err, HasSubstr("unknown message type 'std_msgs/msg/Strin'; catalog types: std_msgs/msg/String"));
-  const auto bad_field = test::run_canopy({"topic", "pub", "/x", "sensor_msgs/msg/Imu", "{angular: 1}", "--count", "1"});
+  EXPECT_THAT(unknown.err,
+              HasSubstr("unknown message type 'std_msgs/msg/Strin'; catalog types: std_msgs/msg/String"));
+  const auto bad_field =
+      test::run_canopy({"topic", "pub", "/x", "sensor_msgs/msg/Imu", "{angular: 1}", "--count", "1"});
   EXPECT_EQ(bad_field.exit_code, 2);
   EXPECT_THAT(bad_field.err, HasSubstr("unknown field 'angular' of sensor_msgs/msg/Imu"));
   const auto nobody = test::run_canopy({"topic", "echo", "/silence", "--wait", "0.5"});
