@@ -4,6 +4,7 @@ add_library(canopy_framework SHARED
   src/context.cpp
   src/dds/bridge.cpp
   src/dds/dds_settings.cpp
+  src/dds/dds_transport_bench.cpp
   src/dds/participant.cpp
   src/dds/topic_tools.cpp
   src/diagnostics.cpp

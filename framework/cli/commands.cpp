@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "cli_common.hpp"
+#include "dds/dds_transport_bench.hpp"
 #include "graph_builder.hpp"
 #include "host.hpp"
 #include "signals.hpp"
@@ -111,7 +112,8 @@ ExitCode graph_command(const std::vector<std::string>& raw) {
 
 ExitCode bench_command(const std::vector<std::string>& raw) {
   const std::vector<OptionSpec> options = {
-      {"--messages", true, false, "paced messages per latency case (default 2000)"}, kHelp};
+      {"--messages", true, false, "paced messages per latency case (default 2000 in-process, 500 DDS)"},
+      kHelp};
   return guarded("bench", [&] {
     const auto args = parse_args(raw, options);
     if (wants_help(args, "canopy bench transport [--messages N]", options)) return ExitCode::ok;
@@ -123,6 +125,12 @@ ExitCode bench_command(const std::vector<std::string>& raw) {
       bench.latency_messages = std::max(10, std::atoi(n->c_str()));
     }
     detail::run_transport_bench(bench, std::cout);
+    detail::DdsTransportBenchOptions dds_bench;
+    if (args.has("--messages")) {
+      dds_bench.latency_messages = bench.latency_messages;
+      dds_bench.throughput_messages = std::min(200, bench.latency_messages);
+    }
+    detail::run_dds_transport_bench(dds_bench, std::cout);
     return ExitCode::ok;
   });
 }

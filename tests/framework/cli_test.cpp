@@ -152,13 +152,17 @@ TEST(Cli, GraphDot) {
 TEST(Cli, BenchTransportJson) {
   const auto r = test::run_canopy({"bench", "transport", "--messages", "50"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 8);  // 2 executors x 2 sizes x {1, 3} subscribers
+  // intra: 2 executors x 2 sizes x {1, 3} subscribers; dds: {shm, udp} x 2 sizes
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 12);
   EXPECT_THAT(r.out,
               ContainsRegex("\\{\"bench\":\"transport\",\"transport\":\"intra\",\"executor\":\"threaded\","
                             "\"bytes\":1048576,\"subscribers\":3,\"samples\":150,\"p50_us\":[0-9.e+-]+,"
                             "\"p99_us\":[0-9.e+-]+,\"msgs_per_s\":[0-9.e+-]+\\}"));
   EXPECT_THAT(r.out, HasSubstr("{\"bench\":\"transport\",\"transport\":\"intra\",\"executor\":\"lockstep\","
                                "\"bytes\":64,\"subscribers\":1,\"samples\":50,"));
+  EXPECT_THAT(r.out, HasSubstr("{\"bench\":\"transport\",\"transport\":\"dds_shm\",\"bytes\":1048576,"
+                               "\"subscribers\":1,\"samples\":50,"));
+  EXPECT_THAT(r.out, HasSubstr("{\"bench\":\"transport\",\"transport\":\"dds_udp\",\"bytes\":64,"));
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "dds/participant.hpp"
+#include "dds/participant_qos.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -43,13 +44,21 @@ rtps::Locator_t loopback_locator() {
   return locator;
 }
 
+}  // namespace
+
 // Everything on 127.0.0.1: no builtin transports, UDPv4 bound to loopback, unicast
 // metatraffic (so no multicast socket), peers found on loopback ports, plus shared
 // memory with a segment large enough for camera frames.
-dds::DomainParticipantQos localhost_qos(const std::string& name) {
+dds::DomainParticipantQos localhost_participant_qos(const std::string& name, LoopbackTransports transports) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(name);
   qos.transport().use_builtin_transports = false;
+  if (!transports.udp) {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(16 * 1024 * 1024);
+    qos.transport().user_transports.push_back(shm);
+    return qos;  // discovery runs over shared memory too
+  }
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   udp->maxInitialPeersRange = 32;
@@ -57,12 +66,14 @@ dds::DomainParticipantQos localhost_qos(const std::string& name) {
   udp->receiveBufferSize = 4 * 1024 * 1024;
   auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
   shm->segment_size(16 * 1024 * 1024);
-  qos.transport().user_transports.push_back(shm);
+  if (transports.shm) qos.transport().user_transports.push_back(shm);
   qos.transport().user_transports.push_back(udp);
   qos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(loopback_locator());
   qos.wire_protocol().builtin.initialPeersList.push_back(loopback_locator());
   return qos;
 }
+
+namespace {
 
 template <class Qos>
 void apply(const TopicQos& topic_qos, Qos& qos) {
@@ -88,15 +99,25 @@ DdsParticipant::DdsParticipant(Discovery discovery, int domain, const std::strin
     factory->get_default_participant_qos(qos);  // the user's XML wins
     qos.name(name);
   } else if (discovery == Discovery::localhost) {
-    qos = localhost_qos(name);
+    qos = localhost_participant_qos(name, {});
   } else {
     qos = dds::PARTICIPANT_QOS_DEFAULT;
     qos.name(name);
   }
-  participant_ = factory->create_participant(domain, qos, listener, dds::StatusMask::all());
+  create(domain, qos, listener);
+}
+
+DdsParticipant::DdsParticipant(int domain, const dds::DomainParticipantQos& qos) {
+  create(domain, qos, nullptr);
+}
+
+void DdsParticipant::create(int domain, const dds::DomainParticipantQos& qos,
+                            dds::DomainParticipantListener* listener) {
+  participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain, qos, listener,
+                                                                                   dds::StatusMask::all());
   if (participant_ == nullptr) {
-    throw std::runtime_error("Fast DDS could not create a participant on domain " + std::to_string(domain) +
-                             " (discovery " + std::string(to_string(discovery)) + ")");
+    throw std::runtime_error("Fast DDS could not create participant '" + qos.name().to_string() +
+                             "' on domain " + std::to_string(domain));
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -13,6 +13,7 @@
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
+class DomainParticipantQos;
 class DomainParticipantListener;
 class Publisher;
 class Subscriber;
@@ -28,12 +29,20 @@ std::string dds_topic_name(const std::string& topic);      // "/a/b" -> "rt/a/b"
 std::string ros_topic_name(const std::string& dds_topic);  // "rt/a/b" -> "/a/b" (others unchanged)
 std::string ros_type_name(const std::string& dds_type);    // "pkg::msg::dds_::T_" -> "pkg/msg/T"
 
+// Which transports a loopback-only participant gets (the default is both).
+struct LoopbackTransports {
+  bool udp = true;
+  bool shm = true;
+};
+
 class DdsParticipant {
  public:
   // Throws std::runtime_error saying why Fast DDS refused (or that discovery is off).
   // With FASTRTPS_DEFAULT_PROFILES_FILE set, the user's XML default profile is used as is.
   DdsParticipant(Discovery discovery, int domain, const std::string& name,
                  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+  // With exactly these participant QoS (benchmarks choose their transports).
+  DdsParticipant(int domain, const eprosima::fastdds::dds::DomainParticipantQos& qos);
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;
@@ -47,6 +56,8 @@ class DdsParticipant {
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
 
  private:
+  void create(int domain, const eprosima::fastdds::dds::DomainParticipantQos& qos,
+              eprosima::fastdds::dds::DomainParticipantListener* listener);
   eprosima::fastdds::dds::Topic* topic(const std::string& name, const msgs::MessageTypeSupport& type);
 
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
