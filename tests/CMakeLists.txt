@@ -63,3 +63,10 @@ add_dependencies(interop_tests canopy cyclone_peer)
 target_compile_definitions(interop_tests PRIVATE
   CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>"
   CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/interop/cyclonedds_localhost.xml")
+
+# The ROS 2 package's .msg files must match the IDL they are generated from.
+file(GLOB canopy_msgs_idl ${CMAKE_SOURCE_DIR}/idl/canopy_msgs/msg/*.idl)
+add_test(NAME RosMsgFilesMatchIdl
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/idl/codegen/idl_codegen.py check-msg
+          ${CMAKE_SOURCE_DIR}/idl/ros2/canopy_msgs/msg ${CMAKE_SOURCE_DIR}/idl ${canopy_msgs_idl})
+set_tests_properties(RosMsgFilesMatchIdl PROPERTIES LABELS unit)

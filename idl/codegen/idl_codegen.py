@@ -5,6 +5,8 @@
   idl_codegen.py cpp OUT_DIR IDL_ROOT FILE...     traits headers + introspection registry
   idl_codegen.py cyclone OUT_DIR IDL_ROOT FILE... the same types as ROS 2's DDS names
                                                    (module dds_, struct Type_) for Cyclone idlc
+  idl_codegen.py msg OUT_DIR IDL_ROOT FILE...     ROS 2 .msg files (for the canopy_msgs package)
+  idl_codegen.py check-msg DIR IDL_ROOT FILE...   exit 1 naming every .msg in DIR that differs
 """
 import os
 import re
@@ -138,16 +140,50 @@ def cyclone_idl(s):
             + "\n".join(lines) + f"\n      }};\n}}; }}; }};\n#endif\n")
 
 
+MSG_TYPES = {"boolean": "bool", "octet": "byte", "char": "char", "float": "float32", "double": "float64"}
+
+
+def msg_file(s):
+    comments = {}
+    for line in open(s.path):
+        m = re.match(r"\s*[^/]*?\b(\w+)\s*(\[\d+\])?\s*;\s*//\s*(.*)", line)
+        if m:
+            comments[m.group(1)] = m.group(3).strip()
+    head = [l[3:].rstrip() for l in open(s.path) if l.startswith("// ")][:1]
+    out = [f"# {head[0]}" if head else f"# {s.ros_name}", "# Generated from idl/" + os.path.relpath(s.path, os.path.dirname(os.path.dirname(os.path.dirname(s.path)))) + " by idl/codegen/idl_codegen.py.", ""]
+    for f in s.fields:
+        if f.base in PRIMITIVES:
+            base = MSG_TYPES.get(f.base, f.base)
+        else:
+            pkg, _, name = f.base.split("::")
+            base = name if pkg == s.package else f"{pkg}/{name}"
+        suffix = "[]" if f.kind == "sequence" else (f"[{f.size}]" if f.kind == "array" else "")
+        comment = f"  # {comments[f.name]}" if f.name in comments else ""
+        out.append(f"{base}{suffix} {f.name}{comment}")
+    return "\n".join(out) + "\n"
+
+
 def main():
-    if len(sys.argv) < 5 or sys.argv[1] not in ("cpp", "cyclone"):
+    if len(sys.argv) < 5 or sys.argv[1] not in ("cpp", "cyclone", "msg", "check-msg"):
         sys.exit(__doc__)
     mode, out_dir, idl_root, files = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
     structs = sorted((parse(f) for f in files), key=lambda s: s.ros_name)
+    if mode == "check-msg":
+        stale = [s.name + ".msg" for s in structs
+                 if not os.path.exists(os.path.join(out_dir, s.name + ".msg"))
+                 or open(os.path.join(out_dir, s.name + ".msg")).read() != msg_file(s)]
+        if stale:
+            sys.exit(f"{out_dir}: out of date with the IDL: {', '.join(stale)} "
+                     f"(regenerate: idl_codegen.py msg {out_dir} {idl_root} <canopy_msgs .idl files>)")
+        print(f"{len(structs)} .msg files match the IDL")
+        return
     for s in structs:
         rel = os.path.relpath(s.path, idl_root)
         if mode == "cpp":
             write_if_changed(os.path.join(out_dir, "include", "canopy", "msgs", s.package, s.name + ".hpp"),
                              traits_header(s))
+        elif mode == "msg":
+            write_if_changed(os.path.join(out_dir, s.name + ".msg"), msg_file(s))
         else:
             write_if_changed(os.path.join(out_dir, rel), cyclone_idl(s))
     if mode == "cpp":

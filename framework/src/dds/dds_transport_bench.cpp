@@ -1,5 +1,6 @@
 #include "dds/dds_transport_bench.hpp"
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -11,7 +12,6 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -26,7 +26,8 @@ namespace dds = eprosima::fastdds::dds;
 namespace {
 
 std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -39,7 +40,8 @@ class LatencyReader : public dds::DataReaderListener {
     while (reader->take_next_sample(&image, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       const std::int64_t now = steady_ns();
-      const std::int64_t sent = std::int64_t{image.header().stamp().sec()} * 1'000'000'000 + image.header().stamp().nanosec();
+      const std::int64_t sent =
+          std::int64_t{image.header().stamp().sec()} * 1'000'000'000 + image.header().stamp().nanosec();
       const std::lock_guard lock(mutex);
       latencies_us.push_back(static_cast<double>(now - sent) * 1e-3);
       last_ns = now;
@@ -100,7 +102,8 @@ Measured measure(const std::string& transport, std::size_t bytes, const DdsTrans
     const TopicQos qos{Reliability::reliable, 100, Durability::volatile_};
     auto* reader = receiver.create_reader("/bench/latency", type, qos, &listener);
     auto* writer = sender.create_writer("/bench/latency", type, qos);
-    if (!wait_matched(writer, reader)) throw std::runtime_error(transport + ": writer and reader did not match");
+    if (!wait_matched(writer, reader))
+      throw std::runtime_error(transport + ": writer and reader did not match");
     auto image = payload(bytes);
     const auto period = std::chrono::microseconds(bytes > 100000 ? 2000 : 500);
     for (int i = 0; i < options.latency_messages; ++i) {
@@ -119,14 +122,17 @@ Measured measure(const std::string& transport, std::size_t bytes, const DdsTrans
   }
   {
     LatencyReader listener;
-    const TopicQos qos{Reliability::reliable, static_cast<std::size_t>(options.throughput_messages), Durability::volatile_};
+    const TopicQos qos{Reliability::reliable, static_cast<std::size_t>(options.throughput_messages),
+                       Durability::volatile_};
     auto* reader = receiver.create_reader("/bench/throughput", type, qos, &listener);
     auto* writer = sender.create_writer("/bench/throughput", type, qos);
-    if (!wait_matched(writer, reader)) throw std::runtime_error(transport + ": writer and reader did not match");
+    if (!wait_matched(writer, reader))
+      throw std::runtime_error(transport + ": writer and reader did not match");
     const auto image = payload(bytes);
     const std::int64_t start = steady_ns();
     for (int i = 0; i < options.throughput_messages; ++i) {
-      writer->write(const_cast<sensor_msgs::msg::Image*>(&image), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown);
+      writer->write(const_cast<sensor_msgs::msg::Image*>(&image),
+                    eprosima::fastrtps::rtps::c_InstanceHandle_Unknown);
     }
     writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
     std::unique_lock lock(listener.mutex);
@@ -151,7 +157,8 @@ void run_dds_transport_bench(const DdsTransportBenchOptions& options, std::ostre
     for (const std::size_t bytes : options.payload_bytes) {
       const Measured m = measure(transport, bytes, options, domain);
       out << "{\"bench\":\"transport\",\"transport\":\"" << transport << "\",\"bytes\":" << bytes
-          << ",\"subscribers\":1,\"samples\":" << m.latencies_us.size() << ",\"p50_us\":" << percentile(m.latencies_us, 0.5)
+          << ",\"subscribers\":1,\"samples\":" << m.latencies_us.size()
+          << ",\"p50_us\":" << percentile(m.latencies_us, 0.5)
           << ",\"p99_us\":" << percentile(m.latencies_us, 0.99) << ",\"msgs_per_s\":" << m.msgs_per_s << "}\n"
           << std::flush;
     }

@@ -1,0 +1,10 @@
+# canopy_msgs/msg/EstimatorUpdate: the result of one estimator optimisation (per frame):
+# Generated from idl/canopy_msgs/msg/EstimatorUpdate.idl by idl/codegen/idl_codegen.py.
+
+std_msgs/Header header  # stamp: latest frame; frame_id: world W
+StateEstimate latest  # the newest state
+StateEstimate[] changed_states  # states whose estimate changed, incl. latest
+CovisibilityEdge[] covisibility  # keyframe covisibility edges (all, or changed)
+bool loop_closure  # true when this update closed a loop
+float32 tracking_quality  # 0 (lost) .. 1 (good): fraction of expected tracks
+uint8 status  # 0 initialising, 1 tracking, 2 lost
