@@ -1,5 +1,6 @@
 #include "host.hpp"
 
+#include <algorithm>
 #include <future>
 #include <iomanip>
 #include <sstream>
@@ -40,6 +41,14 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
   RunSummary summary;
   std::unique_ptr<DdsBridge> bridge;
   if (!graph.bridged_topics.empty()) {
+    const bool reads_dds = std::any_of(graph.bridged_topics.begin(), graph.bridged_topics.end(),
+                                       [](const BridgedTopic& t) { return t.incoming; });
+    if (reads_dds && graph.spec.executor == ExecutorKind::lockstep) {
+      write_log_line(
+          LogLevel::warn, "host", std::nullopt,
+          "this lockstep graph reads topics from DDS: they arrive in wall-clock order, so the run is "
+          "not repeatable bit for bit");
+    }
     bridge = std::make_unique<DdsBridge>(graph, graph.process);
     bridge->set_clock([&executor] { return executor->now(); });
   }

@@ -220,7 +220,7 @@ TEST(TopicTools, PubEchoList) {
   });
   std::thread list_thread([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    list = test::run_canopy({"topic", "list", "--wait", "3"}, -1, 30);
+    list = test::run_canopy({"topic", "list", "--wait", "4"}, -1, 30);
   });
   const auto pub = test::run_canopy(
       {"topic", "pub", "/chatter", "std_msgs/msg/String", "data: hello", "--rate", "10", "--count", "50"}, -1,

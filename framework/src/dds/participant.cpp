@@ -70,6 +70,10 @@ dds::DomainParticipantQos localhost_participant_qos(const std::string& name, Loo
   qos.transport().user_transports.push_back(udp);
   qos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(loopback_locator());
   qos.wire_protocol().builtin.initialPeersList.push_back(loopback_locator());
+  // A participant that starts after another's initial announcements learns of it
+  // at its next periodic one: every second instead of every 3 s (cheap on loopback).
+  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(1, 0);
   return qos;
 }
 
