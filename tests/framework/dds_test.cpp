@@ -137,6 +137,18 @@ TEST(Launch, PassesMessagesBothWays) {
   EXPECT_THAT(single.err, ::testing::Not(HasSubstr("dds ")));
 }
 
+// The shipped two-process example runs both ways.
+TEST(Launch, ShippedTwoProcessExample) {
+  const std::string graph = std::string(CANOPY_SOURCE_DIR) + "/launch/signal_two_process.yaml";
+  const auto launched = test::run_canopy({"launch", graph, "--duration", "2"});
+  EXPECT_EQ(launched.exit_code, 0) << launched.err;
+  EXPECT_GE(std::count(launched.out.begin(), launched.out.end(), '\n'), 30);
+  EXPECT_THAT(launched.err, HasSubstr("[filter]   dds in  /signal/raw: "));
+  const auto single = test::run_canopy({"run", graph, "--duration", "1"});
+  EXPECT_EQ(single.exit_code, 0) << single.err;
+  EXPECT_THAT(single.err, HasSubstr("dds out /signal/smooth: "));  // exported
+}
+
 // A process that dies is reported by name, and the others are stopped cleanly.
 TEST(Launch, ReportsAKilledProcess) {
   test::TempDir dir;
