@@ -18,17 +18,17 @@ inline Eigen::Vector3d to_eigen(const geometry_msgs::msg::Point& p) { return {p.
 inline Eigen::Quaterniond to_eigen(const geometry_msgs::msg::Quaternion& q) {
   return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
 }
-inline Eigen::Isometry3d to_eigen(const geometry_msgs::msg::Pose& pose) {
+inline Eigen::Isometry3d to_isometry(const Eigen::Quaterniond& rotation, const Eigen::Vector3d& translation) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = to_eigen(pose.orientation()).normalized().toRotationMatrix();
-  t.translation() = to_eigen(pose.position());
+  t.linear() = rotation.normalized().toRotationMatrix();
+  t.translation() = translation;
   return t;
 }
+inline Eigen::Isometry3d to_eigen(const geometry_msgs::msg::Pose& pose) {
+  return to_isometry(to_eigen(pose.orientation()), to_eigen(pose.position()));
+}
 inline Eigen::Isometry3d to_eigen(const geometry_msgs::msg::Transform& transform) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = to_eigen(transform.rotation()).normalized().toRotationMatrix();
-  t.translation() = to_eigen(transform.translation());
-  return t;
+  return to_isometry(to_eigen(transform.rotation()), to_eigen(transform.translation()));
 }
 
 inline geometry_msgs::msg::Vector3 to_vector3(const Eigen::Vector3d& v) {
