@@ -1,3 +1,4 @@
 # One folder per component family: src/ is the algorithm core (plain C++, no
 # framework types), plugin/ the adapter registered with the host.
 add_subdirectory(example)
+add_subdirectory(sim)

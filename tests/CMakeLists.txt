@@ -70,3 +70,9 @@ add_test(NAME RosMsgFilesMatchIdl
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/idl/codegen/idl_codegen.py check-msg
           ${CMAKE_SOURCE_DIR}/idl/ros2/canopy_msgs/msg ${CMAKE_SOURCE_DIR}/idl ${canopy_msgs_idl})
 set_tests_properties(RosMsgFilesMatchIdl PROPERTIES LABELS unit)
+
+canopy_add_test(sim_unit_tests unit SOURCES
+  sim/forest_test.cpp
+  sim/quadrotor_test.cpp
+  sim/world_test.cpp
+  LINK canopy_sim_core)

@@ -1,0 +1,51 @@
+// A rectified stereo pair rendered by ray casting: for every pixel a ray through the
+// pinhole model, the surface it meets shaded by its procedural texture, and the
+// depth (z in camera 1) of camera 1. Camera frame C: x right, y down, z forward;
+// camera 2 sits `baseline` along camera 1's x axis with the same orientation.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "canopy/sim/world.hpp"
+
+namespace canopy::sim {
+
+struct PinholeCamera {
+  int width = 640;
+  int height = 480;
+  double fx = 380.0, fy = 380.0;  // [px]
+  double cx = 319.5, cy = 239.5;  // [px]
+  bool IsValid(std::string* error) const;
+};
+
+struct StereoRig {
+  PinholeCamera camera;
+  double baseline_m = 0.095;
+  // T_SC1: camera 1 in the body frame S (x forward, y left, z up); default looks forward.
+  Eigen::Isometry3d T_SC1 = default_T_SC1();
+  Eigen::Isometry3d T_SC2() const;
+  static Eigen::Isometry3d default_T_SC1();
+};
+
+struct RenderOptions {
+  double max_range_m = 60.0;       // farther surfaces (and the sky) have no depth
+  double pixel_noise_stddev = 0.0; // grey levels of Gaussian noise per pixel
+  std::uint64_t texture_seed = 1;
+};
+
+struct StereoImages {
+  std::vector<std::uint8_t> left, right;  // mono8, row-major, width × height
+  std::vector<float> depth;               // camera 1, metres along z; NaN where nothing is in range
+};
+
+// Renders one camera at T_WC into `image` (width × height) and, when given, `depth`.
+void render_view(const World& world, const PinholeCamera& camera, const Eigen::Isometry3d& T_WC,
+                 const RenderOptions& options, std::uint8_t* image, float* depth, std::uint64_t noise_seed);
+
+StereoImages render_stereo(const World& world, const StereoRig& rig, const Eigen::Isometry3d& T_WS,
+                           const RenderOptions& options, std::uint64_t frame_seed);
+
+}  // namespace canopy::sim
