@@ -76,3 +76,10 @@ canopy_add_test(sim_unit_tests unit SOURCES
   sim/quadrotor_test.cpp
   sim/world_test.cpp
   LINK canopy_sim_core)
+
+add_executable(sim_bench bench/sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE canopy_sim_core)
+set_target_properties(sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+canopy_add_test(sim_integration_tests integration SOURCES sim/forest_sim_component_test.cpp)
+add_dependencies(sim_integration_tests canopy canopy_sim canopy_test_components)

@@ -60,6 +60,8 @@ void ContextState::write(LogLevel level, std::string_view line) const {
                  line);
 }
 
+bool BoundOutputPort::has_subscribers() const { return topic_ != nullptr && !topic_->subscribers().empty(); }
+
 void BoundOutputPort::publish(std::shared_ptr<const void> message) {
   owner_->require_running("publishing on port '" + port_ + "'");
   if (topic_ != nullptr) topic_->publish(message, owner_->services->now());

@@ -46,6 +46,7 @@ class BoundOutputPort : public OutputPort {
   BoundOutputPort(ContextState* owner, std::string port) : owner_(owner), port_(std::move(port)) {}
   void publish(std::shared_ptr<const void> message) override;
   bool bound() const override { return topic_ != nullptr; }
+  bool has_subscribers() const override;
   void bind(Topic* topic) { topic_ = topic; }
   const std::string& port() const { return port_; }
 

@@ -12,7 +12,14 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cinttypes>
+#include <cstdio>
 #include "canopy/component.hpp"
+
+#include "canopy/msgs/canopy_msgs/AttitudeThrust.hpp"
+#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/sensor_msgs/Image.hpp"
 #include "sample_message.hpp"
 
@@ -161,6 +168,99 @@ class KillSelf final : public Component {
   std::int64_t count_ = 5, seen_ = 0;
 };
 
+class AttitudePattern final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    pitch_deg_ = ctx.param("pitch_deg", 5.0, "forward pitch during the first second", Bounds::range(-30, 30));
+    thrust_n_ = ctx.param("thrust_n", 14.8, "collective thrust [N]", Bounds::range(0, 100));
+    out_ = ctx.publisher<canopy_msgs::msg::AttitudeThrust>("out");
+    ctx.timer("command", std::chrono::milliseconds(20), [this] {
+      const double pitch = ctx_->now().seconds() < 1.0 ? pitch_deg_ * M_PI / 180 : 0.0;
+      canopy_msgs::msg::AttitudeThrust command;
+      // Pitch about the body y axis (left): positive tips the nose down, accelerating forward.
+      command.attitude(
+          msgs::to_quaternion(Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))));
+      command.thrust(thrust_n_ / std::cos(pitch));
+      out_.publish(std::move(command));
+    });
+  }
+
+ private:
+  Context* ctx_ = nullptr;
+  double pitch_deg_ = 5, thrust_n_ = 14.8;
+  Publisher<canopy_msgs::msg::AttitudeThrust> out_;
+};
+
+// Writes lines to `path` from start() to stop().
+class LineWriter {
+ public:
+  void open(const std::string& path) {
+    file_ = std::fopen(path.c_str(), "w");
+    if (file_ == nullptr) throw std::runtime_error("cannot open " + path);
+  }
+  void write(const char* line) {
+    if (file_ != nullptr) std::fputs(line, file_);
+  }
+  ~LineWriter() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+};
+
+class TruthLog final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    path_ = ctx.param("path", "truth.txt", "output file");
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "in",
+        [this](const nav_msgs::msg::Odometry& o) {
+          char line[256];
+          const auto& p = o.pose().pose().position();
+          const auto& q = o.pose().pose().orientation();
+          std::snprintf(line, sizeof line, "%d.%09u %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                        o.header().stamp().sec(), o.header().stamp().nanosec(), p.x(), p.y(), p.z(), q.x(),
+                        q.y(), q.z(), q.w());
+          out_.write(line);
+        },
+        SubscribeOptions{.queue_depth = 1000, .policy = QueuePolicy::block, .description = "ground truth"});
+  }
+  void start() override { out_.open(path_); }
+
+ private:
+  std::string path_;
+  LineWriter out_;
+};
+
+class FrameDigest final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    path_ = ctx.param("path", "frames.txt", "output file");
+    ctx.subscribe<canopy_msgs::msg::StereoFrame>(
+        "in",
+        [this](const canopy_msgs::msg::StereoFrame& f) {
+          char line[128];
+          std::snprintf(line, sizeof line, "%d.%09u %ux%u %016" PRIx64 " %016" PRIx64 "\n",
+                        f.header().stamp().sec(), f.header().stamp().nanosec(), f.left().width(),
+                        f.left().height(), fnv(f.left().data()), fnv(f.right().data()));
+          out_.write(line);
+        },
+        SubscribeOptions{.queue_depth = 100, .policy = QueuePolicy::block, .description = "frames"});
+  }
+  void start() override { out_.open(path_); }
+
+ private:
+  static std::uint64_t fnv(const std::vector<std::uint8_t>& data) {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (const auto b : data) h = (h ^ b) * 0x100000001b3ULL;
+    return h;
+  }
+  std::string path_;
+  LineWriter out_;
+};
+
 }  // namespace canopy::testing
 
 CANOPY_REGISTER_COMPONENT(canopy::testing::Worker, "test.worker",
@@ -172,3 +272,8 @@ CANOPY_REGISTER_COMPONENT(canopy::testing::Stopper, "test.stopper", "Ends the ru
 CANOPY_REGISTER_COMPONENT(canopy::testing::ImageSink, "test.image_sink", "Logs the images it receives");
 CANOPY_REGISTER_COMPONENT(canopy::testing::KillSelf, "test.kill_self",
                           "SIGKILLs its process after N messages");
+CANOPY_REGISTER_COMPONENT(canopy::testing::AttitudePattern, "test.attitude_pattern",
+                          "Pitch forward, then level");
+CANOPY_REGISTER_COMPONENT(canopy::testing::TruthLog, "test.truth_log", "Writes ground-truth poses to a file");
+CANOPY_REGISTER_COMPONENT(canopy::testing::FrameDigest, "test.frame_digest",
+                          "Writes a hash of every stereo frame");

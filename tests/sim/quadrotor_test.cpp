@@ -89,7 +89,8 @@ TEST(ImuModel, AtRestReadsGravityWithConfiguredNoise) {
   EXPECT_NEAR(mean_force.z(), 9.81, 0.1);
   const double gyro_sigma = std::sqrt(gyro_diff_sq / (3.0 * (n - 1)) / 2.0);
   const double accel_sigma = std::sqrt(accel_diff_sq / (3.0 * (n - 1)) / 2.0);
-  EXPECT_NEAR(gyro_sigma, noise.gyro_noise_density * std::sqrt(200.0), 0.1 * noise.gyro_noise_density * std::sqrt(200.0));
+  EXPECT_NEAR(gyro_sigma, noise.gyro_noise_density * std::sqrt(200.0),
+              0.1 * noise.gyro_noise_density * std::sqrt(200.0));
   EXPECT_NEAR(accel_sigma, noise.accel_noise_density * std::sqrt(200.0),
               0.1 * noise.accel_noise_density * std::sqrt(200.0));
 }

@@ -27,16 +27,17 @@ TEST(World, CastMatchesAnalyticDistances) {
   const Eigen::Vector3d d = Eigen::Vector3d(10, 0.3, 0).normalized();
   const auto oblique = world.cast({0, 0, 1}, d, 100);
   ASSERT_TRUE(oblique);
-  const double along = 10 * d.x() - std::sqrt(std::pow(10 * d.x(), 2) - (100 - 0.25));  // trunk centre (10, 0)
+  const double along =
+      10 * d.x() - std::sqrt(std::pow(10 * d.x(), 2) - (100 - 0.25));  // trunk centre (10, 0)
   EXPECT_NEAR(oblique->distance, along, 1e-9);
   const Eigen::Vector3d down = Eigen::Vector3d(1, 1, -1).normalized();
   const auto ground = world.cast({0, 0, 2}, down, 100);
   ASSERT_TRUE(ground);
   EXPECT_EQ(ground->surface, Surface::ground);
   EXPECT_NEAR(ground->distance, 2 * std::sqrt(3.0), 1e-12);
-  EXPECT_FALSE(world.cast({0, 0, 1}, {0, 1, 0}, 100));           // sky
-  EXPECT_FALSE(world.cast({0, 0, 1}, {1, 0, 0}, 5));             // beyond range
-  EXPECT_FALSE(world.cast({0, 0, 20}, {1, 0, 0}, 100));          // over the trunk
+  EXPECT_FALSE(world.cast({0, 0, 1}, {0, 1, 0}, 100));   // sky
+  EXPECT_FALSE(world.cast({0, 0, 1}, {1, 0, 0}, 5));     // beyond range
+  EXPECT_FALSE(world.cast({0, 0, 20}, {1, 0, 0}, 100));  // over the trunk
 }
 
 // Every tree in a generated forest is found by rays aimed at it (the grid misses none).
@@ -59,8 +60,8 @@ TEST(World, SphereContactGrazingAndHeadOn) {
   const World world(forest_with({{5, 0, 0.3, 10}}));
   EXPECT_FALSE(world.sphere_contact({5 - 0.3 - 0.25 - 1e-6, 0, 2}, 0.25));
   EXPECT_TRUE(world.sphere_contact({5 - 0.3 - 0.25 + 1e-6, 0, 2}, 0.25));  // grazing
-  EXPECT_TRUE(world.sphere_contact({5, 0, 2}, 0.25));                     // head-on
-  EXPECT_FALSE(world.sphere_contact({5, 0, 10.3}, 0.25));                 // above the top
+  EXPECT_TRUE(world.sphere_contact({5, 0, 2}, 0.25));                      // head-on
+  EXPECT_FALSE(world.sphere_contact({5, 0, 10.3}, 0.25));                  // above the top
   EXPECT_EQ(world.sphere_contact({0, 0, 0.2}, 0.25)->surface, Surface::ground);
 }
 

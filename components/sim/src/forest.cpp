@@ -16,9 +16,12 @@ bool ForestOptions::IsValid(std::string* error) const {
   };
   if (!(size_m > 0)) return fail("size_m must be > 0");
   if (!(trees_per_hectare >= 0)) return fail("trees_per_hectare must be >= 0");
-  if (!(radius_min_m > 0 && radius_max_m >= radius_min_m)) return fail("need 0 < radius_min_m <= radius_max_m");
-  if (!(height_min_m > 0 && height_max_m >= height_min_m)) return fail("need 0 < height_min_m <= height_max_m");
-  if (!(min_spacing_m > 2 * radius_max_m)) return fail("min_spacing_m must exceed 2 * radius_max_m (trunks overlap)");
+  if (!(radius_min_m > 0 && radius_max_m >= radius_min_m))
+    return fail("need 0 < radius_min_m <= radius_max_m");
+  if (!(height_min_m > 0 && height_max_m >= height_min_m))
+    return fail("need 0 < height_min_m <= height_max_m");
+  if (!(min_spacing_m > 2 * radius_max_m))
+    return fail("min_spacing_m must exceed 2 * radius_max_m (trunks overlap)");
   if (!(clear_radius_m >= 0)) return fail("clear_radius_m must be >= 0");
   // A Poisson-disk packing holds about 0.6 / spacing² points per m²; ask for at most 80 % of it.
   const double max_per_hectare = 0.8 * 0.6 / (min_spacing_m * min_spacing_m) * 1e4;
@@ -54,7 +57,8 @@ std::vector<std::pair<double, double>> poisson_disk(double lo, double hi, double
   add(lo + uniform(rng) * (hi - lo), lo + uniform(rng) * (hi - lo));
   constexpr int kAttempts = 30;
   while (!active.empty()) {
-    const std::size_t pick = static_cast<std::size_t>(uniform(rng) * static_cast<double>(active.size())) % active.size();
+    const std::size_t pick =
+        static_cast<std::size_t>(uniform(rng) * static_cast<double>(active.size())) % active.size();
     const auto [px, py] = points[static_cast<std::size_t>(active[pick])];
     bool placed = false;
     for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
@@ -97,11 +101,11 @@ Forest generate_forest(const ForestOptions& options) {
     return std::hypot(p.first - options.start_x_m, p.second - options.start_y_m) < options.clear_radius_m;
   });
   std::shuffle(candidates.begin(), candidates.end(), rng);
-  const auto wanted =
-      static_cast<std::size_t>(std::llround(options.trees_per_hectare * options.size_m * options.size_m / 1e4));
+  const auto wanted = static_cast<std::size_t>(
+      std::llround(options.trees_per_hectare * options.size_m * options.size_m / 1e4));
   if (wanted > candidates.size()) {
-    throw std::invalid_argument("ForestOptions: cannot place " + std::to_string(wanted) + " trees at spacing " +
-                                std::to_string(options.min_spacing_m) + " m (only " +
+    throw std::invalid_argument("ForestOptions: cannot place " + std::to_string(wanted) +
+                                " trees at spacing " + std::to_string(options.min_spacing_m) + " m (only " +
                                 std::to_string(candidates.size()) + " fit); lower min_spacing_m");
   }
   candidates.resize(wanted);

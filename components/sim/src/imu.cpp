@@ -27,7 +27,8 @@ ImuSample ImuModel::measure(const Eigen::Vector3d& true_rate, const Eigen::Vecto
   // Discrete white noise: σ_d = σ_c / √dt; bias random walk: Δb = σ_c·√dt·N(0, 1).
   const double root_dt = std::sqrt(dt_);
   const double gyro_sigma = std::hypot(noise_.gyro_noise_density, noise_.extra_gyro_noise_density) / root_dt;
-  const double accel_sigma = std::hypot(noise_.accel_noise_density, noise_.extra_accel_noise_density) / root_dt;
+  const double accel_sigma =
+      std::hypot(noise_.accel_noise_density, noise_.extra_accel_noise_density) / root_dt;
   ImuSample sample{true_rate + gyro_bias_ + gyro_sigma * gaussian(),
                    true_specific_force + accel_bias_ + accel_sigma * gaussian()};
   gyro_bias_ += noise_.gyro_random_walk * root_dt * gaussian();

@@ -13,10 +13,12 @@ bool QuadrotorParams::IsValid(std::string* error) const {
   };
   if (!(mass_kg > 0)) return fail("mass_kg must be > 0");
   if (!(inertia_kgm2.minCoeff() > 0)) return fail("inertia_kgm2 must be > 0 on every axis");
-  if (!(max_thrust_n > mass_kg * gravity_mps2)) return fail("max_thrust_n must exceed the weight (it could not hover)");
+  if (!(max_thrust_n > mass_kg * gravity_mps2))
+    return fail("max_thrust_n must exceed the weight (it could not hover)");
   if (!(motor_time_constant_s >= 0)) return fail("motor_time_constant_s must be >= 0");
   if (!(linear_drag_ns_per_m >= 0)) return fail("linear_drag_ns_per_m must be >= 0");
-  if (!(attitude_gain > 0 && rate_gain > 0 && max_body_rate_radps > 0)) return fail("controller gains must be > 0");
+  if (!(attitude_gain > 0 && rate_gain > 0 && max_body_rate_radps > 0))
+    return fail("controller gains must be > 0");
   return true;
 }
 
@@ -47,16 +49,19 @@ void Quadrotor::step(const AttitudeThrustCommand& command, double dt) {
       J.cwiseProduct(params_.rate_gain * (rate_setpoint - s.body_rate)) + s.body_rate.cross(Jw);
   const double thrust_command = std::clamp(command.thrust_n, 0.0, params_.max_thrust_n);
   // First-order motor lag, exact for a step held over dt.
-  const double blend = params_.motor_time_constant_s > 0 ? 1.0 - std::exp(-dt / params_.motor_time_constant_s) : 1.0;
+  const double blend =
+      params_.motor_time_constant_s > 0 ? 1.0 - std::exp(-dt / params_.motor_time_constant_s) : 1.0;
   s.thrust_n += blend * (thrust_command - s.thrust_n);
   s.torque_nm += blend * (torque_command - s.torque_nm);
   // Rotation: rates first, then the attitude with the new rates.
   s.body_rate += (s.torque_nm - s.body_rate.cross(J.cwiseProduct(s.body_rate))).cwiseQuotient(J) * dt;
   const Eigen::Vector3d angle = s.body_rate * dt;
-  if (angle.norm() > 0) s.attitude = s.attitude * Eigen::Quaterniond(Eigen::AngleAxisd(angle.norm(), angle.normalized()));
+  if (angle.norm() > 0)
+    s.attitude = s.attitude * Eigen::Quaterniond(Eigen::AngleAxisd(angle.norm(), angle.normalized()));
   s.attitude.normalize();
   // Translation: velocity first, then the position with the new velocity.
-  const Eigen::Vector3d acceleration = s.attitude * specific_force_body() - Eigen::Vector3d(0, 0, params_.gravity_mps2);
+  const Eigen::Vector3d acceleration =
+      s.attitude * specific_force_body() - Eigen::Vector3d(0, 0, params_.gravity_mps2);
   s.velocity += acceleration * dt;
   s.position += s.velocity * dt;
 }

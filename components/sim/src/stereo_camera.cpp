@@ -18,8 +18,8 @@ bool PinholeCamera::IsValid(std::string* error) const {
 
 Eigen::Isometry3d StereoRig::default_T_SC1() {
   Eigen::Matrix3d R;  // columns: C's x, y, z axes in S
-  R << 0, 0, 1,  //
-      -1, 0, 0,  //
+  R << 0, 0, 1,       //
+      -1, 0, 0,       //
       0, -1, 0;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R;
@@ -27,9 +27,7 @@ Eigen::Isometry3d StereoRig::default_T_SC1() {
   return T;
 }
 
-Eigen::Isometry3d StereoRig::T_SC2() const {
-  return T_SC1 * Eigen::Translation3d(baseline_m, 0, 0);
-}
+Eigen::Isometry3d StereoRig::T_SC2() const { return T_SC1 * Eigen::Translation3d(baseline_m, 0, 0); }
 
 void render_view(const World& world, const PinholeCamera& camera, const Eigen::Isometry3d& T_WC,
                  const RenderOptions& options, std::uint8_t* image, float* depth, std::uint64_t noise_seed) {
@@ -37,7 +35,8 @@ void render_view(const World& world, const PinholeCamera& camera, const Eigen::I
   const Eigen::Vector3d origin = T_WC.translation();
   const Eigen::Vector3d light = Eigen::Vector3d(0.4, 0.3, 0.866).normalized();
   std::mt19937_64 rng(noise_seed);
-  std::normal_distribution<double> noise(0.0, options.pixel_noise_stddev > 0 ? options.pixel_noise_stddev : 1.0);
+  std::normal_distribution<double> noise(0.0,
+                                         options.pixel_noise_stddev > 0 ? options.pixel_noise_stddev : 1.0);
   for (int v = 0; v < camera.height; ++v) {
     for (int u = 0; u < camera.width; ++u) {
       const Eigen::Vector3d ray_c((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
@@ -68,9 +67,12 @@ void render_view(const World& world, const PinholeCamera& camera, const Eigen::I
 StereoImages render_stereo(const World& world, const StereoRig& rig, const Eigen::Isometry3d& T_WS,
                            const RenderOptions& options, std::uint64_t frame_seed) {
   const std::size_t pixels = static_cast<std::size_t>(rig.camera.width) * rig.camera.height;
-  StereoImages images{std::vector<std::uint8_t>(pixels), std::vector<std::uint8_t>(pixels), std::vector<float>(pixels)};
-  render_view(world, rig.camera, T_WS * rig.T_SC1, options, images.left.data(), images.depth.data(), frame_seed * 2);
-  render_view(world, rig.camera, T_WS * rig.T_SC2(), options, images.right.data(), nullptr, frame_seed * 2 + 1);
+  StereoImages images{std::vector<std::uint8_t>(pixels), std::vector<std::uint8_t>(pixels),
+                      std::vector<float>(pixels)};
+  render_view(world, rig.camera, T_WS * rig.T_SC1, options, images.left.data(), images.depth.data(),
+              frame_seed * 2);
+  render_view(world, rig.camera, T_WS * rig.T_SC2(), options, images.right.data(), nullptr,
+              frame_seed * 2 + 1);
   return images;
 }
 

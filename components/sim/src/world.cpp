@@ -9,6 +9,7 @@ namespace canopy::sim {
 World::World(Forest forest, double cell_size_m)
     : forest_(std::move(forest)), cell_size_(cell_size_m), origin_(-forest_.options.size_m / 2 - 1.0) {
   n_ = static_cast<int>(std::ceil((forest_.options.size_m + 2.0) / cell_size_));
+  for (const auto& t : forest_.trees) tallest_ = std::max(tallest_, t.height);
   cells_.resize(static_cast<std::size_t>(n_) * n_);
   for (int i = 0; i < static_cast<int>(forest_.trees.size()); ++i) {
     const Tree& t = forest_.trees[static_cast<std::size_t>(i)];
@@ -44,12 +45,16 @@ std::optional<double> hit_trunk(const Tree& t, const Eigen::Vector3d& o, const E
 
 }  // namespace
 
-std::optional<RayHit> World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range) const {
+std::optional<RayHit> World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                  double max_range) const {
   double best = max_range;
+  // A rising ray leaves the layer of trunks at the tallest top: nothing beyond.
+  if (d.z() > 0 && o.z() < tallest_) best = std::min(best, (tallest_ - o.z()) / d.z());
+  const double limit = best;
   std::optional<RayHit> hit;
   if (d.z() < 0 && o.z() > 0) {
     const double t = -o.z() / d.z();
-    if (t <= best) {
+    if (t <= limit) {
       best = t;
       hit = RayHit{t, o + t * d, Surface::ground, -1};
     }

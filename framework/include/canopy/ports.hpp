@@ -38,6 +38,7 @@ class OutputPort {
   virtual ~OutputPort() = default;
   virtual void publish(std::shared_ptr<const void> message) = 0;
   virtual bool bound() const = 0;
+  virtual bool has_subscribers() const = 0;
 };
 
 }  // namespace detail
@@ -58,6 +59,9 @@ class Publisher {
 
   // False when the graph bound no topic to this port (publishing is then a no-op).
   bool bound() const { return port_ != nullptr && port_->bound(); }
+  // True when someone receives what is published (a component or the DDS bridge):
+  // lets a producer skip expensive work nobody would see.
+  bool has_subscribers() const { return port_ != nullptr && port_->has_subscribers(); }
 
  private:
   detail::OutputPort* port_ = nullptr;

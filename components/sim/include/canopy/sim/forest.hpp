@@ -11,16 +11,16 @@
 namespace canopy::sim {
 
 struct ForestOptions {
-  double size_m = 128.0;              // square side; the world spans [-size/2, size/2]² around the origin
-  double trees_per_hectare = 378.0;   // the paper's simulated forest (620 trees on 16,384 m²)
-  double radius_min_m = 0.08;         // trunk radii, uniform in [min, max]
+  double size_m = 128.0;             // square side; the world spans [-size/2, size/2]² around the origin
+  double trees_per_hectare = 378.0;  // the paper's simulated forest (620 trees on 16,384 m²)
+  double radius_min_m = 0.08;        // trunk radii, uniform in [min, max]
   double radius_max_m = 0.35;
-  double min_spacing_m = 2.0;         // between trunk axes; must allow the density
-  double height_min_m = 10.0;         // trunk heights, uniform in [min, max]
+  double min_spacing_m = 2.0;  // between trunk axes; must allow the density
+  double height_min_m = 10.0;  // trunk heights, uniform in [min, max]
   double height_max_m = 20.0;
-  double start_x_m = 0.0;             // centre of the tree-free start zone
+  double start_x_m = 0.0;  // centre of the tree-free start zone
   double start_y_m = 0.0;
-  double clear_radius_m = 3.0;        // no trunk axis closer than this to the start
+  double clear_radius_m = 3.0;  // no trunk axis closer than this to the start
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;

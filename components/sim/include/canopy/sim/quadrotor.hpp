@@ -13,26 +13,26 @@
 namespace canopy::sim {
 
 struct QuadrotorParams {
-  double mass_kg = 1.5;                                        // S500-class frame with battery
+  double mass_kg = 1.5;  // S500-class frame with battery
   Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d(0.029, 0.029, 0.055);
-  double max_thrust_n = 30.0;                                  // thrust-to-weight about 2
+  double max_thrust_n = 30.0;  // thrust-to-weight about 2
   double motor_time_constant_s = 0.03;
-  double linear_drag_ns_per_m = 0.25;                          // force = -drag · (v - wind)
+  double linear_drag_ns_per_m = 0.25;  // force = -drag · (v - wind)
   Eigen::Vector3d wind_mps = Eigen::Vector3d::Zero();
-  double attitude_gain = 6.5;                                  // [1/s], like PX4 MC_ROLL_P
-  double rate_gain = 25.0;                                     // [1/s]
-  double max_body_rate_radps = 3.8;                            // PX4's 220 °/s
+  double attitude_gain = 6.5;        // [1/s], like PX4 MC_ROLL_P
+  double rate_gain = 25.0;           // [1/s]
+  double max_body_rate_radps = 3.8;  // PX4's 220 °/s
   double gravity_mps2 = 9.81;
   bool IsValid(std::string* error) const;
 };
 
 struct QuadrotorState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();          // of S in W [m]
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // in W [m/s]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            // of S in W [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();            // in W [m/s]
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // q_WS
-  Eigen::Vector3d body_rate = Eigen::Vector3d::Zero();         // of S, in S [rad/s]
-  double thrust_n = 0;                                         // after the motor lag
-  Eigen::Vector3d torque_nm = Eigen::Vector3d::Zero();         // after the motor lag, in S
+  Eigen::Vector3d body_rate = Eigen::Vector3d::Zero();           // of S, in S [rad/s]
+  double thrust_n = 0;                                           // after the motor lag
+  Eigen::Vector3d torque_nm = Eigen::Vector3d::Zero();           // after the motor lag, in S
 };
 
 struct AttitudeThrustCommand {

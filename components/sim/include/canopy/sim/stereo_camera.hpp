@@ -31,8 +31,8 @@ struct StereoRig {
 };
 
 struct RenderOptions {
-  double max_range_m = 60.0;       // farther surfaces (and the sky) have no depth
-  double pixel_noise_stddev = 0.0; // grey levels of Gaussian noise per pixel
+  double max_range_m = 60.0;        // farther surfaces (and the sky) have no depth
+  double pixel_noise_stddev = 0.0;  // grey levels of Gaussian noise per pixel
   std::uint64_t texture_seed = 1;
 };
 

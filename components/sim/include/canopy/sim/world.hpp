@@ -19,7 +19,7 @@ struct RayHit {
   double distance;        // along the (unit) ray [m]
   Eigen::Vector3d point;  // in W
   Surface surface;
-  int tree = -1;          // index into Forest::trees for trunks
+  int tree = -1;  // index into Forest::trees for trunks
 };
 
 struct Contact {
@@ -39,12 +39,15 @@ class World {
   std::optional<Contact> sphere_contact(const Eigen::Vector3d& center, double radius) const;
 
  private:
-  const std::vector<int>& cell(int cx, int cy) const { return cells_[static_cast<std::size_t>(cy) * n_ + cx]; }
+  const std::vector<int>& cell(int cx, int cy) const {
+    return cells_[static_cast<std::size_t>(cy) * n_ + cx];
+  }
 
   Forest forest_;
   double cell_size_;
   double origin_;  // world coordinate of the grid's low edge (both axes)
   int n_;
+  double tallest_ = 0;
   std::vector<std::vector<int>> cells_;
 };
 

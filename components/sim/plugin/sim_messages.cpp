@@ -1,0 +1,138 @@
+#include "sim_messages.hpp"
+
+#include <cstring>
+
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/stamp.hpp"
+
+namespace canopy::sim {
+
+namespace {
+
+std_msgs::msg::Header header(Time stamp, const char* frame) {
+  std_msgs::msg::Header h;
+  h.stamp(msgs::to_msg(stamp));
+  h.frame_id(frame);
+  return h;
+}
+
+sensor_msgs::msg::Image mono_image(std::vector<std::uint8_t> pixels, const PinholeCamera& camera, Time stamp,
+                                   const char* frame) {
+  sensor_msgs::msg::Image image;
+  image.header(header(stamp, frame));
+  image.width(static_cast<std::uint32_t>(camera.width));
+  image.height(static_cast<std::uint32_t>(camera.height));
+  image.encoding("mono8");
+  image.step(static_cast<std::uint32_t>(camera.width));
+  image.data(std::move(pixels));
+  return image;
+}
+
+sensor_msgs::msg::CameraInfo camera_info(const PinholeCamera& c, double tx, Time stamp, const char* frame) {
+  sensor_msgs::msg::CameraInfo info;
+  info.header(header(stamp, frame));
+  info.width(static_cast<std::uint32_t>(c.width));
+  info.height(static_cast<std::uint32_t>(c.height));
+  info.distortion_model("plumb_bob");
+  info.d(std::vector<double>(5, 0.0));  // rectified
+  info.k({c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1});
+  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
+  info.p({c.fx, 0, c.cx, tx, 0, c.fy, c.cy, 0, 0, 0, 1, 0});
+  return info;
+}
+
+}  // namespace
+
+visualization_msgs::msg::MarkerArray tree_markers(const Forest& forest, Time stamp) {
+  visualization_msgs::msg::MarkerArray array;
+  for (std::size_t i = 0; i < forest.trees.size(); ++i) {
+    const Tree& t = forest.trees[i];
+    visualization_msgs::msg::Marker m;
+    m.header(header(stamp, "W"));
+    m.ns("trees");
+    m.id(static_cast<std::int32_t>(i));
+    m.type(3);  // CYLINDER
+    m.pose().position().x(t.x);
+    m.pose().position().y(t.y);
+    m.pose().position().z(t.height / 2);
+    m.pose().orientation().w(1);
+    m.scale().x(2 * t.radius);
+    m.scale().y(2 * t.radius);
+    m.scale().z(t.height);
+    m.color().r(0.45f);
+    m.color().g(0.3f);
+    m.color().b(0.15f);
+    m.color().a(1.0f);
+    array.markers().push_back(std::move(m));
+  }
+  return array;
+}
+
+rosgraph_msgs::msg::Clock clock_message(Time stamp) {
+  rosgraph_msgs::msg::Clock clock;
+  clock.clock(msgs::to_msg(stamp));
+  return clock;
+}
+
+sensor_msgs::msg::Imu imu_message(const ImuSample& sample, const ImuNoise& noise, double rate_hz, Time stamp) {
+  sensor_msgs::msg::Imu imu;
+  imu.header(header(stamp, "S"));
+  imu.orientation().w(1);
+  imu.orientation_covariance()[0] = -1;  // ROS: no orientation estimate
+  imu.angular_velocity(msgs::to_vector3(sample.angular_velocity));
+  imu.linear_acceleration(msgs::to_vector3(sample.linear_acceleration));
+  const double gyro_var = noise.gyro_noise_density * noise.gyro_noise_density * rate_hz;
+  const double accel_var = noise.accel_noise_density * noise.accel_noise_density * rate_hz;
+  for (int i = 0; i < 3; ++i) {
+    imu.angular_velocity_covariance()[static_cast<std::size_t>(4 * i)] = gyro_var;
+    imu.linear_acceleration_covariance()[static_cast<std::size_t>(4 * i)] = accel_var;
+  }
+  return imu;
+}
+
+nav_msgs::msg::Odometry odometry_message(const QuadrotorState& s, Time stamp) {
+  nav_msgs::msg::Odometry odometry;
+  odometry.header(header(stamp, "W"));
+  odometry.child_frame_id("S");
+  odometry.pose().pose().position(msgs::to_point(s.position));
+  odometry.pose().pose().orientation(msgs::to_quaternion(s.attitude));
+  odometry.twist().twist().linear(msgs::to_vector3(s.attitude.conjugate() * s.velocity));  // ROS: twist in child frame
+  odometry.twist().twist().angular(msgs::to_vector3(s.body_rate));
+  return odometry;
+}
+
+canopy_msgs::msg::SimStatus status_message(const Simulator& simulator, Time stamp) {
+  canopy_msgs::msg::SimStatus status;
+  status.header(header(stamp, "W"));
+  status.collisions(simulator.collisions());
+  status.in_contact(simulator.in_contact());
+  if (const auto& last = simulator.last_contact()) {
+    status.last_contact(msgs::to_point(last->position));
+    status.last_contact_with(last->with);
+  }
+  return status;
+}
+
+sensor_msgs::msg::Image depth_message(const StereoImages& images, const PinholeCamera& camera, Time stamp) {
+  sensor_msgs::msg::Image image;
+  image.header(header(stamp, "C1"));
+  image.width(static_cast<std::uint32_t>(camera.width));
+  image.height(static_cast<std::uint32_t>(camera.height));
+  image.encoding("32FC1");
+  image.step(static_cast<std::uint32_t>(camera.width * 4));
+  image.data().resize(images.depth.size() * sizeof(float));
+  std::memcpy(image.data().data(), images.depth.data(), image.data().size());
+  return image;
+}
+
+canopy_msgs::msg::StereoFrame stereo_message(StereoImages images, const StereoRig& rig, Time stamp) {
+  canopy_msgs::msg::StereoFrame frame;
+  frame.header(header(stamp, "C1"));
+  frame.left(mono_image(std::move(images.left), rig.camera, stamp, "C1"));
+  frame.right(mono_image(std::move(images.right), rig.camera, stamp, "C2"));
+  frame.left_info(camera_info(rig.camera, 0.0, stamp, "C1"));
+  frame.right_info(camera_info(rig.camera, -rig.camera.fx * rig.baseline_m, stamp, "C2"));
+  return frame;
+}
+
+}  // namespace canopy::sim

@@ -1,0 +1,24 @@
+// Simulator state -> catalog messages (frames: W world, S body, C1 camera 1).
+#pragma once
+
+#include "canopy/msgs/canopy_msgs/SimStatus.hpp"
+#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/nav_msgs/Odometry.hpp"
+#include "canopy/msgs/rosgraph_msgs/Clock.hpp"
+#include "canopy/msgs/sensor_msgs/Imu.hpp"
+#include "canopy/msgs/visualization_msgs/MarkerArray.hpp"
+#include "canopy/sim/simulator.hpp"
+#include "canopy/time.hpp"
+
+namespace canopy::sim {
+
+visualization_msgs::msg::MarkerArray tree_markers(const Forest& forest, Time stamp);
+rosgraph_msgs::msg::Clock clock_message(Time stamp);
+// Covariances on the diagonal from the discrete white noise; orientation unknown (-1).
+sensor_msgs::msg::Imu imu_message(const ImuSample& sample, const ImuNoise& noise, double rate_hz, Time stamp);
+nav_msgs::msg::Odometry odometry_message(const QuadrotorState& state, Time stamp);
+canopy_msgs::msg::SimStatus status_message(const Simulator& simulator, Time stamp);
+sensor_msgs::msg::Image depth_message(const StereoImages& images, const PinholeCamera& camera, Time stamp);
+canopy_msgs::msg::StereoFrame stereo_message(StereoImages images, const StereoRig& rig, Time stamp);
+
+}  // namespace canopy::sim

@@ -1,0 +1,101 @@
+// sim.forest in a graph: it flies the commands it gets, renders what is subscribed,
+// reports collisions, and a seeded lockstep run is bit-for-bit repeatable.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace canopy {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string flight_graph(const test::TempDir& dir, double duration_s) {
+  std::ostringstream yaml;
+  yaml << "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
+       << "  sim:\n    type: sim.forest\n    owns_clock: true\n"
+       << "    params: {duration_s: " << duration_s << ", forest.size_m: 40, camera.width: 160, camera.height: 120,"
+       << " camera.focal_px: 95, camera.pixel_noise: 2, export_dir: " << (dir.path() / "world").string() << "}\n"
+       << "    inputs: {command: /control/command}\n"
+       << "    outputs: {stereo: /cam/stereo, truth: /sim/truth, status: /sim/status}\n"
+       << "  pilot: {type: test.attitude_pattern, outputs: {out: /control/command}}\n"
+       << "  truth: {type: test.truth_log, params: {path: " << (dir.path() / "truth.txt").string()
+       << "}, inputs: {in: /sim/truth}}\n"
+       << "  frames: {type: test.frame_digest, params: {path: " << (dir.path() / "frames.txt").string()
+       << "}, inputs: {in: /cam/stereo}}\n";
+  return yaml.str();
+}
+
+struct Flight {
+  std::string truth, frames;
+  test::ProcessResult result;
+};
+
+Flight fly(double duration_s) {
+  test::TempDir dir;
+  const auto graph = dir.write("flight.yaml", flight_graph(dir, duration_s));
+  Flight f;
+  f.result = test::run_canopy({"run", graph});
+  f.truth = dir.read("truth.txt");
+  f.frames = dir.read("frames.txt");
+  EXPECT_THAT(dir.read("world/trees.csv"), HasSubstr("x,y,radius,height\n"));
+  return f;
+}
+
+// Two seeded lockstep flights give identical ground truth and identical images.
+TEST(ForestSim, LockstepFlightIsRepeatable) {
+  const Flight a = fly(2.0), b = fly(2.0);
+  ASSERT_EQ(a.result.exit_code, 0) << a.result.err;
+  EXPECT_EQ(std::count(a.truth.begin(), a.truth.end(), '\n'), 200);   // 100 Hz, t in [0, 2)
+  EXPECT_EQ(std::count(a.frames.begin(), a.frames.end(), '\n'), 30);  // 15 Hz
+  EXPECT_EQ(a.truth, b.truth);
+  EXPECT_EQ(a.frames, b.frames);
+  // The pitch command moved it forward (+x) while the thrust held its height.
+  std::istringstream last_line(a.truth.substr(a.truth.rfind('\n', a.truth.size() - 2) + 1));
+  std::string stamp;
+  double x, y, z;
+  last_line >> stamp >> x >> y >> z;
+  EXPECT_GT(x, 0.3);
+  EXPECT_NEAR(z, 1.5, 0.3);
+}
+
+// Without a camera subscriber no frame is rendered; 60 s of sim time are quick.
+TEST(ForestSim, NoConsumersNoRendering) {
+  test::TempDir dir;
+  const auto graph = dir.write("idle.yaml", R"(clock: sim
+executor: lockstep
+realtime_factor: 0
+components:
+  sim: {type: sim.forest, owns_clock: true, params: {duration_s: 60}, outputs: {stereo: /cam/stereo, imu: /imu}}
+)");
+  const auto r = test::run_canopy({"run", graph});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(r.seconds, 10.0);
+  EXPECT_THAT(r.err, ::testing::ContainsRegex("/imu +12001 "));  // t = 0 … 60 s at 200 Hz
+  EXPECT_THAT(r.err, ::testing::ContainsRegex("/cam/stereo +0 "));
+}
+
+// Flying into a trunk is detected, reported, and can end the run.
+TEST(ForestSim, CollisionEndsTheRun) {
+  test::TempDir dir;
+  const auto graph = dir.write("crash.yaml", R"(clock: sim
+executor: lockstep
+realtime_factor: 0
+components:
+  sim:
+    type: sim.forest
+    owns_clock: true
+    params: {duration_s: 60, stop_on_collision: true, forest.trees_per_hectare: 1500, forest.min_spacing_m: 1.0,
+             forest.clear_radius_m: 0.5}
+    inputs: {command: /control/command}
+  pilot: {type: test.attitude_pattern, params: {pitch_deg: 15}, outputs: {out: /control/command}}
+)");
+  const auto r = test::run_canopy({"run", graph});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, ::testing::ContainsRegex("ended: sim: contact with (tree [0-9]+|ground)"));
+}
+
+}  // namespace
+}  // namespace canopy
