@@ -2,3 +2,5 @@
 # framework types), plugin/ the adapter registered with the host.
 add_subdirectory(example)
 add_subdirectory(sim)
+add_subdirectory(estimator)
+add_subdirectory(depth)

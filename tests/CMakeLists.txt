@@ -83,3 +83,6 @@ set_target_properties(sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 
 canopy_add_test(sim_integration_tests integration SOURCES sim/forest_sim_component_test.cpp)
 add_dependencies(sim_integration_tests canopy canopy_sim canopy_test_components)
+
+canopy_add_test(estimator_unit_tests unit SOURCES estimator/reference_estimator_test.cpp
+  LINK canopy_estimator_reference_core)

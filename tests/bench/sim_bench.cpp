@@ -22,13 +22,16 @@ int main(int argc, char** argv) {
     T_WS.linear() = Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     T_WS.translation() = Eigen::Vector3d(0, 0, 1.5);
     const auto start = clock::now();
-    const auto images = canopy::sim::render_stereo(simulator.world(), options.camera, T_WS, options.render, i);
+    const auto images =
+        canopy::sim::render_stereo(simulator.world(), options.camera, T_WS, options.render, i);
     ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
     if (images.left.empty()) return 1;
   }
   std::sort(ms.begin(), ms.end());
-  std::printf("{\"bench\":\"sim_render\",\"width\":%d,\"height\":%d,\"samples\":%d,\"p50_ms\":%.3f,\"min_ms\":%.3f}\n",
-              options.camera.camera.width, options.camera.camera.height, renders, ms[ms.size() / 2], ms.front());
+  std::printf(
+      "{\"bench\":\"sim_render\",\"width\":%d,\"height\":%d,\"samples\":%d,\"p50_ms\":%.3f,\"min_ms\":%.3f}"
+      "\n",
+      options.camera.camera.width, options.camera.camera.height, renders, ms[ms.size() / 2], ms.front());
   // Sim alone: advance event by event for 60 s of sim time (hover).
   const auto start = clock::now();
   std::int64_t events = 0;

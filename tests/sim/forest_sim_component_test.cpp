@@ -16,8 +16,10 @@ std::string flight_graph(const test::TempDir& dir, double duration_s) {
   std::ostringstream yaml;
   yaml << "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
        << "  sim:\n    type: sim.forest\n    owns_clock: true\n"
-       << "    params: {duration_s: " << duration_s << ", forest.size_m: 40, camera.width: 160, camera.height: 120,"
-       << " camera.focal_px: 95, camera.pixel_noise: 2, export_dir: " << (dir.path() / "world").string() << "}\n"
+       << "    params: {duration_s: " << duration_s
+       << ", forest.size_m: 40, camera.width: 160, camera.height: 120,"
+       << " camera.focal_px: 95, camera.pixel_noise: 2, export_dir: " << (dir.path() / "world").string()
+       << "}\n"
        << "    inputs: {command: /control/command}\n"
        << "    outputs: {stereo: /cam/stereo, truth: /sim/truth, status: /sim/status}\n"
        << "  pilot: {type: test.attitude_pattern, outputs: {out: /control/command}}\n"

@@ -34,39 +34,42 @@ class ForestSimComponent final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     SimulatorOptions& o = options_;
-    o.forest.size_m = ctx.param("forest.size_m", o.forest.size_m, "side of the square world [m]", Bounds::at_least(1));
-    o.forest.trees_per_hectare =
-        ctx.param("forest.trees_per_hectare", o.forest.trees_per_hectare, "trunk density", Bounds::range(0, 5000));
-    o.forest.radius_min_m = ctx.param("forest.radius_min_m", o.forest.radius_min_m, "smallest trunk radius [m]",
-                                      Bounds::range(0.01, 2));
-    o.forest.radius_max_m = ctx.param("forest.radius_max_m", o.forest.radius_max_m, "largest trunk radius [m]",
-                                      Bounds::range(0.01, 2));
-    o.forest.min_spacing_m =
-        ctx.param("forest.min_spacing_m", o.forest.min_spacing_m, "minimum distance between trunks [m]",
-                  Bounds::range(0.1, 100));
+    o.forest.size_m =
+        ctx.param("forest.size_m", o.forest.size_m, "side of the square world [m]", Bounds::at_least(1));
+    o.forest.trees_per_hectare = ctx.param("forest.trees_per_hectare", o.forest.trees_per_hectare,
+                                           "trunk density", Bounds::range(0, 5000));
+    o.forest.radius_min_m = ctx.param("forest.radius_min_m", o.forest.radius_min_m,
+                                      "smallest trunk radius [m]", Bounds::range(0.01, 2));
+    o.forest.radius_max_m = ctx.param("forest.radius_max_m", o.forest.radius_max_m,
+                                      "largest trunk radius [m]", Bounds::range(0.01, 2));
+    o.forest.min_spacing_m = ctx.param("forest.min_spacing_m", o.forest.min_spacing_m,
+                                       "minimum distance between trunks [m]", Bounds::range(0.1, 100));
     o.forest.clear_radius_m = ctx.param("forest.clear_radius_m", o.forest.clear_radius_m,
                                         "tree-free radius around the start [m]", Bounds::range(0, 100));
     o.forest.seed = static_cast<std::uint64_t>(
         ctx.param<std::int64_t>("forest.seed", 1, "seed of the forest layout", Bounds::at_least(0)));
     o.start_position.x() = ctx.param("start.x", 0.0, "start position x in W [m]");
     o.start_position.y() = ctx.param("start.y", 0.0, "start position y in W [m]");
-    o.start_position.z() = ctx.param("start.z", 1.5, "start height [m] (the drone starts hovering)",
-                                     Bounds::range(0.3, 100));
-    o.start_yaw_rad = ctx.param("start.yaw_deg", 0.0, "start heading [deg]", Bounds::range(-360, 360)) * M_PI / 180;
+    o.start_position.z() =
+        ctx.param("start.z", 1.5, "start height [m] (the drone starts hovering)", Bounds::range(0.3, 100));
+    o.start_yaw_rad =
+        ctx.param("start.yaw_deg", 0.0, "start heading [deg]", Bounds::range(-360, 360)) * M_PI / 180;
     o.forest.start_x_m = o.start_position.x();
     o.forest.start_y_m = o.start_position.y();
     o.camera.camera.width = ctx.param<int>("camera.width", 640, "image width [px]", Bounds::range(16, 4096));
-    o.camera.camera.height = ctx.param<int>("camera.height", 480, "image height [px]", Bounds::range(16, 4096));
+    o.camera.camera.height =
+        ctx.param<int>("camera.height", 480, "image height [px]", Bounds::range(16, 4096));
     o.camera.camera.fx = o.camera.camera.fy =
         ctx.param("camera.focal_px", 380.0, "focal length [px]", Bounds::range(10, 10000));
     o.camera.camera.cx = (o.camera.camera.width - 1) / 2.0;
     o.camera.camera.cy = (o.camera.camera.height - 1) / 2.0;
-    o.camera.baseline_m = ctx.param("camera.baseline_m", 0.095, "stereo baseline [m]", Bounds::range(0.01, 2));
+    o.camera.baseline_m =
+        ctx.param("camera.baseline_m", 0.095, "stereo baseline [m]", Bounds::range(0.01, 2));
     o.camera_rate_hz = ctx.param("camera.rate_hz", 15.0, "stereo frame rate [Hz]", Bounds::range(0.1, 200));
     o.render.pixel_noise_stddev =
         ctx.param("camera.pixel_noise", 0.0, "Gaussian pixel noise [grey levels]", Bounds::range(0, 50));
-    o.render.max_range_m = ctx.param("camera.max_range_m", 60.0, "farthest rendered surface [m]",
-                                     Bounds::range(1, 1000));
+    o.render.max_range_m =
+        ctx.param("camera.max_range_m", 60.0, "farthest rendered surface [m]", Bounds::range(1, 1000));
     o.imu_rate_hz = ctx.param("imu.rate_hz", 200.0, "IMU rate [Hz]", Bounds::range(10, 2000));
     o.imu.gyro_noise_density = ctx.param("imu.gyro_noise_density", o.imu.gyro_noise_density,
                                          "gyroscope white noise [rad/s/sqrt(Hz)]", Bounds::at_least(0));
@@ -74,29 +77,37 @@ class ForestSimComponent final : public Component {
                                        "gyroscope bias random walk [rad/s^2/sqrt(Hz)]", Bounds::at_least(0));
     o.imu.accel_noise_density = ctx.param("imu.accel_noise_density", o.imu.accel_noise_density,
                                           "accelerometer white noise [m/s^2/sqrt(Hz)]", Bounds::at_least(0));
-    o.imu.accel_random_walk = ctx.param("imu.accel_random_walk", o.imu.accel_random_walk,
-                                        "accelerometer bias random walk [m/s^3/sqrt(Hz)]", Bounds::at_least(0));
-    o.imu.extra_gyro_noise_density = ctx.param("imu.extra_gyro_noise_density", 0.0,
-                                               "unmodelled extra gyroscope noise [rad/s/sqrt(Hz)]", Bounds::at_least(0));
-    o.imu.extra_accel_noise_density = ctx.param(
-        "imu.extra_accel_noise_density", 0.0, "unmodelled extra accelerometer noise [m/s^2/sqrt(Hz)]", Bounds::at_least(0));
-    o.vehicle.mass_kg = ctx.param("vehicle.mass_kg", o.vehicle.mass_kg, "vehicle mass [kg]", Bounds::range(0.05, 50));
-    o.vehicle.max_thrust_n = ctx.param("vehicle.max_thrust_n", o.vehicle.max_thrust_n, "largest collective thrust [N]",
-                                       Bounds::range(0.1, 2000));
+    o.imu.accel_random_walk =
+        ctx.param("imu.accel_random_walk", o.imu.accel_random_walk,
+                  "accelerometer bias random walk [m/s^3/sqrt(Hz)]", Bounds::at_least(0));
+    o.imu.extra_gyro_noise_density =
+        ctx.param("imu.extra_gyro_noise_density", 0.0, "unmodelled extra gyroscope noise [rad/s/sqrt(Hz)]",
+                  Bounds::at_least(0));
+    o.imu.extra_accel_noise_density =
+        ctx.param("imu.extra_accel_noise_density", 0.0,
+                  "unmodelled extra accelerometer noise [m/s^2/sqrt(Hz)]", Bounds::at_least(0));
+    o.vehicle.mass_kg =
+        ctx.param("vehicle.mass_kg", o.vehicle.mass_kg, "vehicle mass [kg]", Bounds::range(0.05, 50));
+    o.vehicle.max_thrust_n = ctx.param("vehicle.max_thrust_n", o.vehicle.max_thrust_n,
+                                       "largest collective thrust [N]", Bounds::range(0.1, 2000));
     o.vehicle.linear_drag_ns_per_m = ctx.param("vehicle.drag_ns_per_m", o.vehicle.linear_drag_ns_per_m,
                                                "linear drag coefficient [N s/m]", Bounds::at_least(0));
     const auto wind = ctx.param("vehicle.wind_mps", std::vector<double>{0, 0, 0}, "wind velocity in W [m/s]");
-    o.physics_rate_hz = ctx.param("physics_rate_hz", 1000.0, "integration rate [Hz]", Bounds::range(500, 20000));
+    o.physics_rate_hz =
+        ctx.param("physics_rate_hz", 1000.0, "integration rate [Hz]", Bounds::range(500, 20000));
     o.truth_rate_hz = ctx.param("truth_rate_hz", 100.0, "ground-truth rate [Hz]", Bounds::range(1, 2000));
-    o.collision_radius_m =
-        ctx.param("collision_radius_m", 0.25, "radius of the drone's collision sphere [m]", Bounds::range(0.01, 5));
-    o.seed = static_cast<std::uint64_t>(ctx.param<std::int64_t>("seed", 1, "seed of IMU and pixel noise", Bounds::at_least(0)));
+    o.collision_radius_m = ctx.param("collision_radius_m", 0.25, "radius of the drone's collision sphere [m]",
+                                     Bounds::range(0.01, 5));
+    o.seed = static_cast<std::uint64_t>(
+        ctx.param<std::int64_t>("seed", 1, "seed of IMU and pixel noise", Bounds::at_least(0)));
     o.render.texture_seed = o.forest.seed;
-    duration_s_ = ctx.param("duration_s", 0.0, "end the run after this much sim time (0 = never)", Bounds::at_least(0));
+    duration_s_ =
+        ctx.param("duration_s", 0.0, "end the run after this much sim time (0 = never)", Bounds::at_least(0));
     stop_on_collision_ = ctx.param("stop_on_collision", false, "end the run at the first contact");
     export_dir_ = ctx.param("export_dir", "", "write trees.csv and world.ply here at start ('' = don't)");
-    if (wind.size() != 3) throw std::invalid_argument("parameter vehicle.wind_mps needs 3 values (x, y, z), got " +
-                                                      std::to_string(wind.size()));
+    if (wind.size() != 3)
+      throw std::invalid_argument("parameter vehicle.wind_mps needs 3 values (x, y, z), got " +
+                                  std::to_string(wind.size()));
     o.vehicle.wind_mps = Eigen::Vector3d(wind[0], wind[1], wind[2]);
 
     stereo_ = ctx.publisher<canopy_msgs::msg::StereoFrame>("stereo", "rectified stereo pair");
@@ -108,7 +119,8 @@ class ForestSimComponent final : public Component {
     trees_ = ctx.publisher<visualization_msgs::msg::MarkerArray>("trees", "trunks as cylinder markers");
     ctx.subscribe<canopy_msgs::msg::AttitudeThrust>(
         "command", [this](const canopy_msgs::msg::AttitudeThrust& c) { on_command(c); },
-        SubscribeOptions{.queue_depth = 4, .required = false, .description = "attitude and thrust for the inner loop"});
+        SubscribeOptions{
+            .queue_depth = 4, .required = false, .description = "attitude and thrust for the inner loop"});
     if (ctx.owns_clock()) {
       ctx.drive_clock([this](Time now) { return step(now); });
     } else {
@@ -127,14 +139,17 @@ class ForestSimComponent final : public Component {
   Time step(Time now) {
     const SimulatorEvents events = simulator_->advance_to(now.ns);
     publish(events);
-    if (duration_s_ > 0 && now.seconds() >= duration_s_) ctx_->request_stop("simulated " + std::to_string(duration_s_) + " s");
+    if (duration_s_ > 0 && now.seconds() >= duration_s_)
+      ctx_->request_stop("simulated " + std::to_string(duration_s_) + " s");
     return Time{simulator_->next_event_ns()};
   }
 
   void follow_clock() {
     const std::int64_t elapsed = (ctx_->now() - started_at_).count();
-    while (simulator_->next_event_ns() <= elapsed) publish(simulator_->advance_to(simulator_->next_event_ns()));
-    if (duration_s_ > 0 && elapsed * 1e-9 >= duration_s_) ctx_->request_stop("simulated " + std::to_string(duration_s_) + " s");
+    while (simulator_->next_event_ns() <= elapsed)
+      publish(simulator_->advance_to(simulator_->next_event_ns()));
+    if (duration_s_ > 0 && elapsed * 1e-9 >= duration_s_)
+      ctx_->request_stop("simulated " + std::to_string(duration_s_) + " s");
   }
 
   void on_command(const canopy_msgs::msg::AttitudeThrust& c) {
@@ -157,15 +172,16 @@ class ForestSimComponent final : public Component {
     if (e.truth) truth_.publish(odometry_message(*e.truth, stamp));
     if (e.new_contact || e.time_ns % 100'000'000 == 0) status_.publish(status_message(*simulator_, stamp));
     if (e.new_contact) {
-      ctx_->log().warn("contact with ", e.new_contact->with, " at (", e.new_contact->position.transpose(), ")");
+      ctx_->log().warn("contact with ", e.new_contact->with, " at (", e.new_contact->position.transpose(),
+                       ")");
       if (stop_on_collision_) ctx_->request_stop("contact with " + e.new_contact->with);
     }
     if (e.camera_pose && (stereo_.has_subscribers() || depth_.has_subscribers())) {
       // Rendering takes longer than a step: do it beside the rest of the graph.
       ctx_->run_in_background(
           "render",
-          [world = simulator_->shared_world(), rig = options_.camera, render = options_.render, pose = *e.camera_pose,
-           frame = e.camera_frame, seed = options_.seed] {
+          [world = simulator_->shared_world(), rig = options_.camera, render = options_.render,
+           pose = *e.camera_pose, frame = e.camera_frame, seed = options_.seed] {
             return render_stereo(*world, rig, pose, render, seed * 1'000'003 + frame);
           },
           [this, stamp](StereoImages images) {
@@ -177,8 +193,10 @@ class ForestSimComponent final : public Component {
 
   void export_world() {
     std::filesystem::create_directories(export_dir_);
-    std::ofstream(std::filesystem::path(export_dir_) / "trees.csv") << trees_csv(simulator_->world().forest());
-    std::ofstream(std::filesystem::path(export_dir_) / "world.ply") << world_ply(simulator_->world().forest());
+    std::ofstream(std::filesystem::path(export_dir_) / "trees.csv")
+        << trees_csv(simulator_->world().forest());
+    std::ofstream(std::filesystem::path(export_dir_) / "world.ply")
+        << world_ply(simulator_->world().forest());
     ctx_->log().info("wrote trees.csv and world.ply to ", export_dir_);
   }
 

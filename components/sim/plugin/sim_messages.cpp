@@ -74,7 +74,8 @@ rosgraph_msgs::msg::Clock clock_message(Time stamp) {
   return clock;
 }
 
-sensor_msgs::msg::Imu imu_message(const ImuSample& sample, const ImuNoise& noise, double rate_hz, Time stamp) {
+sensor_msgs::msg::Imu imu_message(const ImuSample& sample, const ImuNoise& noise, double rate_hz,
+                                  Time stamp) {
   sensor_msgs::msg::Imu imu;
   imu.header(header(stamp, "S"));
   imu.orientation().w(1);
@@ -96,7 +97,8 @@ nav_msgs::msg::Odometry odometry_message(const QuadrotorState& s, Time stamp) {
   odometry.child_frame_id("S");
   odometry.pose().pose().position(msgs::to_point(s.position));
   odometry.pose().pose().orientation(msgs::to_quaternion(s.attitude));
-  odometry.twist().twist().linear(msgs::to_vector3(s.attitude.conjugate() * s.velocity));  // ROS: twist in child frame
+  odometry.twist().twist().linear(
+      msgs::to_vector3(s.attitude.conjugate() * s.velocity));  // ROS: twist in child frame
   odometry.twist().twist().angular(msgs::to_vector3(s.body_rate));
   return odometry;
 }

@@ -10,7 +10,8 @@ bool SimulatorOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = "SimulatorOptions: " + what;
     return false;
   };
-  if (!forest.IsValid(error) || !vehicle.IsValid(error) || !imu.IsValid(error) || !camera.camera.IsValid(error)) {
+  if (!forest.IsValid(error) || !vehicle.IsValid(error) || !imu.IsValid(error) ||
+      !camera.camera.IsValid(error)) {
     return false;
   }
   if (!(physics_rate_hz >= 500)) return fail("physics_rate_hz must be >= 500");

@@ -27,7 +27,8 @@ const char* kUsage =
 double number(const std::string& option, const std::string& value) {
   char* end = nullptr;
   const double v = std::strtod(value.c_str(), &end);
-  if (end == value.c_str() || *end != '\0') throw std::invalid_argument(option + " expects a number, got '" + value + "'");
+  if (end == value.c_str() || *end != '\0')
+    throw std::invalid_argument(option + " expects a number, got '" + value + "'");
   return v;
 }
 
@@ -46,14 +47,16 @@ cv::Mat overhead(const canopy::sim::Forest& forest, double pixels_per_m) {
   cv::Mat image(side, side, CV_8UC3, cv::Scalar(70, 110, 90));
   const double half = forest.options.size_m / 2;
   auto pixel = [&](double x, double y) {
-    return cv::Point(static_cast<int>((x + half) * pixels_per_m), static_cast<int>((half - y) * pixels_per_m));
+    return cv::Point(static_cast<int>((x + half) * pixels_per_m),
+                     static_cast<int>((half - y) * pixels_per_m));
   };
   for (const auto& t : forest.trees) {
-    cv::circle(image, pixel(t.x, t.y), std::max(2, static_cast<int>(t.radius * pixels_per_m * 3)), cv::Scalar(20, 50, 90),
-               cv::FILLED, cv::LINE_AA);
+    cv::circle(image, pixel(t.x, t.y), std::max(2, static_cast<int>(t.radius * pixels_per_m * 3)),
+               cv::Scalar(20, 50, 90), cv::FILLED, cv::LINE_AA);
   }
   cv::circle(image, pixel(forest.options.start_x_m, forest.options.start_y_m),
-             static_cast<int>(forest.options.clear_radius_m * pixels_per_m), cv::Scalar(240, 240, 240), 2, cv::LINE_AA);
+             static_cast<int>(forest.options.clear_radius_m * pixels_per_m), cv::Scalar(240, 240, 240), 2,
+             cv::LINE_AA);
   return image;
 }
 
@@ -113,11 +116,12 @@ int main(int argc, char** argv) {
     cv::Mat depth(h, w, CV_8UC1);
     for (int i = 0; i < w * h; ++i) {
       const float z = images.depth[static_cast<std::size_t>(i)];
-      depth.data[i] = std::isnan(z) ? 0 : static_cast<std::uint8_t>(std::clamp(255.0 - z / 20.0 * 255.0, 1.0, 255.0));
+      depth.data[i] =
+          std::isnan(z) ? 0 : static_cast<std::uint8_t>(std::clamp(255.0 - z / 20.0 * 255.0, 1.0, 255.0));
     }
     write_png(dir / "depth.png", depth);
-    std::cout << forest.trees.size() << " trees (" << forest.trees_per_hectare() << " per hectare) written to " << out_dir
-              << '\n';
+    std::cout << forest.trees.size() << " trees (" << forest.trees_per_hectare()
+              << " per hectare) written to " << out_dir << '\n';
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "canopy-world: " << e.what() << '\n' << kUsage;

@@ -1,0 +1,1 @@
+# depth.truth comes next

@@ -1,0 +1,102 @@
+// Reference estimators built from ground truth, to develop and test everything
+// downstream of the estimator before (and beside) the real visual-inertial SLAM:
+//  - truth: the true states, keyframes chosen by distance/rotation thresholds,
+//    covisibility edges between keyframes whose camera frusta overlap;
+//  - drift: the same with an accumulating, seeded drift (position and yaw growing
+//    with distance travelled), and simulated loop closures: when the vehicle comes
+//    back near an old keyframe, the keyframes since are re-estimated (the drift is
+//    redistributed along the loop) and published as changed states.
+// Neither looks at images: they are honest stand-ins, not estimators.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace canopy::estimator {
+
+struct StateRecord {
+  std::uint64_t id = 0;
+  std::int64_t stamp_ns = 0;
+  Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();  // as estimated
+  Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
+  bool keyframe = false;
+};
+
+struct CovisibilityEdge {
+  std::uint64_t from_id, to_id;
+  std::uint32_t shared;  // frustum samples both keyframes see
+};
+
+struct EstimateUpdate {
+  StateRecord latest;
+  std::vector<StateRecord> changed;  // includes latest
+  std::vector<CovisibilityEdge> new_edges;
+  bool loop_closure = false;
+};
+
+struct ReferenceEstimatorOptions {
+  double keyframe_distance_m = 1.0;   // a new keyframe after this much translation…
+  double keyframe_rotation_deg = 15;  // …or this much rotation since the last one
+  // Covisibility: samples on a grid of image rays × depths in one keyframe's view,
+  // counted when the other keyframe's camera sees them too (and faces within 90°).
+  double camera_focal_px = 380, camera_width = 640, camera_height = 480;
+  Eigen::Isometry3d T_SC = default_T_SC();
+  double covisibility_range_m = 8.0;
+  std::uint32_t min_shared = 8;  // of 8 × 6 × 4 = 192 samples
+  // Drift (0 = none, i.e. estimator.truth).
+  double drift_fraction = 0.0;            // position drift per distance travelled
+  double yaw_drift_deg_per_m = 0.0;
+  double loop_radius_m = 3.0;             // come back within this of an old keyframe…
+  std::uint32_t loop_min_keyframes = 20;  // …at least this many keyframes ago
+  std::uint64_t seed = 1;
+
+  bool IsValid(std::string* error) const;
+  static Eigen::Isometry3d default_T_SC();
+};
+
+class ReferenceEstimator {
+ public:
+  explicit ReferenceEstimator(const ReferenceEstimatorOptions& options);
+
+  // At a frame time, with the true state: the update to publish.
+  EstimateUpdate update(std::int64_t stamp_ns, const Eigen::Isometry3d& true_T_WS, const Eigen::Vector3d& true_v_W);
+  // The current estimate of a true pose (for odometry between frames).
+  Eigen::Isometry3d estimate(const Eigen::Isometry3d& true_T_WS) const;
+  Eigen::Vector3d estimate_velocity(const Eigen::Vector3d& true_v_W) const;
+
+  const std::vector<StateRecord>& keyframes() const { return keyframes_; }
+  double distance_travelled_m() const { return distance_; }
+  // |estimated − true position| of the current drift.
+  double current_drift_m() const { return drift_.position.norm(); }
+  std::uint32_t loop_closures() const { return loop_closures_; }
+
+ private:
+  struct Drift {
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    double yaw = 0;
+  };
+  Eigen::Isometry3d apply(const Drift& drift, const Eigen::Isometry3d& T) const;
+  void accumulate_drift(double step_m);
+  std::uint32_t shared_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
+  bool close_loop(const Eigen::Isometry3d& true_T_WS, EstimateUpdate& update);
+
+  ReferenceEstimatorOptions options_;
+  std::mt19937_64 rng_;
+  std::uint64_t next_id_ = 0;
+  std::vector<StateRecord> keyframes_;
+  std::vector<Eigen::Isometry3d> keyframe_truth_;
+  std::vector<Drift> keyframe_drift_;
+  Drift drift_;
+  Eigen::Vector3d drift_direction_;
+  double yaw_sign_ = 1;
+  bool has_last_ = false;
+  Eigen::Vector3d last_position_;
+  double distance_ = 0;
+  std::uint32_t loop_closures_ = 0;
+  std::size_t last_loop_keyframe_ = 0;
+};
+
+}  // namespace canopy::estimator

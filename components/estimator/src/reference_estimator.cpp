@@ -1,0 +1,141 @@
+#include "canopy/estimator/reference_estimator.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace canopy::estimator {
+
+bool ReferenceEstimatorOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error != nullptr) *error = std::string("ReferenceEstimatorOptions: ") + what;
+    return false;
+  };
+  if (!(keyframe_distance_m > 0 && keyframe_rotation_deg > 0)) return fail("keyframe thresholds must be > 0");
+  if (!(camera_focal_px > 0 && camera_width > 0 && camera_height > 0)) return fail("camera must have size and focal");
+  if (!(covisibility_range_m > 0)) return fail("covisibility_range_m must be > 0");
+  if (!(drift_fraction >= 0 && yaw_drift_deg_per_m >= 0)) return fail("drift rates must be >= 0");
+  if (!(loop_radius_m > 0) || loop_min_keyframes < 2) return fail("need loop_radius_m > 0 and loop_min_keyframes >= 2");
+  return true;
+}
+
+Eigen::Isometry3d ReferenceEstimatorOptions::default_T_SC() {
+  Eigen::Matrix3d R;  // camera looks along body x; x right, y down
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = Eigen::Vector3d(0.10, 0.0475, 0.0);
+  return T;
+}
+
+ReferenceEstimator::ReferenceEstimator(const ReferenceEstimatorOptions& options) : options_(options), rng_(options.seed) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  std::normal_distribution<double> normal;
+  drift_direction_ = Eigen::Vector3d(normal(rng_), normal(rng_), 0.3 * normal(rng_)).normalized();
+  yaw_sign_ = normal(rng_) < 0 ? -1.0 : 1.0;
+}
+
+Eigen::Isometry3d ReferenceEstimator::apply(const Drift& drift, const Eigen::Isometry3d& T) const {
+  Eigen::Isometry3d estimate = T;
+  estimate.linear() = Eigen::AngleAxisd(drift.yaw, Eigen::Vector3d::UnitZ()) * T.linear();
+  estimate.translation() = T.translation() + drift.position;
+  return estimate;
+}
+
+Eigen::Isometry3d ReferenceEstimator::estimate(const Eigen::Isometry3d& true_T_WS) const { return apply(drift_, true_T_WS); }
+
+Eigen::Vector3d ReferenceEstimator::estimate_velocity(const Eigen::Vector3d& true_v_W) const {
+  return Eigen::AngleAxisd(drift_.yaw, Eigen::Vector3d::UnitZ()) * true_v_W;
+}
+
+// Drift grows with distance along a slowly wandering direction: |drift| ≈ fraction · distance.
+void ReferenceEstimator::accumulate_drift(double step_m) {
+  if (options_.drift_fraction == 0 && options_.yaw_drift_deg_per_m == 0) return;
+  std::normal_distribution<double> normal;
+  const Eigen::Vector3d wander(normal(rng_), normal(rng_), 0.3 * normal(rng_));
+  drift_direction_ = (drift_direction_ + 0.05 * std::sqrt(step_m) * wander).normalized();
+  drift_.position += options_.drift_fraction * step_m * drift_direction_;
+  drift_.yaw += yaw_sign_ * options_.yaw_drift_deg_per_m * M_PI / 180.0 * step_m;
+}
+
+std::uint32_t ReferenceEstimator::shared_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
+  const Eigen::Isometry3d T_WCa = a * options_.T_SC, T_CbW = (b * options_.T_SC).inverse();
+  // Cameras facing more than 90° apart see the trunks from different sides: nothing to match.
+  const Eigen::Vector3d axis_a = T_WCa.linear().col(2), axis_b = (b * options_.T_SC).linear().col(2);
+  if (axis_a.dot(axis_b) <= 0) return 0;
+  const double f = options_.camera_focal_px, w = options_.camera_width, h = options_.camera_height;
+  std::uint32_t shared = 0;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      const double u = (i + 0.5) / 8 * w, v = (j + 0.5) / 6 * h;
+      for (const double depth : {1.0, 2.5, 5.0, 8.0}) {
+        if (depth > options_.covisibility_range_m) continue;
+        const Eigen::Vector3d in_a((u - w / 2) / f * depth, (v - h / 2) / f * depth, depth);
+        const Eigen::Vector3d in_b = T_CbW * (T_WCa * in_a);
+        if (in_b.z() < 0.2 || in_b.z() > options_.covisibility_range_m) continue;
+        const double ub = f * in_b.x() / in_b.z() + w / 2, vb = f * in_b.y() / in_b.z() + h / 2;
+        if (ub >= 0 && ub < w && vb >= 0 && vb < h) ++shared;
+      }
+    }
+  }
+  return shared;
+}
+
+bool ReferenceEstimator::close_loop(const Eigen::Isometry3d& true_T_WS, EstimateUpdate& update) {
+  if (options_.drift_fraction == 0 && options_.yaw_drift_deg_per_m == 0) return false;
+  const std::size_t n = keyframes_.size();
+  if (n < options_.loop_min_keyframes + 1 || n - last_loop_keyframe_ < options_.loop_min_keyframes) return false;
+  // The oldest keyframe near the current true position, old enough to be a loop.
+  for (std::size_t old = 0; old + options_.loop_min_keyframes < n; ++old) {
+    if ((keyframe_truth_[old].translation() - true_T_WS.translation()).norm() > options_.loop_radius_m) continue;
+    // Recognised: the drift since `old` is spread linearly over the keyframes in between.
+    const Drift at_old = keyframe_drift_[old];
+    const Drift error{drift_.position - at_old.position, drift_.yaw - at_old.yaw};
+    for (std::size_t k = old + 1; k < n; ++k) {
+      const double share = static_cast<double>(k - old) / static_cast<double>(n - old);
+      keyframe_drift_[k] = Drift{keyframe_drift_[k].position - share * error.position,
+                                 keyframe_drift_[k].yaw - share * error.yaw};
+      keyframes_[k].T_WS = apply(keyframe_drift_[k], keyframe_truth_[k]);
+      update.changed.push_back(keyframes_[k]);
+    }
+    drift_ = at_old;  // relative to the recognised place, the estimate is right again
+    last_loop_keyframe_ = n;
+    ++loop_closures_;
+    return true;
+  }
+  return false;
+}
+
+EstimateUpdate ReferenceEstimator::update(std::int64_t stamp_ns, const Eigen::Isometry3d& true_T_WS,
+                                          const Eigen::Vector3d& true_v_W) {
+  if (has_last_) {
+    const double step = (true_T_WS.translation() - last_position_).norm();
+    distance_ += step;
+    accumulate_drift(step);
+  }
+  has_last_ = true;
+  last_position_ = true_T_WS.translation();
+
+  EstimateUpdate update;
+  update.loop_closure = close_loop(true_T_WS, update);
+  StateRecord state{next_id_++, stamp_ns, estimate(true_T_WS), estimate_velocity(true_v_W), false};
+  const bool first = keyframe_truth_.empty();
+  if (first || (keyframe_truth_.back().translation() - true_T_WS.translation()).norm() >= options_.keyframe_distance_m ||
+      Eigen::AngleAxisd(keyframe_truth_.back().rotation().transpose() * true_T_WS.rotation()).angle() >=
+          options_.keyframe_rotation_deg * M_PI / 180.0) {
+    state.keyframe = true;
+    for (std::size_t k = 0; k < keyframes_.size(); ++k) {
+      if ((keyframe_truth_[k].translation() - true_T_WS.translation()).norm() > 2 * options_.covisibility_range_m) continue;
+      const std::uint32_t shared = std::min(shared_view(keyframe_truth_[k], true_T_WS), shared_view(true_T_WS, keyframe_truth_[k]));
+      if (shared >= options_.min_shared) update.new_edges.push_back({keyframes_[k].id, state.id, shared});
+    }
+    keyframes_.push_back(state);
+    keyframe_truth_.push_back(true_T_WS);
+    keyframe_drift_.push_back(drift_);
+  }
+  update.latest = state;
+  update.changed.push_back(state);
+  return update;
+}
+
+}  // namespace canopy::estimator

@@ -1,0 +1,119 @@
+#include "canopy/estimator/reference_estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+namespace canopy::estimator {
+namespace {
+
+Eigen::Isometry3d pose_at(double x, double y, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, 1.5);
+  return T;
+}
+
+TEST(ReferenceEstimatorOptions, DefaultsAreValid) {
+  std::string error;
+  EXPECT_TRUE(ReferenceEstimatorOptions{}.IsValid(&error)) << error;
+}
+
+// estimator.truth: estimates are the truth, keyframes every metre, consecutive keyframes covisible.
+TEST(ReferenceEstimator, TruthKeyframesAndCovisibility) {
+  ReferenceEstimator estimator(ReferenceEstimatorOptions{});
+  std::size_t edges = 0;
+  for (int i = 0; i <= 100; ++i) {  // 10 m along +x at 0.1 m per frame
+    const auto T = pose_at(0.1 * i, 0, 0);
+    const auto update = estimator.update(i * 66'666'667LL, T, Eigen::Vector3d(1.5, 0, 0));
+    EXPECT_TRUE(update.latest.T_WS.isApprox(T, 1e-12));
+    for (const auto& e : update.new_edges) {
+      EXPECT_GE(e.shared, 8u);
+      ++edges;
+    }
+  }
+  EXPECT_EQ(estimator.keyframes().size(), 11u);
+  EXPECT_GE(edges, 10u);  // at least each keyframe with its predecessor
+  // Looking the other way, a keyframe shares nothing with the first one (it sees the trunks' other side).
+  const auto back = estimator.update(101 * 66'666'667LL, pose_at(10.0, 0, M_PI), Eigen::Vector3d::Zero());
+  EXPECT_TRUE(back.latest.keyframe);  // rotation threshold
+  for (const auto& e : back.new_edges) EXPECT_NE(e.from_id, estimator.keyframes().front().id);
+}
+
+// estimator.drift: the drift grows at about its configured rate of the distance travelled.
+TEST(ReferenceEstimator, DriftGrowsWithDistance) {
+  ReferenceEstimatorOptions options;
+  options.drift_fraction = 0.01;
+  options.yaw_drift_deg_per_m = 0.05;
+  ReferenceEstimator estimator(options);
+  for (int i = 0; i <= 1000; ++i) estimator.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(estimator.distance_travelled_m(), 100.0, 1e-9);
+  EXPECT_GT(estimator.current_drift_m(), 0.7);   // 1 % of 100 m, along a wandering direction
+  EXPECT_LE(estimator.current_drift_m(), 1.0 + 1e-9);
+}
+
+// Estimated − true position of each keyframe, by id.
+std::map<std::uint64_t, Eigen::Vector3d> keyframe_errors(const ReferenceEstimator& estimator,
+                                                         const std::vector<Eigen::Isometry3d>& truth) {
+  std::map<std::uint64_t, Eigen::Vector3d> errors;
+  for (std::size_t k = 0; k < estimator.keyframes().size(); ++k) {
+    errors[estimator.keyframes()[k].id] = estimator.keyframes()[k].T_WS.translation() - truth[k].translation();
+  }
+  return errors;
+}
+
+// Coming back near the way out closes a loop: the keyframes since are re-estimated,
+// published as changed, and their drift relative to the recognised keyframe (the
+// drift accumulated around the loop) shrinks.
+TEST(ReferenceEstimator, LoopClosureReducesDrift) {
+  ReferenceEstimatorOptions options;
+  options.drift_fraction = 0.02;
+  options.yaw_drift_deg_per_m = 0.1;
+  ReferenceEstimator estimator(options);
+  std::vector<Eigen::Isometry3d> keyframe_truth;
+  std::int64_t t = 0;
+  double before = 0, after = 0;
+  std::size_t re_estimated = 0;
+  auto fly = [&](double x, double y, double yaw) {
+    const auto T = pose_at(x, y, yaw);
+    const auto errors_before = keyframe_errors(estimator, keyframe_truth);
+    const auto update = estimator.update(t += 66'666'667LL, T, Eigen::Vector3d::Zero());
+    if (update.latest.keyframe) keyframe_truth.push_back(T);
+    if (!update.loop_closure) return false;
+    const auto errors_after = keyframe_errors(estimator, keyframe_truth);
+    // The recognised keyframe: the last one before the first re-estimated one.
+    const auto first = errors_after.find(update.changed.front().id);
+    const Eigen::Vector3d anchor = std::prev(first)->second;
+    for (const auto& state : update.changed) {
+      if (state.id == update.latest.id) continue;
+      before += (errors_before.at(state.id) - anchor).norm();
+      after += (errors_after.at(state.id) - anchor).norm();
+      ++re_estimated;
+    }
+    return true;
+  };
+  for (int i = 0; i <= 300; ++i) fly(0.1 * i, 0, 0);              // 30 m east
+  for (int i = 0; i <= 20; ++i) fly(30, 0.1 * i, M_PI / 2);        // 2 m north
+  bool closed = false;
+  for (int i = 0; i <= 300 && !closed; ++i) closed = fly(30 - 0.1 * i, 2, M_PI);  // back west, 2 m beside
+  ASSERT_TRUE(closed);
+  EXPECT_EQ(estimator.loop_closures(), 1u);
+  EXPECT_GT(re_estimated, 15u);
+  EXPECT_LT(after, 0.5 * before) << "mean loop drift of re-estimated keyframes: " << before / re_estimated << " -> "
+                                 << after / re_estimated << " m";
+}
+
+TEST(ReferenceEstimator, SameSeedSameDrift) {
+  ReferenceEstimatorOptions options;
+  options.drift_fraction = 0.01;
+  ReferenceEstimator a(options), b(options);
+  for (int i = 0; i < 200; ++i) {
+    const auto ua = a.update(i, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
+    const auto ub = b.update(i, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
+    ASSERT_TRUE(ua.latest.T_WS.isApprox(ub.latest.T_WS, 0));
+  }
+}
+
+}  // namespace
+}  // namespace canopy::estimator
