@@ -86,3 +86,5 @@ add_dependencies(sim_integration_tests canopy canopy_sim canopy_test_components)
 
 canopy_add_test(estimator_unit_tests unit SOURCES estimator/reference_estimator_test.cpp
   LINK canopy_estimator_reference_core)
+
+canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp LINK canopy_depth_core)

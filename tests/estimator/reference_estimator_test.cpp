@@ -47,9 +47,10 @@ TEST(ReferenceEstimator, DriftGrowsWithDistance) {
   options.drift_fraction = 0.01;
   options.yaw_drift_deg_per_m = 0.05;
   ReferenceEstimator estimator(options);
-  for (int i = 0; i <= 1000; ++i) estimator.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
+  for (int i = 0; i <= 1000; ++i)
+    estimator.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
   EXPECT_NEAR(estimator.distance_travelled_m(), 100.0, 1e-9);
-  EXPECT_GT(estimator.current_drift_m(), 0.7);   // 1 % of 100 m, along a wandering direction
+  EXPECT_GT(estimator.current_drift_m(), 0.7);  // 1 % of 100 m, along a wandering direction
   EXPECT_LE(estimator.current_drift_m(), 1.0 + 1e-9);
 }
 
@@ -58,7 +59,8 @@ std::map<std::uint64_t, Eigen::Vector3d> keyframe_errors(const ReferenceEstimato
                                                          const std::vector<Eigen::Isometry3d>& truth) {
   std::map<std::uint64_t, Eigen::Vector3d> errors;
   for (std::size_t k = 0; k < estimator.keyframes().size(); ++k) {
-    errors[estimator.keyframes()[k].id] = estimator.keyframes()[k].T_WS.translation() - truth[k].translation();
+    errors[estimator.keyframes()[k].id] =
+        estimator.keyframes()[k].T_WS.translation() - truth[k].translation();
   }
   return errors;
 }
@@ -93,15 +95,15 @@ TEST(ReferenceEstimator, LoopClosureReducesDrift) {
     }
     return true;
   };
-  for (int i = 0; i <= 300; ++i) fly(0.1 * i, 0, 0);              // 30 m east
-  for (int i = 0; i <= 20; ++i) fly(30, 0.1 * i, M_PI / 2);        // 2 m north
+  for (int i = 0; i <= 300; ++i) fly(0.1 * i, 0, 0);         // 30 m east
+  for (int i = 0; i <= 20; ++i) fly(30, 0.1 * i, M_PI / 2);  // 2 m north
   bool closed = false;
   for (int i = 0; i <= 300 && !closed; ++i) closed = fly(30 - 0.1 * i, 2, M_PI);  // back west, 2 m beside
   ASSERT_TRUE(closed);
   EXPECT_EQ(estimator.loop_closures(), 1u);
   EXPECT_GT(re_estimated, 15u);
-  EXPECT_LT(after, 0.5 * before) << "mean loop drift of re-estimated keyframes: " << before / re_estimated << " -> "
-                                 << after / re_estimated << " m";
+  EXPECT_LT(after, 0.5 * before) << "mean loop drift of re-estimated keyframes: " << before / re_estimated
+                                 << " -> " << after / re_estimated << " m";
 }
 
 TEST(ReferenceEstimator, SameSeedSameDrift) {

@@ -99,5 +99,43 @@ components:
   EXPECT_THAT(r.err, ::testing::ContainsRegex("ended: sim: contact with (tree [0-9]+|ground)"));
 }
 
+// The reference pipeline: the simulator feeding depth.truth and estimator.drift.
+TEST(ForestSim, FeedsReferenceDepthAndEstimator) {
+  test::TempDir dir;
+  const auto graph = dir.write("reference.yaml", R"(clock: sim
+executor: lockstep
+realtime_factor: 0
+components:
+  sim:
+    type: sim.forest
+    owns_clock: true
+    params: {duration_s: 3, camera.width: 160, camera.height: 120, camera.focal_px: 95}
+    inputs: {command: /control/command}
+    outputs: {truth: /sim/truth, depth: /sim/depth}
+  pilot: {type: test.attitude_pattern, outputs: {out: /control/command}}
+  depth: {type: depth.truth, params: {stddev_per_m2: 0.01, max_depth_m: 6.5}, inputs: {truth: /sim/depth}, outputs: {depth: /depth}}
+  images: {type: test.image_sink, inputs: {in: /depth}}
+  estimator: {type: estimator.drift, inputs: {truth: /sim/truth}, outputs: {odometry: /estimator/odometry, update: /estimator/update}}
+  truth: {type: test.truth_log, params: {path: )" + (dir.path() / "estimate.txt").string() +
+                                                     R"(}, inputs: {in: /estimator/odometry}}
+)");
+  const auto r = test::run_canopy({"run", graph});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, ::testing::ContainsRegex("/depth +45 "));  // 15 Hz for 3 s
+  EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/update +45 "));
+  EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/odometry +300 "));  // the truth rate
+  EXPECT_THAT(r.err, HasSubstr("images: image 45: 160x120 32FC1"));
+  const std::string estimate = dir.read("estimate.txt");
+  EXPECT_EQ(std::count(estimate.begin(), estimate.end(), '\n'), 300);
+}
+
+TEST(ForestSim, ShippedReferenceGraphRuns) {
+  const auto r = test::run_canopy({"run", std::string(CANOPY_SOURCE_DIR) + "/launch/sim_reference.yaml",
+                                   "--set", "sim.duration_s=1", "--set", "sim.camera.width=160", "--set",
+                                   "sim.camera.height=120"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("dds out /estimator/odometry"));
+}
+
 }  // namespace
 }  // namespace canopy

@@ -11,10 +11,12 @@ bool ReferenceEstimatorOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(keyframe_distance_m > 0 && keyframe_rotation_deg > 0)) return fail("keyframe thresholds must be > 0");
-  if (!(camera_focal_px > 0 && camera_width > 0 && camera_height > 0)) return fail("camera must have size and focal");
+  if (!(camera_focal_px > 0 && camera_width > 0 && camera_height > 0))
+    return fail("camera must have size and focal");
   if (!(covisibility_range_m > 0)) return fail("covisibility_range_m must be > 0");
   if (!(drift_fraction >= 0 && yaw_drift_deg_per_m >= 0)) return fail("drift rates must be >= 0");
-  if (!(loop_radius_m > 0) || loop_min_keyframes < 2) return fail("need loop_radius_m > 0 and loop_min_keyframes >= 2");
+  if (!(loop_radius_m > 0) || loop_min_keyframes < 2)
+    return fail("need loop_radius_m > 0 and loop_min_keyframes >= 2");
   return true;
 }
 
@@ -27,7 +29,8 @@ Eigen::Isometry3d ReferenceEstimatorOptions::default_T_SC() {
   return T;
 }
 
-ReferenceEstimator::ReferenceEstimator(const ReferenceEstimatorOptions& options) : options_(options), rng_(options.seed) {
+ReferenceEstimator::ReferenceEstimator(const ReferenceEstimatorOptions& options)
+    : options_(options), rng_(options.seed) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   std::normal_distribution<double> normal;
@@ -42,7 +45,9 @@ Eigen::Isometry3d ReferenceEstimator::apply(const Drift& drift, const Eigen::Iso
   return estimate;
 }
 
-Eigen::Isometry3d ReferenceEstimator::estimate(const Eigen::Isometry3d& true_T_WS) const { return apply(drift_, true_T_WS); }
+Eigen::Isometry3d ReferenceEstimator::estimate(const Eigen::Isometry3d& true_T_WS) const {
+  return apply(drift_, true_T_WS);
+}
 
 Eigen::Vector3d ReferenceEstimator::estimate_velocity(const Eigen::Vector3d& true_v_W) const {
   return Eigen::AngleAxisd(drift_.yaw, Eigen::Vector3d::UnitZ()) * true_v_W;
@@ -84,10 +89,12 @@ std::uint32_t ReferenceEstimator::shared_view(const Eigen::Isometry3d& a, const 
 bool ReferenceEstimator::close_loop(const Eigen::Isometry3d& true_T_WS, EstimateUpdate& update) {
   if (options_.drift_fraction == 0 && options_.yaw_drift_deg_per_m == 0) return false;
   const std::size_t n = keyframes_.size();
-  if (n < options_.loop_min_keyframes + 1 || n - last_loop_keyframe_ < options_.loop_min_keyframes) return false;
+  if (n < options_.loop_min_keyframes + 1 || n - last_loop_keyframe_ < options_.loop_min_keyframes)
+    return false;
   // The oldest keyframe near the current true position, old enough to be a loop.
   for (std::size_t old = 0; old + options_.loop_min_keyframes < n; ++old) {
-    if ((keyframe_truth_[old].translation() - true_T_WS.translation()).norm() > options_.loop_radius_m) continue;
+    if ((keyframe_truth_[old].translation() - true_T_WS.translation()).norm() > options_.loop_radius_m)
+      continue;
     // Recognised: the drift since `old` is spread linearly over the keyframes in between.
     const Drift at_old = keyframe_drift_[old];
     const Drift error{drift_.position - at_old.position, drift_.yaw - at_old.yaw};
@@ -120,13 +127,18 @@ EstimateUpdate ReferenceEstimator::update(std::int64_t stamp_ns, const Eigen::Is
   update.loop_closure = close_loop(true_T_WS, update);
   StateRecord state{next_id_++, stamp_ns, estimate(true_T_WS), estimate_velocity(true_v_W), false};
   const bool first = keyframe_truth_.empty();
-  if (first || (keyframe_truth_.back().translation() - true_T_WS.translation()).norm() >= options_.keyframe_distance_m ||
+  if (first ||
+      (keyframe_truth_.back().translation() - true_T_WS.translation()).norm() >=
+          options_.keyframe_distance_m ||
       Eigen::AngleAxisd(keyframe_truth_.back().rotation().transpose() * true_T_WS.rotation()).angle() >=
           options_.keyframe_rotation_deg * M_PI / 180.0) {
     state.keyframe = true;
     for (std::size_t k = 0; k < keyframes_.size(); ++k) {
-      if ((keyframe_truth_[k].translation() - true_T_WS.translation()).norm() > 2 * options_.covisibility_range_m) continue;
-      const std::uint32_t shared = std::min(shared_view(keyframe_truth_[k], true_T_WS), shared_view(true_T_WS, keyframe_truth_[k]));
+      if ((keyframe_truth_[k].translation() - true_T_WS.translation()).norm() >
+          2 * options_.covisibility_range_m)
+        continue;
+      const std::uint32_t shared =
+          std::min(shared_view(keyframe_truth_[k], true_T_WS), shared_view(true_T_WS, keyframe_truth_[k]));
       if (shared >= options_.min_shared) update.new_edges.push_back({keyframes_[k].id, state.id, shared});
     }
     keyframes_.push_back(state);

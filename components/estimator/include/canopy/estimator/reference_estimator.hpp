@@ -47,7 +47,7 @@ struct ReferenceEstimatorOptions {
   double covisibility_range_m = 8.0;
   std::uint32_t min_shared = 8;  // of 8 × 6 × 4 = 192 samples
   // Drift (0 = none, i.e. estimator.truth).
-  double drift_fraction = 0.0;            // position drift per distance travelled
+  double drift_fraction = 0.0;  // position drift per distance travelled
   double yaw_drift_deg_per_m = 0.0;
   double loop_radius_m = 3.0;             // come back within this of an old keyframe…
   std::uint32_t loop_min_keyframes = 20;  // …at least this many keyframes ago
@@ -62,7 +62,8 @@ class ReferenceEstimator {
   explicit ReferenceEstimator(const ReferenceEstimatorOptions& options);
 
   // At a frame time, with the true state: the update to publish.
-  EstimateUpdate update(std::int64_t stamp_ns, const Eigen::Isometry3d& true_T_WS, const Eigen::Vector3d& true_v_W);
+  EstimateUpdate update(std::int64_t stamp_ns, const Eigen::Isometry3d& true_T_WS,
+                        const Eigen::Vector3d& true_v_W);
   // The current estimate of a true pose (for odometry between frames).
   Eigen::Isometry3d estimate(const Eigen::Isometry3d& true_T_WS) const;
   Eigen::Vector3d estimate_velocity(const Eigen::Vector3d& true_v_W) const;

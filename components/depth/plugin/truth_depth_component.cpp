@@ -1,0 +1,56 @@
+// depth.truth — the simulator's ground-truth depth as the depth estimate, with an
+// optional error model (σ_z = k·z²) and range cut. A stand-in for depth.sgbm.
+//   inputs:  truth (sensor_msgs/msg/Image, 32FC1 metres, e.g. /sim/depth)
+//   outputs: depth (sensor_msgs/msg/Image, 32FC1 metres, NaN invalid), same stamp
+#include <cstring>
+
+#include "canopy/component.hpp"
+#include "canopy/depth/depth_model.hpp"
+#include "canopy/msgs/image_view.hpp"
+#include "canopy/msgs/sensor_msgs/Image.hpp"
+
+namespace canopy::depth {
+
+class TruthDepthComponent final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    options_.stddev_per_m2 = ctx.param("stddev_per_m2", 0.0, "depth noise σ = k·z² [1/m] (0 = exact)",
+                                       Bounds::range(0, 1));
+    options_.max_depth_m = ctx.param("max_depth_m", 0.0, "cut depth beyond this [m] (0 = keep all)", Bounds::at_least(0));
+    seed_ = static_cast<std::uint64_t>(ctx.param<std::int64_t>("seed", 1, "noise seed", Bounds::at_least(0)));
+    out_ = ctx.publisher<sensor_msgs::msg::Image>("depth", "depth in metres (32FC1)");
+    ctx.subscribe<sensor_msgs::msg::Image>(
+        "truth", [this](const sensor_msgs::msg::Image& image) { on_depth(image); },
+        SubscribeOptions{.queue_depth = 2, .description = "ground-truth depth (32FC1)"});
+  }
+
+  void start() override { rng_.seed(seed_); }
+
+ private:
+  void on_depth(const sensor_msgs::msg::Image& truth) {
+    const msgs::ImageView<float> view(truth, "32FC1");  // throws with the reason on a malformed image
+    sensor_msgs::msg::Image out;
+    out.header(truth.header());
+    out.width(view.width());
+    out.height(view.height());
+    out.encoding("32FC1");
+    out.step(view.width() * 4);
+    out.data().resize(static_cast<std::size_t>(view.width()) * view.height() * 4);
+    auto* pixels = reinterpret_cast<float*>(out.data().data());
+    for (std::uint32_t r = 0; r < view.height(); ++r) {
+      std::memcpy(pixels + static_cast<std::size_t>(r) * view.width(), view.row(r).data(), view.width() * 4);
+    }
+    apply_depth_model({pixels, static_cast<std::size_t>(view.width()) * view.height()}, options_, rng_);
+    out_.publish(std::move(out));
+  }
+
+  DepthModelOptions options_;
+  std::uint64_t seed_ = 1;
+  std::mt19937_64 rng_;
+  Publisher<sensor_msgs::msg::Image> out_;
+};
+
+}  // namespace canopy::depth
+
+CANOPY_REGISTER_COMPONENT(canopy::depth::TruthDepthComponent, "depth.truth",
+                          "Ground-truth depth with an optional z² noise model and range cut");

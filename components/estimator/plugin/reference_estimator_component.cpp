@@ -1,0 +1,126 @@
+// estimator.truth — ground truth as the estimate: keyframes by distance/rotation,
+//                   covisibility from camera frustum overlap, no drift.
+// estimator.drift — the same plus seeded drift growing with distance travelled and
+//                   simulated loop closures that re-estimate old keyframes.
+// Both are stand-ins for estimator.vislam that never look at images.
+//   inputs:  truth (nav_msgs/msg/Odometry, from sim.forest: pose of S in W, twist in S)
+//   outputs: odometry (nav_msgs/msg/Odometry) at the truth rate: the current estimate
+//            update (canopy_msgs/msg/EstimatorUpdate) at update_rate_hz: latest and changed
+//            states, new covisibility edges, loop-closure flag
+#include <cmath>
+
+#include "canopy/component.hpp"
+#include "canopy/estimator/reference_estimator.hpp"
+#include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/nav_msgs/Odometry.hpp"
+#include "canopy/msgs/stamp.hpp"
+
+namespace canopy::estimator {
+
+namespace {
+
+canopy_msgs::msg::StateEstimate state_message(const StateRecord& s) {
+  canopy_msgs::msg::StateEstimate m;
+  m.id(s.id);
+  m.stamp(msgs::to_msg(Time{s.stamp_ns}));
+  m.pose(msgs::to_pose(s.T_WS));
+  m.velocity(msgs::to_vector3(s.velocity_W));
+  m.keyframe(s.keyframe);
+  return m;
+}
+
+}  // namespace
+
+class ReferenceEstimatorComponent : public Component {
+ public:
+  explicit ReferenceEstimatorComponent(bool drift) : drift_(drift) {}
+
+  void configure(Context& ctx) override {
+    ReferenceEstimatorOptions& o = options_;
+    o.keyframe_distance_m = ctx.param("keyframe_distance_m", 1.0, "new keyframe after this translation [m]",
+                                      Bounds::range(0.01, 100));
+    o.keyframe_rotation_deg = ctx.param("keyframe_rotation_deg", 15.0, "…or this rotation [deg]", Bounds::range(0.1, 180));
+    o.camera_focal_px = ctx.param("camera.focal_px", 380.0, "camera focal length for covisibility [px]",
+                                  Bounds::range(10, 10000));
+    o.camera_width = ctx.param("camera.width", 640.0, "image width [px]", Bounds::range(16, 4096));
+    o.camera_height = ctx.param("camera.height", 480.0, "image height [px]", Bounds::range(16, 4096));
+    o.covisibility_range_m = ctx.param("covisibility_range_m", 8.0, "farthest shared point [m]", Bounds::range(0.5, 100));
+    if (drift_) {
+      o.drift_fraction = ctx.param("drift_fraction", 0.01, "position drift per metre travelled", Bounds::range(0, 1));
+      o.yaw_drift_deg_per_m = ctx.param("yaw_drift_deg_per_m", 0.05, "yaw drift [deg per m travelled]",
+                                        Bounds::range(0, 10));
+      o.loop_radius_m = ctx.param("loop_radius_m", 3.0, "loop closure when this close to an old keyframe [m]",
+                                  Bounds::range(0.1, 100));
+      o.loop_min_keyframes = static_cast<std::uint32_t>(ctx.param<std::int64_t>(
+          "loop_min_keyframes", 20, "an old keyframe is at least this many keyframes back", Bounds::range(2, 100000)));
+      o.seed = static_cast<std::uint64_t>(ctx.param<std::int64_t>("seed", 1, "seed of the drift", Bounds::at_least(0)));
+    }
+    const double rate = ctx.param("update_rate_hz", 15.0, "estimator updates per second (the frame rate)",
+                                  Bounds::range(0.1, 1000));
+    update_period_ns_ = static_cast<std::int64_t>(1e9 / rate + 0.5);
+    odometry_ = ctx.publisher<nav_msgs::msg::Odometry>("odometry", "current estimate of S in W");
+    update_ = ctx.publisher<canopy_msgs::msg::EstimatorUpdate>("update", "states changed by this update");
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "truth", [this](const nav_msgs::msg::Odometry& t) { on_truth(t); },
+        SubscribeOptions{.queue_depth = 100, .policy = QueuePolicy::block, .description = "ground truth"});
+  }
+
+  void start() override { estimator_.emplace(options_); }
+
+ private:
+  void on_truth(const nav_msgs::msg::Odometry& truth) {
+    const Eigen::Isometry3d T_WS = msgs::to_eigen(truth.pose().pose());
+    const Eigen::Vector3d v_W = T_WS.linear() * msgs::to_eigen(truth.twist().twist().linear());
+    const std::int64_t stamp = msgs::from_msg(truth.header().stamp()).ns;
+    if (stamp >= next_update_ns_) {
+      next_update_ns_ = (stamp / update_period_ns_ + 1) * update_period_ns_;
+      publish_update(estimator_->update(stamp, T_WS, v_W), truth);
+    }
+    nav_msgs::msg::Odometry estimate = truth;
+    const Eigen::Isometry3d T_est = estimator_->estimate(T_WS);
+    estimate.pose().pose(msgs::to_pose(T_est));
+    estimate.twist().twist().linear(msgs::to_vector3(T_est.linear().transpose() * estimator_->estimate_velocity(v_W)));
+    odometry_.publish(std::move(estimate));
+  }
+
+  void publish_update(const EstimateUpdate& u, const nav_msgs::msg::Odometry& truth) {
+    canopy_msgs::msg::EstimatorUpdate m;
+    m.header(truth.header());
+    m.latest(state_message(u.latest));
+    for (const auto& s : u.changed) m.changed_states().push_back(state_message(s));
+    for (const auto& e : u.new_edges) {
+      canopy_msgs::msg::CovisibilityEdge edge;
+      edge.from_id(e.from_id);
+      edge.to_id(e.to_id);
+      edge.shared_landmarks(e.shared);
+      m.covisibility().push_back(edge);
+    }
+    m.loop_closure(u.loop_closure);
+    m.tracking_quality(1.0f);
+    m.status(1);  // tracking
+    update_.publish(std::move(m));
+  }
+
+  const bool drift_;
+  ReferenceEstimatorOptions options_;
+  std::optional<ReferenceEstimator> estimator_;
+  std::int64_t update_period_ns_ = 66'666'667;
+  std::int64_t next_update_ns_ = 0;
+  Publisher<nav_msgs::msg::Odometry> odometry_;
+  Publisher<canopy_msgs::msg::EstimatorUpdate> update_;
+};
+
+struct TruthEstimator final : ReferenceEstimatorComponent {
+  TruthEstimator() : ReferenceEstimatorComponent(false) {}
+};
+struct DriftEstimator final : ReferenceEstimatorComponent {
+  DriftEstimator() : ReferenceEstimatorComponent(true) {}
+};
+
+}  // namespace canopy::estimator
+
+CANOPY_REGISTER_COMPONENT(canopy::estimator::TruthEstimator, "estimator.truth",
+                          "Ground truth as the estimate, with keyframes and covisibility (no images, no drift)");
+CANOPY_REGISTER_COMPONENT(canopy::estimator::DriftEstimator, "estimator.drift",
+                          "Ground truth plus seeded drift and simulated loop closures (no images)");
