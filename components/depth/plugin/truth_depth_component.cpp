@@ -14,9 +14,10 @@ namespace canopy::depth {
 class TruthDepthComponent final : public Component {
  public:
   void configure(Context& ctx) override {
-    options_.stddev_per_m2 = ctx.param("stddev_per_m2", 0.0, "depth noise σ = k·z² [1/m] (0 = exact)",
-                                       Bounds::range(0, 1));
-    options_.max_depth_m = ctx.param("max_depth_m", 0.0, "cut depth beyond this [m] (0 = keep all)", Bounds::at_least(0));
+    options_.stddev_per_m2 =
+        ctx.param("stddev_per_m2", 0.0, "depth noise σ = k·z² [1/m] (0 = exact)", Bounds::range(0, 1));
+    options_.max_depth_m =
+        ctx.param("max_depth_m", 0.0, "cut depth beyond this [m] (0 = keep all)", Bounds::at_least(0));
     seed_ = static_cast<std::uint64_t>(ctx.param<std::int64_t>("seed", 1, "noise seed", Bounds::at_least(0)));
     out_ = ctx.publisher<sensor_msgs::msg::Image>("depth", "depth in metres (32FC1)");
     ctx.subscribe<sensor_msgs::msg::Image>(

@@ -40,21 +40,26 @@ class ReferenceEstimatorComponent : public Component {
     ReferenceEstimatorOptions& o = options_;
     o.keyframe_distance_m = ctx.param("keyframe_distance_m", 1.0, "new keyframe after this translation [m]",
                                       Bounds::range(0.01, 100));
-    o.keyframe_rotation_deg = ctx.param("keyframe_rotation_deg", 15.0, "…or this rotation [deg]", Bounds::range(0.1, 180));
+    o.keyframe_rotation_deg =
+        ctx.param("keyframe_rotation_deg", 15.0, "…or this rotation [deg]", Bounds::range(0.1, 180));
     o.camera_focal_px = ctx.param("camera.focal_px", 380.0, "camera focal length for covisibility [px]",
                                   Bounds::range(10, 10000));
     o.camera_width = ctx.param("camera.width", 640.0, "image width [px]", Bounds::range(16, 4096));
     o.camera_height = ctx.param("camera.height", 480.0, "image height [px]", Bounds::range(16, 4096));
-    o.covisibility_range_m = ctx.param("covisibility_range_m", 8.0, "farthest shared point [m]", Bounds::range(0.5, 100));
+    o.covisibility_range_m =
+        ctx.param("covisibility_range_m", 8.0, "farthest shared point [m]", Bounds::range(0.5, 100));
     if (drift_) {
-      o.drift_fraction = ctx.param("drift_fraction", 0.01, "position drift per metre travelled", Bounds::range(0, 1));
-      o.yaw_drift_deg_per_m = ctx.param("yaw_drift_deg_per_m", 0.05, "yaw drift [deg per m travelled]",
-                                        Bounds::range(0, 10));
+      o.drift_fraction =
+          ctx.param("drift_fraction", 0.01, "position drift per metre travelled", Bounds::range(0, 1));
+      o.yaw_drift_deg_per_m =
+          ctx.param("yaw_drift_deg_per_m", 0.05, "yaw drift [deg per m travelled]", Bounds::range(0, 10));
       o.loop_radius_m = ctx.param("loop_radius_m", 3.0, "loop closure when this close to an old keyframe [m]",
                                   Bounds::range(0.1, 100));
       o.loop_min_keyframes = static_cast<std::uint32_t>(ctx.param<std::int64_t>(
-          "loop_min_keyframes", 20, "an old keyframe is at least this many keyframes back", Bounds::range(2, 100000)));
-      o.seed = static_cast<std::uint64_t>(ctx.param<std::int64_t>("seed", 1, "seed of the drift", Bounds::at_least(0)));
+          "loop_min_keyframes", 20, "an old keyframe is at least this many keyframes back",
+          Bounds::range(2, 100000)));
+      o.seed = static_cast<std::uint64_t>(
+          ctx.param<std::int64_t>("seed", 1, "seed of the drift", Bounds::at_least(0)));
     }
     const double rate = ctx.param("update_rate_hz", 15.0, "estimator updates per second (the frame rate)",
                                   Bounds::range(0.1, 1000));
@@ -80,7 +85,8 @@ class ReferenceEstimatorComponent : public Component {
     nav_msgs::msg::Odometry estimate = truth;
     const Eigen::Isometry3d T_est = estimator_->estimate(T_WS);
     estimate.pose().pose(msgs::to_pose(T_est));
-    estimate.twist().twist().linear(msgs::to_vector3(T_est.linear().transpose() * estimator_->estimate_velocity(v_W)));
+    estimate.twist().twist().linear(
+        msgs::to_vector3(T_est.linear().transpose() * estimator_->estimate_velocity(v_W)));
     odometry_.publish(std::move(estimate));
   }
 
@@ -120,7 +126,8 @@ struct DriftEstimator final : ReferenceEstimatorComponent {
 
 }  // namespace canopy::estimator
 
-CANOPY_REGISTER_COMPONENT(canopy::estimator::TruthEstimator, "estimator.truth",
-                          "Ground truth as the estimate, with keyframes and covisibility (no images, no drift)");
+CANOPY_REGISTER_COMPONENT(
+    canopy::estimator::TruthEstimator, "estimator.truth",
+    "Ground truth as the estimate, with keyframes and covisibility (no images, no drift)");
 CANOPY_REGISTER_COMPONENT(canopy::estimator::DriftEstimator, "estimator.drift",
                           "Ground truth plus seeded drift and simulated loop closures (no images)");

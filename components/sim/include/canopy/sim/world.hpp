@@ -39,16 +39,20 @@ class World {
   std::optional<Contact> sphere_contact(const Eigen::Vector3d& center, double radius) const;
 
  private:
-  const std::vector<int>& cell(int cx, int cy) const {
-    return cells_[static_cast<std::size_t>(cy) * n_ + cx];
-  }
+  // A trunk as ray casting needs it, stored once per cell it overlaps, in cell order.
+  struct Trunk {
+    double x, y, radius_sq, height;
+    int tree;
+  };
+  std::size_t cell_index(int cx, int cy) const { return static_cast<std::size_t>(cy) * n_ + cx; }
 
   Forest forest_;
   double cell_size_;
   double origin_;  // world coordinate of the grid's low edge (both axes)
   int n_;
   double tallest_ = 0;
-  std::vector<std::vector<int>> cells_;
+  std::vector<std::size_t> cell_begin_;  // trunks of cell i: [cell_begin_[i], cell_begin_[i + 1])
+  std::vector<Trunk> trunks_;
 };
 
 }  // namespace canopy::sim
