@@ -88,3 +88,10 @@ canopy_add_test(estimator_unit_tests unit SOURCES estimator/reference_estimator_
   LINK canopy_estimator_reference_core)
 
 canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp LINK canopy_depth_core)
+
+canopy_add_test(mpc_unit_tests unit SOURCES mpc/box_qp_test.cpp mpc/linear_mpc_test.cpp
+  LINK canopy_mpc_core canopy_sim_core)
+
+add_executable(tracking_bench bench/tracking_bench.cpp)
+target_link_libraries(tracking_bench PRIVATE canopy_mpc_core canopy_sim_core)
+set_target_properties(tracking_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

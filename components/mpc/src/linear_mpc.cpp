@@ -1,0 +1,166 @@
+#include "canopy/mpc/linear_mpc.hpp"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "canopy/mpc/box_qp.hpp"
+
+namespace canopy::mpc {
+
+bool LinearMpcOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error != nullptr) *error = std::string("LinearMpcOptions: ") + what;
+    return false;
+  };
+  if (horizon < 1 || !(step_s > 0)) return fail("horizon >= 1 and step_s > 0 required");
+  if (!(mass_kg > 0 && gravity_mps2 > 0 && drag_per_s >= 0)) return fail("mass, gravity > 0 and drag >= 0 required");
+  if (!(attitude_time_constant_s > 0 && attitude_gain > 0)) return fail("attitude response must have τ > 0, k > 0");
+  if (!(max_tilt_deg > 0 && max_tilt_deg < 80)) return fail("max_tilt_deg must be in (0, 80)");
+  if (!(min_thrust_n >= 0 && max_thrust_n > mass_kg * gravity_mps2 && min_thrust_n < mass_kg * gravity_mps2)) {
+    return fail("thrust limits must bracket the hover thrust m·g");
+  }
+  if (!(weight_position >= 0 && weight_velocity >= 0 && weight_attitude >= 0 && weight_height >= 0 && weight_climb >= 0)) {
+    return fail("state weights must be >= 0");
+  }
+  if (!(weight_tilt_input > 0 && weight_thrust > 0)) return fail("input weights must be > 0 (the QP must be convex)");
+  return true;
+}
+
+DiscreteModel discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double step_s) {
+  const Eigen::Index n = A.rows(), m = B.cols();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+  M.topLeftCorner(n, n) = A;
+  M.topRightCorner(n, m) = B;
+  const Eigen::MatrixXd E = (M * step_s).exp();
+  return {E.topLeftCorner(n, n), E.topRightCorner(n, m)};
+}
+
+Eigen::Quaterniond AttitudeCommand::attitude() const {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+}
+
+LinearMpc::Axis LinearMpc::make_axis(const Eigen::MatrixXd& A_c, const Eigen::MatrixXd& B_c, const Eigen::VectorXd& weights,
+                                     double input_weight, double lo, double hi) const {
+  const Eigen::Index n = A_c.rows();
+  const int N = options_.horizon;
+  Axis axis;
+  const DiscreteModel model = discretize_zoh(A_c, B_c, options_.step_s);
+  axis.A = model.A;
+  axis.B = model.B;
+  axis.Phi = Eigen::MatrixXd::Zero(n * N, n);
+  axis.Gamma = Eigen::MatrixXd::Zero(n * N, N);
+  Eigen::MatrixXd power = Eigen::MatrixXd::Identity(n, n);
+  for (int k = 0; k < N; ++k) {
+    power = axis.A * power;
+    axis.Phi.block(n * k, 0, n, n) = power;
+    for (int j = 0; j <= k; ++j) {
+      Eigen::MatrixXd response = axis.B;
+      for (int i = 0; i < k - j; ++i) response = axis.A * response;
+      axis.Gamma.block(n * k, j, n, 1) = response;
+    }
+  }
+  Eigen::VectorXd q(n * N);
+  for (int k = 0; k < N; ++k) q.segment(n * k, n) = weights;
+  axis.GammaTQ = axis.Gamma.transpose() * q.asDiagonal();
+  axis.H = axis.GammaTQ * axis.Gamma + input_weight * Eigen::MatrixXd::Identity(N, N);
+  axis.input_weight = input_weight;
+  axis.lo = Eigen::VectorXd::Constant(N, lo);
+  axis.hi = Eigen::VectorXd::Constant(N, hi);
+  axis.warm = Eigen::VectorXd::Zero(N).cwiseMax(axis.lo).cwiseMin(axis.hi);
+  return axis;
+}
+
+LinearMpc::LinearMpc(const LinearMpcOptions& options) : options_(options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const double g = options.gravity_mps2, d = options.drag_per_s, tau = options.attitude_time_constant_s;
+  const double tilt = options.max_tilt_deg * M_PI / 180.0;
+  Eigen::MatrixXd A(3, 3), B(3, 1);
+  A << 0, 1, 0, 0, -d, g, 0, 0, -1 / tau;
+  B << 0, 0, options.attitude_gain / tau;
+  Eigen::VectorXd lateral(3);
+  lateral << options.weight_position, options.weight_velocity, options.weight_attitude;
+  x_ = make_axis(A, B, lateral, options.weight_tilt_input, -tilt, tilt);
+  y_ = make_axis(A, B, lateral, options.weight_tilt_input, -tilt, tilt);
+  Eigen::MatrixXd Az(2, 2), Bz(2, 1);
+  Az << 0, 1, 0, -d;
+  Bz << 0, 1 / options.mass_kg;
+  Eigen::VectorXd vertical(2);
+  vertical << options.weight_height, options.weight_climb;
+  const double hover = options.mass_kg * g;
+  z_ = make_axis(Az, Bz, vertical, options.weight_thrust, options.min_thrust_n - hover, options.max_thrust_n - hover);
+}
+
+void LinearMpc::reset() {
+  for (Axis* axis : {&x_, &y_, &z_}) axis->warm = Eigen::VectorXd::Zero(axis->warm.size()).cwiseMax(axis->lo).cwiseMin(axis->hi);
+}
+
+double LinearMpc::solve_axis(Axis& axis, const Eigen::VectorXd& x0, const Eigen::VectorXd& reference,
+                             const Eigen::VectorXd& input_reference, MpcReport* report) {
+  // f = Γᵀ Q (Φ x0 − r) − R u_r: the cost's linear term; H was built once.
+  const Eigen::VectorXd f = axis.GammaTQ * (axis.Phi * x0 - reference) - axis.input_weight * input_reference;
+  const BoxQpResult result = solve_box_qp(axis.H, f, axis.lo, axis.hi, axis.warm);
+  // Warm start for the next step: this solution shifted by one step.
+  const Eigen::Index N = result.u.size();
+  axis.warm.head(N - 1) = result.u.tail(N - 1);
+  axis.warm[N - 1] = result.u[N - 1];
+  if (report != nullptr) {
+    report->converged = report->converged && result.converged;
+    report->iterations += result.iterations;
+  }
+  return result.u[0];
+}
+
+AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<ReferencePoint>& reference, MpcReport* report) {
+  const int N = options_.horizon;
+  if (static_cast<int>(reference.size()) < N + 1) {
+    throw std::invalid_argument("LinearMpc::solve needs horizon + 1 = " + std::to_string(N + 1) + " reference samples, got " +
+                                std::to_string(reference.size()));
+  }
+  if (report != nullptr) *report = MpcReport{};
+  const double g = options_.gravity_mps2;
+  // Current yaw and tilt, and everything in the yaw-aligned frame.
+  const Eigen::Matrix3d R = state.attitude.normalized().toRotationMatrix();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Matrix3d R_yaw = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R_tilt = R_yaw.transpose() * R;  // = Ry(pitch)·Rx(roll)
+  const double pitch = std::asin(std::clamp(-R_tilt(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R_tilt(2, 1), R_tilt(2, 2));
+  const Eigen::Vector3d p = R_yaw.transpose() * state.position, v = R_yaw.transpose() * state.velocity;
+  Eigen::VectorXd rx(3 * N), ry(3 * N), rz(2 * N), ux(N), uy(N), uz(N);
+  for (int k = 0; k < N; ++k) {  // inputs u_0 … u_{N-1}
+    const ReferencePoint& r = reference[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d rv = R_yaw.transpose() * r.velocity, ra = R_yaw.transpose() * r.acceleration;
+    ux[k] = (ra.x() + options_.drag_per_s * rv.x()) / g / options_.attitude_gain;
+    uy[k] = (ra.y() + options_.drag_per_s * rv.y()) / g / options_.attitude_gain;
+    uz[k] = options_.mass_kg * (ra.z() + options_.drag_per_s * rv.z());
+  }
+  for (int k = 1; k <= N; ++k) {
+    const ReferencePoint& r = reference[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d rp = R_yaw.transpose() * r.position, rv = R_yaw.transpose() * r.velocity;
+    const Eigen::Vector3d ra = R_yaw.transpose() * r.acceleration;
+    // The attitude that produces the reference acceleration, as the attitude state's reference.
+    rx.segment(3 * (k - 1), 3) << rp.x(), rv.x(), (ra.x() + options_.drag_per_s * rv.x()) / g;
+    ry.segment(3 * (k - 1), 3) << rp.y(), rv.y(), (ra.y() + options_.drag_per_s * rv.y()) / g;  // φ' = −φ
+    rz.segment(2 * (k - 1), 2) << rp.z(), rv.z();
+  }
+  Eigen::VectorXd x0(3), y0(3), z0(2);
+  x0 << p.x(), v.x(), pitch;
+  y0 << p.y(), v.y(), -roll;
+  z0 << p.z(), v.z();
+  AttitudeCommand command;
+  command.pitch = solve_axis(x_, x0, rx, ux, report);
+  command.roll = -solve_axis(y_, y0, ry, uy, report);
+  const double delta_thrust = solve_axis(z_, z0, rz, uz, report);
+  command.yaw = reference[0].yaw;
+  const double tilt_cosine = std::cos(command.roll) * std::cos(command.pitch);
+  command.thrust_n = std::clamp((options_.mass_kg * g + delta_thrust) / tilt_cosine, options_.min_thrust_n,
+                                options_.max_thrust_n);
+  return command;
+}
+
+}  // namespace canopy::mpc

@@ -1,0 +1,133 @@
+#include "canopy/mpc/linear_mpc.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "canopy/mpc/geometric_controller.hpp"
+#include "canopy/mpc/reference_trajectory.hpp"
+#include "canopy/sim/quadrotor.hpp"
+
+namespace canopy::mpc {
+namespace {
+
+TEST(LinearMpcOptions, DefaultsAreValid) {
+  std::string error;
+  EXPECT_TRUE(LinearMpcOptions{}.IsValid(&error)) << error;
+  EXPECT_TRUE(GeometricControllerOptions{}.IsValid(&error)) << error;
+  LinearMpcOptions bad;
+  bad.weight_thrust = 0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "LinearMpcOptions: input weights must be > 0 (the QP must be convex)");
+}
+
+// The exact discretisation equals a fine numerical integration of the same model.
+TEST(Discretize, MatchesNumericalIntegration) {
+  Eigen::MatrixXd A(3, 3), B(3, 1);
+  A << 0, 1, 0, 0, -0.17, 9.81, 0, 0, -1 / 0.16;
+  B << 0, 0, 1 / 0.16;
+  const auto model = discretize_zoh(A, B, 0.05);
+  Eigen::Vector3d x(0.3, -0.5, 0.1);
+  const double u = 0.2;
+  Eigen::Vector3d integrated = x;
+  const int steps = 50000;
+  const double h = 0.05 / steps;
+  for (int i = 0; i < steps; ++i) {  // RK4
+    auto f = [&](const Eigen::Vector3d& s) -> Eigen::Vector3d { return A * s + B * u; };
+    const Eigen::Vector3d k1 = f(integrated), k2 = f(integrated + h / 2 * k1), k3 = f(integrated + h / 2 * k2),
+                          k4 = f(integrated + h * k3);
+    integrated += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  EXPECT_LT((model.A * x + model.B * u - integrated).norm(), 1e-10);
+}
+
+std::vector<ReferencePoint> constant(const ReferencePoint& p, int n) { return std::vector<ReferencePoint>(n + 1, p); }
+
+// At the reference and at rest the MPC holds hover: level, thrust = m·g.
+TEST(LinearMpc, HoverWithZeroErrorStaysPut) {
+  LinearMpc mpc(LinearMpcOptions{});
+  VehicleState state;
+  state.position = Eigen::Vector3d(1, 2, 3);
+  ReferencePoint hover;
+  hover.position = state.position;
+  MpcReport report;
+  const auto command = mpc.solve(state, constant(hover, 20), &report);
+  EXPECT_TRUE(report.converged);
+  EXPECT_NEAR(command.roll, 0, 1e-9);
+  EXPECT_NEAR(command.pitch, 0, 1e-9);
+  EXPECT_NEAR(command.thrust_n, 1.5 * 9.81, 1e-6);
+}
+
+// A far reference saturates the tilt at its limit and the thrust within its bounds.
+TEST(LinearMpc, ConstraintsHoldUnderSaturation) {
+  LinearMpcOptions options;
+  LinearMpc mpc(options);
+  VehicleState state;
+  for (const Eigen::Vector3d& target : {Eigen::Vector3d(50, 0, 0), Eigen::Vector3d(0, -50, 0), Eigen::Vector3d(0, 0, 40),
+                                       Eigen::Vector3d(0, 0, -40), Eigen::Vector3d(30, 30, 10)}) {
+    ReferencePoint far;
+    far.position = target;
+    mpc.reset();
+    const auto command = mpc.solve(state, constant(far, options.horizon));
+    const double tilt = options.max_tilt_deg * M_PI / 180;
+    EXPECT_LE(std::abs(command.pitch), tilt + 1e-12);
+    EXPECT_LE(std::abs(command.roll), tilt + 1e-12);
+    EXPECT_GE(command.thrust_n, options.min_thrust_n - 1e-9);
+    EXPECT_LE(command.thrust_n, options.max_thrust_n + 1e-9);
+    if (target.x() > 40) {
+      EXPECT_NEAR(command.pitch, tilt, 1e-9);  // full tilt forward (+x: positive pitch)
+    }
+    if (target.y() < -40) {
+      EXPECT_NEAR(command.roll, tilt, 1e-9);  // -y needs positive roll
+    }
+  }
+}
+
+// Closed loop on the simulator's vehicle model: a 3 m step settles without overshooting much.
+double closed_loop_step(bool use_mpc) {
+  sim::QuadrotorState start;
+  start.position = Eigen::Vector3d(0, 0, 1.5);
+  start.thrust_n = 1.5 * 9.81;
+  sim::Quadrotor drone(sim::QuadrotorParams{}, start);
+  LinearMpc mpc(LinearMpcOptions{});
+  ReferencePoint goal;
+  goal.position = Eigen::Vector3d(3, -2, 2.5);
+  const auto reference = ReferenceTrajectory::hold(goal);
+  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
+  double max_beyond = 0;
+  for (int ms = 0; ms < 8000; ++ms) {
+    if (ms % 20 == 0) {  // 50 Hz controller
+      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
+      const AttitudeCommand c = use_mpc ? mpc.solve(s, reference.window(ms * 1'000'000LL, 20, 0.05))
+                                        : geometric_control(GeometricControllerOptions{}, s, goal);
+      command = {c.attitude(), c.thrust_n};
+    }
+    drone.step(command, 1e-3);
+    max_beyond = std::max(max_beyond, drone.state().position.x() - goal.position.x());
+  }
+  EXPECT_LT((drone.state().position - goal.position).norm(), 0.02);
+  EXPECT_LT(drone.state().velocity.norm(), 0.02);
+  return max_beyond;
+}
+
+TEST(ClosedLoop, MpcSettlesOnAStep) { EXPECT_LT(closed_loop_step(true), 0.3); }
+TEST(ClosedLoop, GeometricSettlesOnAStep) { EXPECT_LT(closed_loop_step(false), 0.5); }
+
+TEST(ReferenceTrajectory, InterpolatesAndHoldsTheEnd) {
+  ReferencePoint a, b;
+  b.position = Eigen::Vector3d(2, 0, 0);
+  a.velocity = b.velocity = Eigen::Vector3d(1, 0, 0);
+  b.yaw = 0.2;
+  const ReferenceTrajectory trajectory(1'000'000'000, {{0.0, a}, {2.0, b}});
+  EXPECT_NEAR(trajectory.at(2'000'000'000).position.x(), 1.0, 1e-12);
+  EXPECT_NEAR(trajectory.at(2'000'000'000).yaw, 0.1, 1e-12);
+  EXPECT_EQ(trajectory.at(0).position, a.position);
+  const auto end = trajectory.at(9'000'000'000);
+  EXPECT_EQ(end.position, b.position);
+  EXPECT_EQ(end.velocity, Eigen::Vector3d::Zero());  // hover at the end
+  EXPECT_EQ(trajectory.window(1'000'000'000, 20, 0.05).size(), 21u);
+  EXPECT_THROW(ReferenceTrajectory(0, {{1.0, a}, {1.0, b}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace canopy::mpc
