@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
 include(GoogleTest)
 
 add_subdirectory(components)
@@ -95,3 +96,6 @@ canopy_add_test(mpc_unit_tests unit SOURCES mpc/box_qp_test.cpp mpc/linear_mpc_t
 add_executable(tracking_bench bench/tracking_bench.cpp)
 target_link_libraries(tracking_bench PRIVATE canopy_mpc_core canopy_sim_core)
 set_target_properties(tracking_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+canopy_add_test(mpc_integration_tests integration SOURCES mpc/controller_component_test.cpp LINK Eigen3::Eigen)
+add_dependencies(mpc_integration_tests canopy canopy_sim canopy_mpc canopy_estimator_reference canopy_test_components)

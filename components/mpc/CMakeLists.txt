@@ -7,3 +7,7 @@ add_library(canopy_mpc_core STATIC
   src/reference_trajectory.cpp)
 target_include_directories(canopy_mpc_core PUBLIC include)
 target_link_libraries(canopy_mpc_core PUBLIC Eigen3::Eigen)
+
+canopy_add_plugin(canopy_mpc
+  SOURCES plugin/controller_component.cpp
+  LINK canopy_mpc_core canopy::msgs)

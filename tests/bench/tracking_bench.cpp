@@ -57,31 +57,38 @@ void run(bool use_mpc) {
     const double t = ms * 1e-3;
     const bool stepping = ms >= lemniscate_ms;
     if (ms % 20 == 0) {
-      const canopy::mpc::VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
+      const canopy::mpc::VehicleState s{drone.state().position, drone.state().velocity,
+                                        drone.state().attitude};
       std::vector<ReferencePoint> window;
       for (int k = 0; k <= mpc.options().horizon; ++k) {
         window.push_back(stepping ? step_goal : lemniscate(t + k * 0.05));
       }
       const auto begin = std::chrono::steady_clock::now();
       const auto c = use_mpc ? mpc.solve(s, window) : canopy::mpc::geometric_control(geometric, s, window[0]);
-      solve_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count());
+      solve_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count());
       command = {c.attitude(), c.thrust_n};
     }
     drone.step(command, 1e-3);
-    if (!stepping && ms % 10 == 0) errors.push_back((drone.state().position - lemniscate(t + 1e-3).position).norm());
+    if (!stepping && ms % 10 == 0)
+      errors.push_back((drone.state().position - lemniscate(t + 1e-3).position).norm());
     if (stepping) {
       const double error = (drone.state().position - step_goal.position).norm();
-      if (error > 0.1) settle_s = -1;
-      else if (settle_s < 0) settle_s = t - lemniscate_ms * 1e-3;
+      if (error > 0.1)
+        settle_s = -1;
+      else if (settle_s < 0)
+        settle_s = t - lemniscate_ms * 1e-3;
     }
   }
   double sq = 0;
   for (const double e : errors) sq += e * e;
-  std::printf("{\"bench\":\"tracking\",\"controller\":\"%s\",\"rmse_m\":%.4f,\"max_err_m\":%.4f,\"step_10m_settle_s\":%.2f,"
-              "\"solve_p50_ms\":%.4f,\"solve_p99_ms\":%.4f}\n",
-              use_mpc ? "mpc.linear" : "control.geometric", std::sqrt(sq / static_cast<double>(errors.size())),
-              *std::max_element(errors.begin(), errors.end()), settle_s, percentile(solve_ms, 0.5),
-              percentile(solve_ms, 0.99));
+  std::printf(
+      "{\"bench\":\"tracking\",\"controller\":\"%s\",\"rmse_m\":%.4f,\"max_err_m\":%.4f,\"step_10m_settle_"
+      "s\":%.2f,"
+      "\"solve_p50_ms\":%.4f,\"solve_p99_ms\":%.4f}\n",
+      use_mpc ? "mpc.linear" : "control.geometric", std::sqrt(sq / static_cast<double>(errors.size())),
+      *std::max_element(errors.begin(), errors.end()), settle_s, percentile(solve_ms, 0.5),
+      percentile(solve_ms, 0.99));
 }
 
 }  // namespace

@@ -18,9 +18,11 @@
 
 #include "canopy/msgs/canopy_msgs/AttitudeThrust.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/canopy_msgs/Trajectory.hpp"
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/sensor_msgs/Image.hpp"
+#include "canopy/msgs/stamp.hpp"
 #include "sample_message.hpp"
 
 namespace canopy::testing {
@@ -261,6 +263,50 @@ class FrameDigest final : public Component {
   LineWriter out_;
 };
 
+class LineTrajectory final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    from_ = ctx.param("from", std::vector<double>{0, 0, 1.5}, "start point in W [m]");
+    to_ = ctx.param("to", std::vector<double>{5, 0, 1.5}, "end point in W [m]");
+    duration_s_ = ctx.param("duration_s", 4.0, "time from start to end [s]", Bounds::range(0.1, 1000));
+    delay_s_ = ctx.param("delay_s", 0.5, "publish after this much graph time [s]", Bounds::range(0, 100));
+    out_ = ctx.publisher<canopy_msgs::msg::Trajectory>("out");
+    ctx.timer("publish", std::chrono::milliseconds(50), [this] { maybe_publish(); });
+  }
+
+ private:
+  void maybe_publish() {
+    if (sent_ || ctx_->now().seconds() < delay_s_) return;
+    sent_ = true;
+    const Eigen::Vector3d a(from_[0], from_[1], from_[2]), b(to_[0], to_[1], to_[2]);
+    const double yaw = std::atan2(b.y() - a.y(), b.x() - a.x()), T = duration_s_;
+    canopy_msgs::msg::Trajectory trajectory;
+    trajectory.header().stamp(msgs::to_msg(ctx_->now()));
+    trajectory.header().frame_id("W");
+    for (double t = 0; t <= T + 1e-9; t += 0.05) {
+      // Minimum jerk: s = 10τ³ − 15τ⁴ + 6τ⁵ with its derivatives.
+      const double u = t / T, s = u * u * u * (10 - 15 * u + 6 * u * u);
+      const double ds = 30 * u * u * (1 - u) * (1 - u) / T, dds = 60 * u * (1 - u) * (1 - 2 * u) / (T * T);
+      canopy_msgs::msg::TrajectoryState state;
+      state.t(t);
+      state.position(msgs::to_point(a + s * (b - a)));
+      state.orientation(
+          msgs::to_quaternion(Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))));
+      state.velocity(msgs::to_vector3(ds * (b - a)));
+      state.acceleration(msgs::to_vector3(dds * (b - a)));
+      trajectory.states().push_back(state);
+    }
+    out_.publish(std::move(trajectory));
+  }
+
+  Context* ctx_ = nullptr;
+  std::vector<double> from_, to_;
+  double duration_s_ = 4, delay_s_ = 0.5;
+  bool sent_ = false;
+  Publisher<canopy_msgs::msg::Trajectory> out_;
+};
+
 }  // namespace canopy::testing
 
 CANOPY_REGISTER_COMPONENT(canopy::testing::Worker, "test.worker",
@@ -277,3 +323,5 @@ CANOPY_REGISTER_COMPONENT(canopy::testing::AttitudePattern, "test.attitude_patte
 CANOPY_REGISTER_COMPONENT(canopy::testing::TruthLog, "test.truth_log", "Writes ground-truth poses to a file");
 CANOPY_REGISTER_COMPONENT(canopy::testing::FrameDigest, "test.frame_digest",
                           "Writes a hash of every stereo frame");
+CANOPY_REGISTER_COMPONENT(canopy::testing::LineTrajectory, "test.line_trajectory",
+                          "A minimum-jerk straight line");

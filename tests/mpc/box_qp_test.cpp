@@ -100,7 +100,8 @@ TEST(BoxQp, ConstrainedMatchesBruteForce) {
 TEST(BoxQp, WarmStartAtTheSolution) {
   std::mt19937_64 rng(3);
   const Eigen::MatrixXd H = random_spd(6, rng);
-  const Eigen::VectorXd f = Eigen::VectorXd::Constant(6, 5.0), lo = -Eigen::VectorXd::Ones(6), hi = Eigen::VectorXd::Ones(6);
+  const Eigen::VectorXd f = Eigen::VectorXd::Constant(6, 5.0), lo = -Eigen::VectorXd::Ones(6),
+                        hi = Eigen::VectorXd::Ones(6);
   const auto cold = solve_box_qp(H, f, lo, hi, Eigen::VectorXd::Zero(6));
   const auto warm = solve_box_qp(H, f, lo, hi, cold.u);
   EXPECT_EQ(warm.iterations, 0);

@@ -34,14 +34,16 @@ TEST(Discretize, MatchesNumericalIntegration) {
   const double h = 0.05 / steps;
   for (int i = 0; i < steps; ++i) {  // RK4
     auto f = [&](const Eigen::Vector3d& s) -> Eigen::Vector3d { return A * s + B * u; };
-    const Eigen::Vector3d k1 = f(integrated), k2 = f(integrated + h / 2 * k1), k3 = f(integrated + h / 2 * k2),
-                          k4 = f(integrated + h * k3);
+    const Eigen::Vector3d k1 = f(integrated), k2 = f(integrated + h / 2 * k1),
+                          k3 = f(integrated + h / 2 * k2), k4 = f(integrated + h * k3);
     integrated += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
   EXPECT_LT((model.A * x + model.B * u - integrated).norm(), 1e-10);
 }
 
-std::vector<ReferencePoint> constant(const ReferencePoint& p, int n) { return std::vector<ReferencePoint>(n + 1, p); }
+std::vector<ReferencePoint> constant(const ReferencePoint& p, int n) {
+  return std::vector<ReferencePoint>(n + 1, p);
+}
 
 // At the reference and at rest the MPC holds hover: level, thrust = m·g.
 TEST(LinearMpc, HoverWithZeroErrorStaysPut) {
@@ -63,8 +65,9 @@ TEST(LinearMpc, ConstraintsHoldUnderSaturation) {
   LinearMpcOptions options;
   LinearMpc mpc(options);
   VehicleState state;
-  for (const Eigen::Vector3d& target : {Eigen::Vector3d(50, 0, 0), Eigen::Vector3d(0, -50, 0), Eigen::Vector3d(0, 0, 40),
-                                       Eigen::Vector3d(0, 0, -40), Eigen::Vector3d(30, 30, 10)}) {
+  for (const Eigen::Vector3d& target :
+       {Eigen::Vector3d(50, 0, 0), Eigen::Vector3d(0, -50, 0), Eigen::Vector3d(0, 0, 40),
+        Eigen::Vector3d(0, 0, -40), Eigen::Vector3d(30, 30, 10)}) {
     ReferencePoint far;
     far.position = target;
     mpc.reset();

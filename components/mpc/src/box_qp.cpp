@@ -45,7 +45,8 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, con
     Eigen::VectorXd g_free(m);
     for (Eigen::Index a = 0; a < m; ++a) {
       g_free[a] = g[free[static_cast<std::size_t>(a)]];
-      for (Eigen::Index b = 0; b < m; ++b) H_free(a, b) = H(free[static_cast<std::size_t>(a)], free[static_cast<std::size_t>(b)]);
+      for (Eigen::Index b = 0; b < m; ++b)
+        H_free(a, b) = H(free[static_cast<std::size_t>(a)], free[static_cast<std::size_t>(b)]);
     }
     const Eigen::VectorXd step_free = H_free.llt().solve(-g_free);
     Eigen::VectorXd direction = Eigen::VectorXd::Zero(n);

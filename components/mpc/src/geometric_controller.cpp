@@ -7,7 +7,8 @@ namespace canopy::mpc {
 bool GeometricControllerOptions::IsValid(std::string* error) const {
   if (!(mass_kg > 0 && gravity_mps2 > 0 && position_gain > 0 && velocity_gain > 0 && max_tilt_deg > 0 &&
         max_tilt_deg < 80 && max_thrust_n > mass_kg * gravity_mps2 && min_thrust_n >= 0)) {
-    if (error != nullptr) *error = "GeometricControllerOptions: gains, mass > 0, tilt in (0, 80), thrust above hover";
+    if (error != nullptr)
+      *error = "GeometricControllerOptions: gains, mass > 0, tilt in (0, 80), thrust above hover";
     return false;
   }
   return true;
@@ -16,8 +17,8 @@ bool GeometricControllerOptions::IsValid(std::string* error) const {
 AttitudeCommand geometric_control(const GeometricControllerOptions& o, const VehicleState& state,
                                   const ReferencePoint& reference) {
   const Eigen::Vector3d e_p = state.position - reference.position, e_v = state.velocity - reference.velocity;
-  Eigen::Vector3d force = o.mass_kg * (-o.position_gain * e_p - o.velocity_gain * e_v + reference.acceleration +
-                                       Eigen::Vector3d(0, 0, o.gravity_mps2));
+  Eigen::Vector3d force = o.mass_kg * (-o.position_gain * e_p - o.velocity_gain * e_v +
+                                       reference.acceleration + Eigen::Vector3d(0, 0, o.gravity_mps2));
   // Keep some lift and limit the tilt: scale the horizontal part down when needed.
   force.z() = std::max(force.z(), 0.2 * o.mass_kg * o.gravity_mps2);
   const double max_horizontal = force.z() * std::tan(o.max_tilt_deg * M_PI / 180.0);

@@ -15,16 +15,21 @@ bool LinearMpcOptions::IsValid(std::string* error) const {
     return false;
   };
   if (horizon < 1 || !(step_s > 0)) return fail("horizon >= 1 and step_s > 0 required");
-  if (!(mass_kg > 0 && gravity_mps2 > 0 && drag_per_s >= 0)) return fail("mass, gravity > 0 and drag >= 0 required");
-  if (!(attitude_time_constant_s > 0 && attitude_gain > 0)) return fail("attitude response must have τ > 0, k > 0");
+  if (!(mass_kg > 0 && gravity_mps2 > 0 && drag_per_s >= 0))
+    return fail("mass, gravity > 0 and drag >= 0 required");
+  if (!(attitude_time_constant_s > 0 && attitude_gain > 0))
+    return fail("attitude response must have τ > 0, k > 0");
   if (!(max_tilt_deg > 0 && max_tilt_deg < 80)) return fail("max_tilt_deg must be in (0, 80)");
-  if (!(min_thrust_n >= 0 && max_thrust_n > mass_kg * gravity_mps2 && min_thrust_n < mass_kg * gravity_mps2)) {
+  if (!(min_thrust_n >= 0 && max_thrust_n > mass_kg * gravity_mps2 &&
+        min_thrust_n < mass_kg * gravity_mps2)) {
     return fail("thrust limits must bracket the hover thrust m·g");
   }
-  if (!(weight_position >= 0 && weight_velocity >= 0 && weight_attitude >= 0 && weight_height >= 0 && weight_climb >= 0)) {
+  if (!(weight_position >= 0 && weight_velocity >= 0 && weight_attitude >= 0 && weight_height >= 0 &&
+        weight_climb >= 0)) {
     return fail("state weights must be >= 0");
   }
-  if (!(weight_tilt_input > 0 && weight_thrust > 0)) return fail("input weights must be > 0 (the QP must be convex)");
+  if (!(weight_tilt_input > 0 && weight_thrust > 0))
+    return fail("input weights must be > 0 (the QP must be convex)");
   return true;
 }
 
@@ -43,8 +48,9 @@ Eigen::Quaterniond AttitudeCommand::attitude() const {
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
 }
 
-LinearMpc::Axis LinearMpc::make_axis(const Eigen::MatrixXd& A_c, const Eigen::MatrixXd& B_c, const Eigen::VectorXd& weights,
-                                     double input_weight, double lo, double hi) const {
+LinearMpc::Axis LinearMpc::make_axis(const Eigen::MatrixXd& A_c, const Eigen::MatrixXd& B_c,
+                                     const Eigen::VectorXd& weights, double input_weight, double lo,
+                                     double hi) const {
   const Eigen::Index n = A_c.rows();
   const int N = options_.horizon;
   Axis axis;
@@ -92,11 +98,13 @@ LinearMpc::LinearMpc(const LinearMpcOptions& options) : options_(options) {
   Eigen::VectorXd vertical(2);
   vertical << options.weight_height, options.weight_climb;
   const double hover = options.mass_kg * g;
-  z_ = make_axis(Az, Bz, vertical, options.weight_thrust, options.min_thrust_n - hover, options.max_thrust_n - hover);
+  z_ = make_axis(Az, Bz, vertical, options.weight_thrust, options.min_thrust_n - hover,
+                 options.max_thrust_n - hover);
 }
 
 void LinearMpc::reset() {
-  for (Axis* axis : {&x_, &y_, &z_}) axis->warm = Eigen::VectorXd::Zero(axis->warm.size()).cwiseMax(axis->lo).cwiseMin(axis->hi);
+  for (Axis* axis : {&x_, &y_, &z_})
+    axis->warm = Eigen::VectorXd::Zero(axis->warm.size()).cwiseMax(axis->lo).cwiseMin(axis->hi);
 }
 
 double LinearMpc::solve_axis(Axis& axis, const Eigen::VectorXd& x0, const Eigen::VectorXd& reference,
@@ -115,11 +123,12 @@ double LinearMpc::solve_axis(Axis& axis, const Eigen::VectorXd& x0, const Eigen:
   return result.u[0];
 }
 
-AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<ReferencePoint>& reference, MpcReport* report) {
+AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<ReferencePoint>& reference,
+                                 MpcReport* report) {
   const int N = options_.horizon;
   if (static_cast<int>(reference.size()) < N + 1) {
-    throw std::invalid_argument("LinearMpc::solve needs horizon + 1 = " + std::to_string(N + 1) + " reference samples, got " +
-                                std::to_string(reference.size()));
+    throw std::invalid_argument("LinearMpc::solve needs horizon + 1 = " + std::to_string(N + 1) +
+                                " reference samples, got " + std::to_string(reference.size()));
   }
   if (report != nullptr) *report = MpcReport{};
   const double g = options_.gravity_mps2;

@@ -10,7 +10,8 @@ ReferenceTrajectory::ReferenceTrajectory(std::int64_t start_ns, std::vector<Traj
     : start_ns_(start_ns), samples_(std::move(samples)) {
   for (std::size_t i = 1; i < samples_.size(); ++i) {
     if (!(samples_[i].t > samples_[i - 1].t)) {
-      throw std::invalid_argument("ReferenceTrajectory: sample times must increase (sample " + std::to_string(i) + ")");
+      throw std::invalid_argument("ReferenceTrajectory: sample times must increase (sample " +
+                                  std::to_string(i) + ")");
     }
   }
 }
@@ -46,10 +47,12 @@ ReferencePoint ReferenceTrajectory::at(std::int64_t time_ns) const {
   return p;
 }
 
-std::vector<ReferencePoint> ReferenceTrajectory::window(std::int64_t time_ns, int horizon, double step_s) const {
+std::vector<ReferencePoint> ReferenceTrajectory::window(std::int64_t time_ns, int horizon,
+                                                        double step_s) const {
   std::vector<ReferencePoint> points;
   points.reserve(static_cast<std::size_t>(horizon) + 1);
-  for (int k = 0; k <= horizon; ++k) points.push_back(at(time_ns + static_cast<std::int64_t>(k * step_s * 1e9)));
+  for (int k = 0; k <= horizon; ++k)
+    points.push_back(at(time_ns + static_cast<std::int64_t>(k * step_s * 1e9)));
   return points;
 }
 

@@ -18,7 +18,7 @@ struct BoxQpResult {
 };
 
 BoxQpResult solve_box_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Eigen::VectorXd& lo,
-                         const Eigen::VectorXd& hi, const Eigen::VectorXd& warm_start, int max_iterations = 50,
-                         double tolerance = 1e-9);
+                         const Eigen::VectorXd& hi, const Eigen::VectorXd& warm_start,
+                         int max_iterations = 50, double tolerance = 1e-9);
 
 }  // namespace canopy::mpc

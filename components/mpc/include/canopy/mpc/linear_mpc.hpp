@@ -22,8 +22,8 @@ struct DiscreteModel {
 DiscreteModel discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double step_s);
 
 struct LinearMpcOptions {
-  int horizon = 20;                        // steps
-  double step_s = 0.05;                    // Ts [s]
+  int horizon = 20;      // steps
+  double step_s = 0.05;  // Ts [s]
   double mass_kg = 1.5;
   double gravity_mps2 = 9.81;
   double drag_per_s = 0.17;                // d = linear drag / mass
@@ -48,8 +48,8 @@ struct ReferencePoint {
 };
 
 struct VehicleState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // of S in W
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // in W
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            // of S in W
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();            // in W
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // q_WS
 };
 
@@ -86,8 +86,8 @@ class LinearMpc {
     Eigen::VectorXd lo, hi;
     Eigen::VectorXd warm;
   };
-  Axis make_axis(const Eigen::MatrixXd& A_c, const Eigen::MatrixXd& B_c, const Eigen::VectorXd& weights, double input_weight,
-                 double lo, double hi) const;
+  Axis make_axis(const Eigen::MatrixXd& A_c, const Eigen::MatrixXd& B_c, const Eigen::VectorXd& weights,
+                 double input_weight, double lo, double hi) const;
   // Inputs are penalised by their distance from `input_reference` (the feed-forward).
   double solve_axis(Axis& axis, const Eigen::VectorXd& x0, const Eigen::VectorXd& reference,
                     const Eigen::VectorXd& input_reference, MpcReport* report);
