@@ -27,7 +27,11 @@ foreach(idl ${CANOPY_IDL_FILES})
     OUTPUT ${outputs}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp} ${out}
-    COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${tmp} ${idl} > ${tmp}.log
+    # Each run with its own temporary folder (-t) and working folder: parallel runs
+    # sharing them collided on the preprocessed file (an empty parse in a clean build).
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp}/preprocess
+    COMMAND ${CMAKE_COMMAND} -E chdir ${tmp} ${FASTDDSGEN} -typeros2 -cs -replace -t ${tmp}/preprocess
+            -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${tmp} ${idl} > ${tmp}.log
     COMMAND ${CMAKE_COMMAND} -E copy ${tmp}/${type}.h ${tmp}/${type}.cxx ${tmp}/${type}PubSubTypes.h
             ${tmp}/${type}PubSubTypes.cxx ${out}/
     DEPENDS ${idl}
