@@ -1,6 +1,7 @@
 // mpc.linear        — linear MPC (Tzoumanikas et al. 2019) tracking the reference.
 // control.geometric — SE(3) geometric tracking controller (Lee et al. 2010), same ports.
-//   inputs:  reference  (canopy_msgs/msg/ReferenceUpdate, optional): odometry and anchored trajectory together
+//   inputs:  reference  (canopy_msgs/msg/ReferenceUpdate, optional): odometry and anchored trajectory
+//   together
 //            odometry   (nav_msgs/msg/Odometry, optional), trajectory (canopy_msgs/msg/Trajectory, optional):
 //                       the same from two topics, when no anchoring runs
 //   outputs: command    (canopy_msgs/msg/AttitudeThrust) at rate_hz
@@ -66,9 +67,12 @@ class ControllerComponent : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     mass_ = ctx.param("mass_kg", 1.5, "vehicle mass [kg]", Bounds::range(0.05, 50));
-    const double max_tilt = ctx.param("max_tilt_deg", 25.0, "largest commanded roll/pitch [deg]", Bounds::range(1, 60));
-    const double min_thrust = ctx.param("min_thrust_n", 2.0, "smallest commanded thrust [N]", Bounds::at_least(0));
-    const double max_thrust = ctx.param("max_thrust_n", 30.0, "largest commanded thrust [N]", Bounds::at_least(0.1));
+    const double max_tilt =
+        ctx.param("max_tilt_deg", 25.0, "largest commanded roll/pitch [deg]", Bounds::range(1, 60));
+    const double min_thrust =
+        ctx.param("min_thrust_n", 2.0, "smallest commanded thrust [N]", Bounds::at_least(0));
+    const double max_thrust =
+        ctx.param("max_thrust_n", 30.0, "largest commanded thrust [N]", Bounds::at_least(0.1));
     if (use_mpc_) {
       LinearMpcOptions& o = mpc_options_;
       o.mass_kg = mass_;
@@ -80,14 +84,19 @@ class ControllerComponent : public Component {
       o.drag_per_s = ctx.param("drag_per_s", o.drag_per_s, "linear drag / mass [1/s]", Bounds::range(0, 10));
       o.attitude_time_constant_s = ctx.param("attitude_time_constant_s", o.attitude_time_constant_s,
                                              "first-order attitude response τ [s]", Bounds::range(0.01, 2));
-      o.weight_position = ctx.param("weight.position", o.weight_position, "horizontal position error", Bounds::at_least(0));
-      o.weight_velocity = ctx.param("weight.velocity", o.weight_velocity, "horizontal velocity error", Bounds::at_least(0));
-      o.weight_attitude = ctx.param("weight.attitude", o.weight_attitude, "tilt away from its reference", Bounds::at_least(0));
-      o.weight_tilt_input = ctx.param("weight.tilt_input", o.weight_tilt_input, "tilt input away from feed-forward",
-                                      Bounds::at_least(1e-6));
+      o.weight_position =
+          ctx.param("weight.position", o.weight_position, "horizontal position error", Bounds::at_least(0));
+      o.weight_velocity =
+          ctx.param("weight.velocity", o.weight_velocity, "horizontal velocity error", Bounds::at_least(0));
+      o.weight_attitude = ctx.param("weight.attitude", o.weight_attitude, "tilt away from its reference",
+                                    Bounds::at_least(0));
+      o.weight_tilt_input = ctx.param("weight.tilt_input", o.weight_tilt_input,
+                                      "tilt input away from feed-forward", Bounds::at_least(1e-6));
       o.weight_height = ctx.param("weight.height", o.weight_height, "height error", Bounds::at_least(0));
-      o.weight_climb = ctx.param("weight.climb", o.weight_climb, "vertical velocity error", Bounds::at_least(0));
-      o.weight_thrust = ctx.param("weight.thrust", o.weight_thrust, "thrust away from feed-forward", Bounds::at_least(1e-6));
+      o.weight_climb =
+          ctx.param("weight.climb", o.weight_climb, "vertical velocity error", Bounds::at_least(0));
+      o.weight_thrust = ctx.param("weight.thrust", o.weight_thrust, "thrust away from feed-forward",
+                                  Bounds::at_least(1e-6));
     } else {
       GeometricControllerOptions& o = geometric_options_;
       o.mass_kg = mass_;
@@ -97,20 +106,25 @@ class ControllerComponent : public Component {
       o.position_gain = ctx.param("position_gain", o.position_gain, "kp [1/s^2]", Bounds::range(0.01, 100));
       o.velocity_gain = ctx.param("velocity_gain", o.velocity_gain, "kv [1/s]", Bounds::range(0.01, 100));
     }
-    stale_after_ns_ = static_cast<std::int64_t>(
-        ctx.param("stale_after_s", 0.2, "odometry older than this is not trusted [s]", Bounds::range(0.01, 10)) * 1e9);
+    stale_after_ns_ = static_cast<std::int64_t>(ctx.param("stale_after_s", 0.2,
+                                                          "odometry older than this is not trusted [s]",
+                                                          Bounds::range(0.01, 10)) *
+                                                1e9);
     const double rate = ctx.param("rate_hz", 50.0, "control rate [Hz]", Bounds::range(1, 1000));
-    command_ = ctx.publisher<canopy_msgs::msg::AttitudeThrust>("command", "attitude and thrust for the vehicle");
+    command_ =
+        ctx.publisher<canopy_msgs::msg::AttitudeThrust>("command", "attitude and thrust for the vehicle");
     ctx.subscribe<canopy_msgs::msg::ReferenceUpdate>(
         "reference", [this](const canopy_msgs::msg::ReferenceUpdate& r) { on_reference(r); },
-        SubscribeOptions{.queue_depth = 2, .required = false, .description = "odometry + anchored trajectory"});
+        SubscribeOptions{
+            .queue_depth = 2, .required = false, .description = "odometry + anchored trajectory"});
     ctx.subscribe<nav_msgs::msg::Odometry>(
         "odometry", [this](const nav_msgs::msg::Odometry& o) { on_odometry(o); },
         SubscribeOptions{.queue_depth = 2, .required = false, .description = "state estimate"});
     ctx.subscribe<canopy_msgs::msg::Trajectory>(
         "trajectory", [this](const canopy_msgs::msg::Trajectory& t) { on_trajectory(t); },
         SubscribeOptions{.queue_depth = 2, .required = false, .description = "reference trajectory"});
-    ctx.timer("control", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)), [this] { control(); });
+    ctx.timer("control", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)),
+              [this] { control(); });
   }
 
   void start() override {
@@ -159,8 +173,10 @@ class ControllerComponent : public Component {
     out.header().frame_id("W");
     const bool fresh = state_ && now - state_stamp_ns_ <= stale_after_ns_;
     if (!was_fresh_ || fresh != *was_fresh_) {  // say where we stand at the first tick and on every change
-      if (!fresh) ctx_->log().warn(state_ ? "odometry is stale: hovering" : "no odometry yet: hovering");
-      else ctx_->log().info("odometry received: tracking");
+      if (!fresh)
+        ctx_->log().warn(state_ ? "odometry is stale: hovering" : "no odometry yet: hovering");
+      else
+        ctx_->log().info("odometry received: tracking");
       was_fresh_ = fresh;
     }
     if (!fresh) {
@@ -176,7 +192,9 @@ class ControllerComponent : public Component {
     if (use_mpc_) {
       MpcReport report;
       c = mpc_->solve(*state_, reference.window(now, mpc_options_.horizon, mpc_options_.step_s), &report);
-      if (!report.converged) ctx_->log().warn("MPC QP did not converge in ", report.iterations, " iterations; using its feasible iterate");
+      if (!report.converged)
+        ctx_->log().warn("MPC QP did not converge in ", report.iterations,
+                         " iterations; using its feasible iterate");
     } else {
       c = geometric_control(geometric_options_, *state_, reference.at(now));
     }
