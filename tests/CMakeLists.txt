@@ -99,3 +99,12 @@ set_target_properties(tracking_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 
 canopy_add_test(mpc_integration_tests integration SOURCES mpc/controller_component_test.cpp LINK Eigen3::Eigen)
 add_dependencies(mpc_integration_tests canopy canopy_sim canopy_mpc canopy_estimator_reference canopy_test_components)
+
+find_package(octomap REQUIRED)
+canopy_add_test(submapper_unit_tests unit SOURCES submapper/submap_collection_test.cpp
+  LINK canopy_submapper_core canopy_sim_core ${OCTOMAP_LIBRARIES})
+target_include_directories(submapper_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+
+add_executable(submapper_bench bench/submapper_bench.cpp)
+target_link_libraries(submapper_bench PRIVATE canopy_submapper_core canopy_sim_core)
+set_target_properties(submapper_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
