@@ -108,3 +108,7 @@ target_include_directories(submapper_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE
 add_executable(submapper_bench bench/submapper_bench.cpp)
 target_link_libraries(submapper_bench PRIVATE canopy_submapper_core canopy_sim_core)
 set_target_properties(submapper_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+canopy_add_test(submapper_integration_tests integration SOURCES submapper/submapper_component_test.cpp)
+add_dependencies(submapper_integration_tests canopy canopy_sim canopy_submapper canopy_depth canopy_estimator_reference
+                 canopy_test_components)

@@ -42,6 +42,7 @@ void ComponentRuntime::bind_input(const std::string& port, Topic& topic, std::si
   });
   topic.attach(queue.get());
   inputs_.push_back({port, std::move(queue)});
+  context_->state().bound_inputs.push_back(port);
 }
 
 void ComponentRuntime::bind_output(const std::string& port, Topic& topic) {
@@ -247,6 +248,7 @@ void ComponentRuntime::restart() {
   try {
     create_instance();
     rebind_outputs();
+    for (const auto& input : inputs_) context_->state().bound_inputs.push_back(input.port);
     context_->state().services = this;
     hooks_->restarted(*this);
     instance_->start();

@@ -152,6 +152,11 @@ void Context::timer(std::string_view name, Duration period, std::function<void()
 
 bool Context::owns_clock() const { return state_->owns_clock; }
 
+bool Context::input_bound(std::string_view port) const {
+  const auto& bound = state_->bound_inputs;
+  return std::find(bound.begin(), bound.end(), port) != bound.end();
+}
+
 void Context::drive_clock(std::function<Time(Time)> step) {
   auto& s = *state_;
   s.require_configuring("drive_clock");

@@ -38,7 +38,8 @@ int main() {
   std::vector<std::uint8_t> image(static_cast<std::size_t>(cam.width) * cam.height);
   for (int i = 0; i < 12; ++i) {
     frames.emplace_back(image.size());
-    canopy::sim::render_view(world, cam, pose(0.8 * i, 0) * rig.T_SC1, {}, image.data(), frames.back().data(), 1);
+    canopy::sim::render_view(world, cam, pose(0.8 * i, 0) * rig.T_SC1, {}, image.data(), frames.back().data(),
+                             1);
   }
   for (const int stride : {1, 2, 4}) {
     canopy::submapper::SubmapperOptions options;
@@ -48,12 +49,14 @@ int main() {
     std::vector<double> ms;
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const auto start = clock::now();
-      map.integrate({cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, frames[i].data()}, pose(0.8 * i, 0), rig.T_SC1);
+      map.integrate({cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, frames[i].data()},
+                    pose(0.8 * i, 0), rig.T_SC1);
       ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
     }
-    std::printf("{\"bench\":\"integration\",\"stride\":%d,\"resolution_m\":0.1,\"max_range_m\":6.5,\"frames\":%zu,"
-                "\"p50_ms\":%.2f,\"p95_ms\":%.2f,\"submap_bytes\":%zu}\n",
-                stride, ms.size(), percentile(ms, 0.5), percentile(ms, 0.95), map.memory_bytes());
+    std::printf(
+        "{\"bench\":\"integration\",\"stride\":%d,\"resolution_m\":0.1,\"max_range_m\":6.5,\"frames\":%zu,"
+        "\"p50_ms\":%.2f,\"p95_ms\":%.2f,\"submap_bytes\":%zu}\n",
+        stride, ms.size(), percentile(ms, 0.5), percentile(ms, 0.95), map.memory_bytes());
   }
   canopy::submapper::SubmapperOptions options;
   options.keyframes_per_submap = 1;
@@ -66,7 +69,7 @@ int main() {
     map.update_poses({{k, pose(static_cast<double>(k) + 0.01 * (i % 3), 0.02)}});
     us.push_back(std::chrono::duration<double, std::micro>(clock::now() - start).count());
   }
-  std::printf("{\"bench\":\"submap_pose_update\",\"submaps\":500,\"p50_us\":%.3f,\"p99_us\":%.3f}\n", percentile(us, 0.5),
-              percentile(us, 0.99));
+  std::printf("{\"bench\":\"submap_pose_update\",\"submaps\":500,\"p50_us\":%.3f,\"p99_us\":%.3f}\n",
+              percentile(us, 0.5), percentile(us, 0.99));
   return 0;
 }

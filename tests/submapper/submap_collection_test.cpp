@@ -1,7 +1,7 @@
 #include "canopy/submapper/submap_collection.hpp"
 
-#include <octomap/OcTree.h>
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <cmath>
 #include <filesystem>
@@ -59,7 +59,8 @@ TEST(SubmapCollection, IntegratesKnownCylinders) {
   ASSERT_GT(occupied.size(), 200u);
   for (const Eigen::Vector3d& c : occupied) {
     double nearest = std::abs(c.z());  // the ground
-    for (const auto& t : forest.trees) nearest = std::min(nearest, std::abs(std::hypot(c.x() - t.x, c.y() - t.y) - t.radius));
+    for (const auto& t : forest.trees)
+      nearest = std::min(nearest, std::abs(std::hypot(c.x() - t.x, c.y() - t.y) - t.radius));
     EXPECT_LE(nearest, options.resolution_m) << c.transpose();
   }
   // Between the camera and the first trunk the space is free.
@@ -99,14 +100,17 @@ TEST(SubmapCollection, PoseUpdatesMoveOnlyTheirSubmap) {
 TEST(SubmapCollection, IntegrateBeforeAnyKeyframeIsAnError) {
   SubmapCollection map(SubmapperOptions{});
   std::vector<float> depth(4, 1.0f);
-  EXPECT_THROW(map.integrate({2, 2, 1, 1, 0.5, 0.5, depth.data()}, pose(0, 0, 0, 0), Eigen::Isometry3d::Identity()),
-               std::logic_error);
+  EXPECT_THROW(
+      map.integrate({2, 2, 1, 1, 0.5, 0.5, depth.data()}, pose(0, 0, 0, 0), Eigen::Isometry3d::Identity()),
+      std::logic_error);
 }
 
 // OctoMap itself, against its sample data: geb079.bt has 532,566 nodes in its header.
 TEST(OctoMap, ReadsTheSampleMap) {
-  const std::filesystem::path file = std::filesystem::path(CANOPY_SOURCE_DIR) / "../shared/data/octomap/geb079.bt";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "reference data not found: " << file << " (../shared/data)";
+  const std::filesystem::path file =
+      std::filesystem::path(CANOPY_SOURCE_DIR) / "../shared/data/octomap/geb079.bt";
+  if (!std::filesystem::exists(file))
+    GTEST_SKIP() << "reference data not found: " << file << " (../shared/data)";
   octomap::OcTree tree(0.1);
   ASSERT_TRUE(tree.readBinary(file.string()));
   EXPECT_EQ(tree.size(), 532566u);

@@ -4,14 +4,18 @@
 //                   simulated loop closures that re-estimate old keyframes.
 // Both are stand-ins for estimator.vislam that never look at images.
 //   inputs:  truth (nav_msgs/msg/Odometry, from sim.forest: pose of S in W, twist in S)
+//            frames (canopy_msgs/msg/StereoFrame, optional): when bound, one update per frame
+//            stamped exactly like it (truth interpolated), as a real estimator does
 //   outputs: odometry (nav_msgs/msg/Odometry) at the truth rate: the current estimate
-//            update (canopy_msgs/msg/EstimatorUpdate) at update_rate_hz: latest and changed
-//            states, new covisibility edges, loop-closure flag
+//            update (canopy_msgs/msg/EstimatorUpdate) per frame, or at update_rate_hz without
+//            frames: latest and changed states, new covisibility edges, loop-closure flag
 #include <cmath>
 
+#include <deque>
 #include "canopy/component.hpp"
 #include "canopy/estimator/reference_estimator.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
+#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/stamp.hpp"
@@ -37,6 +41,7 @@ class ReferenceEstimatorComponent : public Component {
   explicit ReferenceEstimatorComponent(bool drift) : drift_(drift) {}
 
   void configure(Context& ctx) override {
+    ctx_ = &ctx;
     ReferenceEstimatorOptions& o = options_;
     o.keyframe_distance_m = ctx.param("keyframe_distance_m", 1.0, "new keyframe after this translation [m]",
                                       Bounds::range(0.01, 100));
@@ -69,18 +74,65 @@ class ReferenceEstimatorComponent : public Component {
     ctx.subscribe<nav_msgs::msg::Odometry>(
         "truth", [this](const nav_msgs::msg::Odometry& t) { on_truth(t); },
         SubscribeOptions{.queue_depth = 100, .policy = QueuePolicy::block, .description = "ground truth"});
+    ctx.subscribe<canopy_msgs::msg::StereoFrame>(
+        "frames", [this](const canopy_msgs::msg::StereoFrame& f) { on_frame(f); },
+        SubscribeOptions{.queue_depth = 10,
+                         .policy = QueuePolicy::block,
+                         .required = false,
+                         .description = "camera frames: their stamps are the update times"});
   }
 
-  void start() override { estimator_.emplace(options_); }
+  void start() override {
+    estimator_.emplace(options_);
+    frames_bound_ = ctx_->input_bound("frames");
+  }
 
  private:
+  struct TruthSample {
+    std::int64_t stamp;
+    Eigen::Isometry3d T_WS;
+    Eigen::Vector3d v_W;
+  };
+
+  void on_frame(const canopy_msgs::msg::StereoFrame& frame) {
+    pending_frames_.push_back(msgs::from_msg(frame.header().stamp()).ns);
+    emit_frame_updates();
+  }
+
+  // Frames whose time the truth has passed: the update at exactly their stamp.
+  void emit_frame_updates() {
+    while (!pending_frames_.empty() && last_ && previous_ && pending_frames_.front() <= last_->stamp) {
+      const std::int64_t stamp = pending_frames_.front();
+      pending_frames_.pop_front();
+      if (stamp < previous_->stamp) continue;  // older than what we keep: cannot be interpolated
+      const double w = last_->stamp == previous_->stamp
+                           ? 1.0
+                           : static_cast<double>(stamp - previous_->stamp) /
+                                 static_cast<double>(last_->stamp - previous_->stamp);
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.linear() = Eigen::Quaterniond(previous_->T_WS.linear())
+                       .slerp(w, Eigen::Quaterniond(last_->T_WS.linear()))
+                       .toRotationMatrix();
+      T.translation() = (1 - w) * previous_->T_WS.translation() + w * last_->T_WS.translation();
+      const Eigen::Vector3d v = (1 - w) * previous_->v_W + w * last_->v_W;
+      std_msgs::msg::Header header;
+      header.stamp(msgs::to_msg(Time{stamp}));
+      header.frame_id("W");
+      publish_update(estimator_->update(stamp, T, v), header);
+    }
+  }
+
   void on_truth(const nav_msgs::msg::Odometry& truth) {
     const Eigen::Isometry3d T_WS = msgs::to_eigen(truth.pose().pose());
     const Eigen::Vector3d v_W = T_WS.linear() * msgs::to_eigen(truth.twist().twist().linear());
     const std::int64_t stamp = msgs::from_msg(truth.header().stamp()).ns;
-    if (stamp >= next_update_ns_) {
+    previous_ = last_;
+    last_ = TruthSample{stamp, T_WS, v_W};
+    if (frames_bound_) {
+      emit_frame_updates();
+    } else if (stamp >= next_update_ns_) {
       next_update_ns_ = (stamp / update_period_ns_ + 1) * update_period_ns_;
-      publish_update(estimator_->update(stamp, T_WS, v_W), truth);
+      publish_update(estimator_->update(stamp, T_WS, v_W), truth.header());
     }
     nav_msgs::msg::Odometry estimate = truth;
     const Eigen::Isometry3d T_est = estimator_->estimate(T_WS);
@@ -90,9 +142,9 @@ class ReferenceEstimatorComponent : public Component {
     odometry_.publish(std::move(estimate));
   }
 
-  void publish_update(const EstimateUpdate& u, const nav_msgs::msg::Odometry& truth) {
+  void publish_update(const EstimateUpdate& u, const std_msgs::msg::Header& header) {
     canopy_msgs::msg::EstimatorUpdate m;
-    m.header(truth.header());
+    m.header(header);
     m.latest(state_message(u.latest));
     for (const auto& s : u.changed) m.changed_states().push_back(state_message(s));
     for (const auto& e : u.new_edges) {
@@ -109,10 +161,14 @@ class ReferenceEstimatorComponent : public Component {
   }
 
   const bool drift_;
+  Context* ctx_ = nullptr;
   ReferenceEstimatorOptions options_;
   std::optional<ReferenceEstimator> estimator_;
   std::int64_t update_period_ns_ = 66'666'667;
   std::int64_t next_update_ns_ = 0;
+  bool frames_bound_ = false;
+  std::deque<std::int64_t> pending_frames_;
+  std::optional<TruthSample> previous_, last_;
   Publisher<nav_msgs::msg::Odometry> odometry_;
   Publisher<canopy_msgs::msg::EstimatorUpdate> update_;
 };

@@ -43,7 +43,8 @@ SubmapCollection::SubmapCollection(const SubmapperOptions& options) : options_(o
 
 SubmapCollection::~SubmapCollection() = default;
 
-std::optional<std::size_t> SubmapCollection::add_keyframe(std::uint64_t state_id, const Eigen::Isometry3d& T_WS) {
+std::optional<std::size_t> SubmapCollection::add_keyframe(std::uint64_t state_id,
+                                                          const Eigen::Isometry3d& T_WS) {
   const bool starts_submap = keyframes_ % static_cast<std::uint64_t>(options_.keyframes_per_submap) == 0;
   ++keyframes_;
   if (!starts_submap) return std::nullopt;
@@ -57,8 +58,9 @@ std::vector<std::size_t> SubmapCollection::update_poses(
   // Anchors are keyframe ids in increasing order: a binary search per changed state.
   std::vector<std::size_t> moved;
   for (const auto& [state, T_WS] : changed) {
-    const auto it = std::lower_bound(submaps_.begin(), submaps_.end(), state,
-                                     [](const std::unique_ptr<Submap>& s, std::uint64_t id) { return s->anchor_state < id; });
+    const auto it = std::lower_bound(
+        submaps_.begin(), submaps_.end(), state,
+        [](const std::unique_ptr<Submap>& s, std::uint64_t id) { return s->anchor_state < id; });
     if (it == submaps_.end() || (*it)->anchor_state != state) continue;
     (*it)->T_WK = T_WS;
     moved.push_back(static_cast<std::size_t>(it - submaps_.begin()));
@@ -87,9 +89,10 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
       cloud.push_back(static_cast<float>(p_K.x()), static_cast<float>(p_K.y()), static_cast<float>(p_K.z()));
     }
   }
-  submap.tree.insertPointCloud(cloud, octomap::point3d(static_cast<float>(t.x()), static_cast<float>(t.y()),
-                                                       static_cast<float>(t.z())),
-                               options_.max_range_m, false, options_.discretize);
+  submap.tree.insertPointCloud(
+      cloud,
+      octomap::point3d(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z())),
+      options_.max_range_m, false, options_.discretize);
   ++submap.version;
   return {cloud.size(), submaps_.size() - 1};
 }

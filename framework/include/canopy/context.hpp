@@ -76,6 +76,10 @@ class Context {
   // Calls `callback` every `period` of graph time, first at now() + period.
   void timer(std::string_view name, Duration period, std::function<void()> callback);
 
+  // True when the graph binds input `port` to a topic (known from start() on; optional
+  // inputs may be left unbound).
+  bool input_bound(std::string_view port) const;
+
   // True when the graph marks this instance `owns_clock: true`.
   bool owns_clock() const;
   // The clock owner's step: called with the current sim time, returns the time of

@@ -19,9 +19,9 @@ namespace canopy::submapper {
 
 struct SubmapperOptions {
   double resolution_m = 0.1;
-  double max_range_m = 6.5;      // the paper's mapping range; farther depth is not integrated
-  int pixel_stride = 1;          // integrate every n-th pixel in both directions
-  bool discretize = true;        // OctoMap's insertPointCloud(..., discretize): one ray per end voxel
+  double max_range_m = 6.5;       // the paper's mapping range; farther depth is not integrated
+  int pixel_stride = 1;           // integrate every n-th pixel in both directions
+  bool discretize = true;         // OctoMap's insertPointCloud(..., discretize): one ray per end voxel
   int keyframes_per_submap = 10;  // a new submap every n keyframes; the previous one is frozen
   bool IsValid(std::string* error) const;
 };
@@ -35,8 +35,8 @@ struct DepthImage {
 };
 
 struct IntegrationReport {
-  std::size_t points = 0;        // depth pixels integrated (valid, in range)
-  std::size_t submap = 0;        // index of the submap they went into
+  std::size_t points = 0;  // depth pixels integrated (valid, in range)
+  std::size_t submap = 0;  // index of the submap they went into
 };
 
 struct AlignedBox {
@@ -58,10 +58,12 @@ class SubmapCollection {
   // Returns the index of a submap it created, if any.
   std::optional<std::size_t> add_keyframe(std::uint64_t state_id, const Eigen::Isometry3d& T_WS);
   // Re-estimated states: submaps anchored to them move. Returns the indices moved.
-  std::vector<std::size_t> update_poses(const std::vector<std::pair<std::uint64_t, Eigen::Isometry3d>>& changed);
+  std::vector<std::size_t> update_poses(
+      const std::vector<std::pair<std::uint64_t, Eigen::Isometry3d>>& changed);
   // Integrates a depth frame taken at T_WS (camera at T_SC on the body) into the active submap.
   // Throws std::logic_error when no keyframe has created a submap yet.
-  IntegrationReport integrate(const DepthImage& image, const Eigen::Isometry3d& T_WS, const Eigen::Isometry3d& T_SC);
+  IntegrationReport integrate(const DepthImage& image, const Eigen::Isometry3d& T_WS,
+                              const Eigen::Isometry3d& T_SC);
 
   std::size_t size() const;
   std::uint64_t id(std::size_t submap) const;

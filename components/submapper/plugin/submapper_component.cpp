@@ -1,0 +1,179 @@
+// submapper.octomap — keyframe-anchored OctoMap submaps (Section III-E of the paper).
+//   inputs:  depth  (sensor_msgs/msg/Image, 32FC1 metres, NaN invalid)
+//            update (canopy_msgs/msg/EstimatorUpdate): keyframes and re-estimated states
+//   outputs: submaps (canopy_msgs/msg/Submap): the active submap at publish_rate_hz when it
+//            changed, each frozen submap once; octree as octomap_msgs binary data
+//            poses   (canopy_msgs/msg/SubmapPoses) whenever an update moves a submap
+// A depth frame is integrated with the estimator state of exactly its stamp; frames
+// wait for that state and are dropped (counted, logged) after state_timeout_s.
+#include <deque>
+#include <map>
+
+#include "canopy/component.hpp"
+#include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
+#include "canopy/msgs/canopy_msgs/Submap.hpp"
+#include "canopy/msgs/canopy_msgs/SubmapPoses.hpp"
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/image_view.hpp"
+#include "canopy/msgs/sensor_msgs/Image.hpp"
+#include "canopy/msgs/stamp.hpp"
+#include "canopy/submapper/submap_collection.hpp"
+
+namespace canopy::submapper {
+
+class SubmapperComponent final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    options_.resolution_m = ctx.param("resolution_m", 0.1, "voxel size [m]", Bounds::range(0.01, 2));
+    options_.max_range_m = ctx.param("max_range_m", 6.5, "farthest depth integrated [m]", Bounds::range(0.1, 100));
+    options_.pixel_stride = ctx.param<int>("pixel_stride", 1, "integrate every n-th pixel", Bounds::range(1, 64));
+    options_.keyframes_per_submap =
+        ctx.param<int>("keyframes_per_submap", 10, "a new submap every n keyframes", Bounds::range(1, 100000));
+    focal_px_ = ctx.param("camera.focal_px", 380.0, "depth camera focal length [px] (centre: the image centre)",
+                          Bounds::range(1, 10000));
+    const auto t = ctx.param("camera.t_SC", std::vector<double>{0.10, 0.0475, 0.0},
+                             "camera position in the body frame S [m] (looking along S's x axis)");
+    if (t.size() != 3) throw std::invalid_argument("parameter camera.t_SC needs 3 values, got " + std::to_string(t.size()));
+    T_SC_.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    T_SC_.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    state_timeout_ns_ = static_cast<std::int64_t>(
+        ctx.param("state_timeout_s", 1.0, "drop a depth frame whose state has not come by then [s]", Bounds::range(0.01, 60)) *
+        1e9);
+    const double rate = ctx.param("publish_rate_hz", 2.0, "republish the active submap this often [Hz]",
+                                  Bounds::range(0.01, 100));
+    submaps_out_ = ctx.publisher<canopy_msgs::msg::Submap>("submaps", "submap snapshots");
+    poses_out_ = ctx.publisher<canopy_msgs::msg::SubmapPoses>("poses", "poses of all submaps");
+    ctx.subscribe<sensor_msgs::msg::Image>(
+        "depth", [this](const std::shared_ptr<const sensor_msgs::msg::Image>& d) { on_depth(d); },
+        SubscribeOptions{.queue_depth = 10, .description = "depth frames (32FC1)"});
+    ctx.subscribe<canopy_msgs::msg::EstimatorUpdate>(
+        "update", [this](const canopy_msgs::msg::EstimatorUpdate& u) { on_update(u); },
+        SubscribeOptions{.queue_depth = 50, .policy = QueuePolicy::block, .description = "estimator updates"});
+    ctx.timer("publish", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)), [this] { publish_active(); });
+  }
+
+  void start() override { map_.emplace(options_); }
+
+  void stop() override {
+    if (map_) {
+      ctx_->log().info(map_->size(), " submaps, ", map_->memory_bytes(), " bytes; ", integrated_, " frames integrated, ",
+                       dropped_, " dropped without a state");
+    }
+  }
+
+ private:
+  void on_depth(const std::shared_ptr<const sensor_msgs::msg::Image>& depth) {
+    const msgs::ImageView<float> view(*depth, "32FC1");  // throws, with the reason, on a malformed image
+    pending_.push_back(depth);
+    integrate_pending();
+  }
+
+  void on_update(const canopy_msgs::msg::EstimatorUpdate& update) {
+    std::vector<std::pair<std::uint64_t, Eigen::Isometry3d>> changed;
+    for (const auto& s : update.changed_states()) {
+      const Eigen::Isometry3d T_WS = msgs::to_eigen(s.pose());
+      states_[msgs::from_msg(s.stamp()).ns] = T_WS;
+      changed.emplace_back(s.id(), T_WS);
+      if (s.keyframe() && (!last_keyframe_ || s.id() > *last_keyframe_)) {
+        last_keyframe_ = s.id();
+        if (const auto created = map_->add_keyframe(s.id(), T_WS); created && *created > 0) {
+          publish_submap(*created - 1, update.header().stamp());  // the previous one is now frozen: once
+        }
+      }
+    }
+    if (!map_->update_poses(changed).empty()) publish_poses(update.header().stamp());
+    while (states_.size() > 500) states_.erase(states_.begin());  // recent states suffice for matching
+    integrate_pending();
+  }
+
+  void integrate_pending() {
+    const std::int64_t newest_state = states_.empty() ? 0 : states_.rbegin()->first;
+    while (!pending_.empty()) {
+      const auto& depth = pending_.front();
+      const std::int64_t stamp = msgs::from_msg(depth->header().stamp()).ns;
+      const auto state = states_.find(stamp);
+      if (state != states_.end() && map_->size() > 0) {
+        const msgs::ImageView<float> view(*depth, "32FC1");
+        const DepthImage image{static_cast<int>(view.width()), static_cast<int>(view.height()), focal_px_, focal_px_,
+                               (view.width() - 1) / 2.0, (view.height() - 1) / 2.0, view.row(0).data()};
+        if (depth->step() == depth->width() * 4) {
+          map_->integrate(image, state->second, T_SC_);
+          ++integrated_;
+        } else {
+          ctx_->log().warn("skipped a depth frame with padded rows (step ", depth->step(), ")");
+        }
+      } else if (newest_state - stamp <= state_timeout_ns_ || states_.empty()) {
+        return;  // its state may still come
+      } else if (++dropped_ <= 3 || dropped_ % 100 == 0) {
+        ctx_->log().warn("dropped the depth frame of ", to_string(Time{stamp}), ": no estimator state with its stamp (",
+                         dropped_, " dropped so far)");
+      }
+      pending_.pop_front();
+    }
+  }
+
+  canopy_msgs::msg::Submap submap_message(std::size_t i, const builtin_interfaces::msg::Time& stamp) const {
+    canopy_msgs::msg::Submap m;
+    m.header().stamp(stamp);
+    m.header().frame_id("W");
+    m.id(map_->id(i));
+    m.anchor_state_id(map_->anchor_state(i));
+    m.pose(msgs::to_pose(map_->T_WK(i)));
+    m.version(map_->version(i));
+    m.frozen(map_->frozen(i));
+    m.octomap().header(m.header());
+    m.octomap().binary(true);
+    m.octomap().id("OcTree");
+    m.octomap().resolution(options_.resolution_m);
+    const std::string data = map_->binary(i);
+    m.octomap().data(std::vector<std::int8_t>(data.begin(), data.end()));
+    return m;
+  }
+
+  void publish_submap(std::size_t i, const builtin_interfaces::msg::Time& stamp) {
+    submaps_out_.publish(submap_message(i, stamp));
+    published_version_[i] = map_->version(i);
+  }
+
+  void publish_active() {
+    if (!map_ || map_->size() == 0 || !submaps_out_.has_subscribers()) return;
+    const std::size_t active = map_->size() - 1;
+    if (published_version_.contains(active) && published_version_[active] == map_->version(active)) return;
+    publish_submap(active, msgs::to_msg(ctx_->now()));
+  }
+
+  void publish_poses(const builtin_interfaces::msg::Time& stamp) {
+    canopy_msgs::msg::SubmapPoses m;
+    m.header().stamp(stamp);
+    m.header().frame_id("W");
+    for (std::size_t i = 0; i < map_->size(); ++i) {
+      canopy_msgs::msg::SubmapPose p;
+      p.id(map_->id(i));
+      p.anchor_state_id(map_->anchor_state(i));
+      p.pose(msgs::to_pose(map_->T_WK(i)));
+      p.version(map_->version(i));
+      m.submaps().push_back(p);
+    }
+    poses_out_.publish(std::move(m));
+  }
+
+  Context* ctx_ = nullptr;
+  SubmapperOptions options_;
+  double focal_px_ = 380;
+  Eigen::Isometry3d T_SC_ = Eigen::Isometry3d::Identity();
+  std::int64_t state_timeout_ns_ = 1'000'000'000;
+  std::optional<SubmapCollection> map_;
+  std::map<std::int64_t, Eigen::Isometry3d> states_;  // recent estimator states by stamp
+  std::deque<std::shared_ptr<const sensor_msgs::msg::Image>> pending_;
+  std::optional<std::uint64_t> last_keyframe_;
+  std::map<std::size_t, std::uint32_t> published_version_;
+  std::uint64_t integrated_ = 0, dropped_ = 0;
+  Publisher<canopy_msgs::msg::Submap> submaps_out_;
+  Publisher<canopy_msgs::msg::SubmapPoses> poses_out_;
+};
+
+}  // namespace canopy::submapper
+
+CANOPY_REGISTER_COMPONENT(canopy::submapper::SubmapperComponent, "submapper.octomap",
+                          "Keyframe-anchored OctoMap occupancy submaps that follow SLAM re-estimation");
