@@ -42,7 +42,8 @@ TEST(Submapper, IntegratesEveryFrameWithItsState) {
   test::TempDir dir;
   const auto r = test::run_canopy({"run", dir.write("map.yaml", graph(true))});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.err, ContainsRegex("submapper: [2-9][0-9]* submaps, [0-9]+ bytes; 60 frames integrated, 0 dropped"));
+  EXPECT_THAT(r.err,
+              ContainsRegex("submapper: [2-9][0-9]* submaps, [0-9]+ bytes; 60 frames integrated, 0 dropped"));
   EXPECT_THAT(r.err, ContainsRegex("/map/submaps +[1-9]"));
   EXPECT_THAT(r.err, ContainsRegex("/map/submap_poses +[1-9]"));
 }

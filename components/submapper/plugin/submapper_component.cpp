@@ -26,19 +26,24 @@ class SubmapperComponent final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     options_.resolution_m = ctx.param("resolution_m", 0.1, "voxel size [m]", Bounds::range(0.01, 2));
-    options_.max_range_m = ctx.param("max_range_m", 6.5, "farthest depth integrated [m]", Bounds::range(0.1, 100));
-    options_.pixel_stride = ctx.param<int>("pixel_stride", 1, "integrate every n-th pixel", Bounds::range(1, 64));
-    options_.keyframes_per_submap =
-        ctx.param<int>("keyframes_per_submap", 10, "a new submap every n keyframes", Bounds::range(1, 100000));
-    focal_px_ = ctx.param("camera.focal_px", 380.0, "depth camera focal length [px] (centre: the image centre)",
-                          Bounds::range(1, 10000));
+    options_.max_range_m =
+        ctx.param("max_range_m", 6.5, "farthest depth integrated [m]", Bounds::range(0.1, 100));
+    options_.pixel_stride =
+        ctx.param<int>("pixel_stride", 1, "integrate every n-th pixel", Bounds::range(1, 64));
+    options_.keyframes_per_submap = ctx.param<int>(
+        "keyframes_per_submap", 10, "a new submap every n keyframes", Bounds::range(1, 100000));
+    focal_px_ =
+        ctx.param("camera.focal_px", 380.0, "depth camera focal length [px] (centre: the image centre)",
+                  Bounds::range(1, 10000));
     const auto t = ctx.param("camera.t_SC", std::vector<double>{0.10, 0.0475, 0.0},
                              "camera position in the body frame S [m] (looking along S's x axis)");
-    if (t.size() != 3) throw std::invalid_argument("parameter camera.t_SC needs 3 values, got " + std::to_string(t.size()));
+    if (t.size() != 3)
+      throw std::invalid_argument("parameter camera.t_SC needs 3 values, got " + std::to_string(t.size()));
     T_SC_.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
     T_SC_.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
     state_timeout_ns_ = static_cast<std::int64_t>(
-        ctx.param("state_timeout_s", 1.0, "drop a depth frame whose state has not come by then [s]", Bounds::range(0.01, 60)) *
+        ctx.param("state_timeout_s", 1.0, "drop a depth frame whose state has not come by then [s]",
+                  Bounds::range(0.01, 60)) *
         1e9);
     const double rate = ctx.param("publish_rate_hz", 2.0, "republish the active submap this often [Hz]",
                                   Bounds::range(0.01, 100));
@@ -49,16 +54,18 @@ class SubmapperComponent final : public Component {
         SubscribeOptions{.queue_depth = 10, .description = "depth frames (32FC1)"});
     ctx.subscribe<canopy_msgs::msg::EstimatorUpdate>(
         "update", [this](const canopy_msgs::msg::EstimatorUpdate& u) { on_update(u); },
-        SubscribeOptions{.queue_depth = 50, .policy = QueuePolicy::block, .description = "estimator updates"});
-    ctx.timer("publish", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)), [this] { publish_active(); });
+        SubscribeOptions{
+            .queue_depth = 50, .policy = QueuePolicy::block, .description = "estimator updates"});
+    ctx.timer("publish", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)),
+              [this] { publish_active(); });
   }
 
   void start() override { map_.emplace(options_); }
 
   void stop() override {
     if (map_) {
-      ctx_->log().info(map_->size(), " submaps, ", map_->memory_bytes(), " bytes; ", integrated_, " frames integrated, ",
-                       dropped_, " dropped without a state");
+      ctx_->log().info(map_->size(), " submaps, ", map_->memory_bytes(), " bytes; ", integrated_,
+                       " frames integrated, ", dropped_, " dropped without a state");
     }
   }
 
@@ -95,8 +102,9 @@ class SubmapperComponent final : public Component {
       const auto state = states_.find(stamp);
       if (state != states_.end() && map_->size() > 0) {
         const msgs::ImageView<float> view(*depth, "32FC1");
-        const DepthImage image{static_cast<int>(view.width()), static_cast<int>(view.height()), focal_px_, focal_px_,
-                               (view.width() - 1) / 2.0, (view.height() - 1) / 2.0, view.row(0).data()};
+        const DepthImage image{
+            static_cast<int>(view.width()), static_cast<int>(view.height()), focal_px_,         focal_px_,
+            (view.width() - 1) / 2.0,       (view.height() - 1) / 2.0,       view.row(0).data()};
         if (depth->step() == depth->width() * 4) {
           map_->integrate(image, state->second, T_SC_);
           ++integrated_;
@@ -106,8 +114,8 @@ class SubmapperComponent final : public Component {
       } else if (newest_state - stamp <= state_timeout_ns_ || states_.empty()) {
         return;  // its state may still come
       } else if (++dropped_ <= 3 || dropped_ % 100 == 0) {
-        ctx_->log().warn("dropped the depth frame of ", to_string(Time{stamp}), ": no estimator state with its stamp (",
-                         dropped_, " dropped so far)");
+        ctx_->log().warn("dropped the depth frame of ", to_string(Time{stamp}),
+                         ": no estimator state with its stamp (", dropped_, " dropped so far)");
       }
       pending_.pop_front();
     }
