@@ -40,12 +40,16 @@ components:
 
 TEST(Submapper, IntegratesEveryFrameWithItsState) {
   test::TempDir dir;
-  const auto r = test::run_canopy({"run", dir.write("map.yaml", graph(true))});
+  const std::string mesh = (dir.path() / "map.ply").string();
+  const auto r =
+      test::run_canopy({"run", dir.write("map.yaml", graph(true)), "--set", "submapper.export_mesh=" + mesh});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err,
               ContainsRegex("submapper: [2-9][0-9]* submaps, [0-9]+ bytes; 60 frames integrated, 0 dropped"));
   EXPECT_THAT(r.err, ContainsRegex("/map/submaps +[1-9]"));
   EXPECT_THAT(r.err, ContainsRegex("/map/submap_poses +[1-9]"));
+  EXPECT_THAT(r.err, ContainsRegex("wrote [1-9][0-9]* triangles to "));
+  EXPECT_TRUE(dir.read("map.ply").starts_with("ply\nformat ascii 1.0\n"));
 }
 
 TEST(Submapper, FramesWithoutAStateAreDroppedAndCounted) {

@@ -4,9 +4,12 @@
 //   outputs: submaps (canopy_msgs/msg/Submap): the active submap at publish_rate_hz when it
 //            changed, each frozen submap once; octree as octomap_msgs binary data
 //            poses   (canopy_msgs/msg/SubmapPoses) whenever an update moves a submap
+// At stop it can write the merged mesh of all submaps (export_mesh), each placed by
+// its keyframe's latest pose.
 // A depth frame is integrated with the estimator state of exactly its stamp; frames
 // wait for that state and are dropped (counted, logged) after state_timeout_s.
 #include <deque>
+#include <fstream>
 #include <map>
 
 #include "canopy/component.hpp"
@@ -45,6 +48,8 @@ class SubmapperComponent final : public Component {
         ctx.param("state_timeout_s", 1.0, "drop a depth frame whose state has not come by then [s]",
                   Bounds::range(0.01, 60)) *
         1e9);
+    export_mesh_ =
+        ctx.param("export_mesh", "", "write the merged mesh of all submaps (PLY) here at stop ('' = don't)");
     const double rate = ctx.param("publish_rate_hz", 2.0, "republish the active submap this often [Hz]",
                                   Bounds::range(0.01, 100));
     submaps_out_ = ctx.publisher<canopy_msgs::msg::Submap>("submaps", "submap snapshots");
@@ -63,6 +68,7 @@ class SubmapperComponent final : public Component {
   void start() override { map_.emplace(options_); }
 
   void stop() override {
+    if (map_ && !export_mesh_.empty()) write_mesh();
     if (map_) {
       ctx_->log().info(map_->size(), " submaps, ", map_->memory_bytes(), " bytes; ", integrated_,
                        " frames integrated, ", dropped_, " dropped without a state");
@@ -166,7 +172,23 @@ class SubmapperComponent final : public Component {
     poses_out_.publish(std::move(m));
   }
 
+  void write_mesh() {
+    TriangleMesh merged;
+    for (std::size_t i = 0; i < map_->size(); ++i) {
+      const TriangleMesh m = map_->mesh_W(i);
+      merged.vertices.insert(merged.vertices.end(), m.vertices.begin(), m.vertices.end());
+    }
+    std::ofstream out(export_mesh_);
+    out << mesh_ply(merged);
+    if (!out) {
+      ctx_->log().error("cannot write the mesh to '", export_mesh_, "' (parameter export_mesh)");
+      return;
+    }
+    ctx_->log().info("wrote ", merged.triangles(), " triangles to ", export_mesh_);
+  }
+
   Context* ctx_ = nullptr;
+  std::string export_mesh_;
   SubmapperOptions options_;
   double focal_px_ = 380;
   Eigen::Isometry3d T_SC_ = Eigen::Isometry3d::Identity();

@@ -39,6 +39,15 @@ struct IntegrationReport {
   std::size_t submap = 0;  // index of the submap they went into
 };
 
+// A triangle soup (each triangle its own three vertices), in W.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;  // 3 per triangle
+  std::size_t triangles() const { return vertices.size() / 3; }
+};
+
+// ASCII PLY of a triangle soup (merge submaps by appending their vertices).
+std::string mesh_ply(const TriangleMesh& mesh);
+
 struct AlignedBox {
   Eigen::Vector3d min, max;  // in W
 };
@@ -83,6 +92,12 @@ class SubmapCollection {
   std::size_t memory_bytes() const;
   // OctoMap's binary stream (octomap_msgs' binary Octomap data).
   std::string binary(std::size_t submap) const;
+  // The occupancy surface of a submap, through the centres of its occupied voxels,
+  // by marching tetrahedra over the voxel-centre lattice (six tetrahedra per cube: the
+  // marching-cubes idea without its 256-case table), where observed free space meets
+  // observed occupied space (nothing is made next to unobserved space).
+  // Placed with the submap's current T_WK, so it follows re-estimation.
+  TriangleMesh mesh_W(std::size_t submap) const;
 
  private:
   struct Submap;
