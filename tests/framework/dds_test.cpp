@@ -96,6 +96,24 @@ TEST(DdsBridge, DropsInvalidSamples) {
   EXPECT_EQ(dir.read("out.csv"), "stamp_ns,value\n0,1\n0,2\n0,3\n");
 }
 
+// QoS defaults follow ROS 2; submap snapshots stay available to late subscribers.
+TEST(DdsSettings, DefaultQosByType) {
+  const TopicQos imu = default_qos_for_type("sensor_msgs/msg/Imu");
+  EXPECT_EQ(imu.reliability, Reliability::best_effort);
+  EXPECT_EQ(imu.depth, 5u);
+  const TopicQos text = default_qos_for_type("std_msgs/msg/String");
+  EXPECT_EQ(text.reliability, Reliability::reliable);
+  EXPECT_EQ(text.depth, 10u);
+  EXPECT_EQ(text.durability, Durability::volatile_);
+  const TopicQos submap = default_qos_for_type("canopy_msgs/msg/Submap");
+  EXPECT_EQ(submap.durability, Durability::transient_local);
+  EXPECT_EQ(submap.depth, 100u);
+  DdsSettings settings;
+  settings.qos["/imu"] = TopicQosOverride{std::nullopt, 2, std::nullopt};
+  EXPECT_EQ(settings.qos_for("/imu", "sensor_msgs/msg/Imu").depth, 2u);
+  EXPECT_EQ(settings.qos_for("/imu", "sensor_msgs/msg/Imu").reliability, Reliability::best_effort);  // kept
+}
+
 // A graph type that cannot go over DDS is refused before anything runs.
 TEST(DdsBridge, CrossProcessTopicsNeedCatalogTypes) {
   test::TempDir dir;

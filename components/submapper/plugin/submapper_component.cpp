@@ -4,6 +4,8 @@
 //   outputs: submaps (canopy_msgs/msg/Submap): the active submap at publish_rate_hz when it
 //            changed, each frozen submap once; octree as octomap_msgs binary data
 //            poses   (canopy_msgs/msg/SubmapPoses) whenever an update moves a submap
+//            cloud   (sensor_msgs/msg/PointCloud2) occupied voxel centres of all submaps in W,
+//                    with the active submap's snapshots, for viewers
 // At stop it can write the merged mesh of all submaps (export_mesh), each placed by
 // its keyframe's latest pose.
 // A depth frame is integrated with the estimator state of exactly its stamp; frames
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <map>
 
+#include <cstring>
 #include "canopy/component.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/Submap.hpp"
@@ -19,6 +22,7 @@
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/image_view.hpp"
 #include "canopy/msgs/sensor_msgs/Image.hpp"
+#include "canopy/msgs/sensor_msgs/PointCloud2.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/submapper/submap_collection.hpp"
 
@@ -54,6 +58,8 @@ class SubmapperComponent final : public Component {
                                   Bounds::range(0.01, 100));
     submaps_out_ = ctx.publisher<canopy_msgs::msg::Submap>("submaps", "submap snapshots");
     poses_out_ = ctx.publisher<canopy_msgs::msg::SubmapPoses>("poses", "poses of all submaps");
+    cloud_out_ = ctx.publisher<sensor_msgs::msg::PointCloud2>(
+        "cloud", "occupied voxel centres in W (x, y, z float32)");
     ctx.subscribe<sensor_msgs::msg::Image>(
         "depth", [this](const std::shared_ptr<const sensor_msgs::msg::Image>& d) { on_depth(d); },
         SubscribeOptions{.queue_depth = 10, .description = "depth frames (32FC1)"});
@@ -151,10 +157,42 @@ class SubmapperComponent final : public Component {
   }
 
   void publish_active() {
-    if (!map_ || map_->size() == 0 || !submaps_out_.has_subscribers()) return;
+    if (!map_ || map_->size() == 0) return;
     const std::size_t active = map_->size() - 1;
     if (published_version_.contains(active) && published_version_[active] == map_->version(active)) return;
-    publish_submap(active, msgs::to_msg(ctx_->now()));
+    published_version_[active] = map_->version(active);
+    const auto stamp = msgs::to_msg(ctx_->now());
+    if (submaps_out_.has_subscribers()) publish_submap(active, stamp);
+    if (cloud_out_.has_subscribers()) publish_cloud(stamp);
+  }
+
+  void publish_cloud(const builtin_interfaces::msg::Time& stamp) {
+    std::vector<float> xyz;
+    for (std::size_t i = 0; i < map_->size(); ++i) {
+      for (const Eigen::Vector3d& c : map_->occupied_voxels_W(i)) {
+        xyz.insert(xyz.end(),
+                   {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+      }
+    }
+    sensor_msgs::msg::PointCloud2 cloud;
+    cloud.header().stamp(stamp);
+    cloud.header().frame_id("W");
+    cloud.height(1);
+    cloud.width(static_cast<std::uint32_t>(xyz.size() / 3));
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      sensor_msgs::msg::PointField field;
+      field.name(std::string(1, static_cast<char>('x' + k)));
+      field.offset(4 * k);
+      field.datatype(7);  // FLOAT32
+      field.count(1);
+      cloud.fields().push_back(field);
+    }
+    cloud.point_step(12);
+    cloud.row_step(12 * cloud.width());
+    cloud.is_dense(true);
+    cloud.data().resize(xyz.size() * sizeof(float));
+    std::memcpy(cloud.data().data(), xyz.data(), cloud.data().size());
+    cloud_out_.publish(std::move(cloud));
   }
 
   void publish_poses(const builtin_interfaces::msg::Time& stamp) {
@@ -201,6 +239,7 @@ class SubmapperComponent final : public Component {
   std::uint64_t integrated_ = 0, dropped_ = 0;
   Publisher<canopy_msgs::msg::Submap> submaps_out_;
   Publisher<canopy_msgs::msg::SubmapPoses> poses_out_;
+  Publisher<sensor_msgs::msg::PointCloud2> cloud_out_;
 };
 
 }  // namespace canopy::submapper

@@ -30,6 +30,9 @@ TopicQos default_qos_for_type(const std::string& type) {
       "sensor_msgs/msg/Image",       "sensor_msgs/msg/CompressedImage", "sensor_msgs/msg/Imu",
       "sensor_msgs/msg/PointCloud2", "sensor_msgs/msg/CameraInfo",      "canopy_msgs/msg/StereoFrame"};
   if (sensor_types.contains(type)) return TopicQos{Reliability::best_effort, 5, Durability::volatile_};
+  // Submap snapshots: late subscribers (another process, a viewer) rebuild the whole map.
+  if (type == "canopy_msgs/msg/Submap")
+    return TopicQos{Reliability::reliable, 100, Durability::transient_local};
   return TopicQos{};
 }
 

@@ -34,7 +34,8 @@ struct TopicQosOverride {
   std::optional<Durability> durability;
 };
 
-// ROS 2's defaults: reliable, keep last 10, volatile; sensor data best effort, depth 5.
+// ROS 2's defaults: reliable, keep last 10, volatile; sensor data best effort, depth 5;
+// submap snapshots reliable, transient local, depth 100.
 TopicQos default_qos_for_type(const std::string& type);
 
 struct DdsSettings {
