@@ -2,7 +2,10 @@
 //   integration: one 640×480 simulator depth frame into a 0.1 m submap, 6.5 m range,
 //                discretize on, at pixel strides 1, 2, 4 (median and p95 over frames
 //                along a straight flight through the default forest);
-//   submap_pose_update: moving one of 500 submaps after a re-estimation.
+//   submap_pose_update: moving one of 500 submaps after a re-estimation;
+//   map_memory: a 500 m lawnmower through the default forest (320×240 depth every metre,
+//               a keyframe per metre, a submap per 10 keyframes) in submaps vs the same
+//               frames in one monolithic octree, at 0.1 m.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -71,5 +74,35 @@ int main() {
   }
   std::printf("{\"bench\":\"submap_pose_update\",\"submaps\":500,\"p50_us\":%.3f,\"p99_us\":%.3f}\n",
               percentile(us, 0.5), percentile(us, 0.99));
+
+  // Lawnmower legs along x at y = -20, -16, …, 100 m each, facing the direction of travel.
+  const canopy::sim::PinholeCamera small{320, 240, 190, 190, 159.5, 119.5};
+  canopy::submapper::SubmapCollection submaps(canopy::submapper::SubmapperOptions{});
+  canopy::submapper::SubmapperOptions one_map;
+  one_map.keyframes_per_submap = 1'000'000;
+  canopy::submapper::SubmapCollection monolithic(one_map);
+  monolithic.add_keyframe(0, Eigen::Isometry3d::Identity());
+  std::vector<float> depth(static_cast<std::size_t>(small.width) * small.height);
+  std::vector<std::uint8_t> pixels(depth.size());
+  double distance = 0;
+  for (std::uint64_t step = 0; distance < 500.0; ++step, distance += 1.0) {
+    const int leg = static_cast<int>(step / 100);
+    const double along = static_cast<double>(step % 100) - 50.0;
+    const bool east = leg % 2 == 0;
+    Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+    T_WS.linear() = Eigen::AngleAxisd(east ? 0.0 : M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_WS.translation() = Eigen::Vector3d(east ? along : -along, -20.0 + 4.0 * leg, 1.5);
+    canopy::sim::render_view(world, small, T_WS * rig.T_SC1, {}, pixels.data(), depth.data(), 1);
+    const canopy::submapper::DepthImage image{small.width, small.height, small.fx,    small.fy,
+                                              small.cx,    small.cy,     depth.data()};
+    submaps.add_keyframe(step, T_WS);
+    submaps.integrate(image, T_WS, rig.T_SC1);
+    monolithic.integrate(image, T_WS, rig.T_SC1);
+  }
+  std::printf(
+      "{\"bench\":\"map_memory\",\"distance_m\":%.0f,\"resolution_m\":0.1,\"submaps\":%zu,\"submaps_bytes\":%"
+      "zu,"
+      "\"monolithic_bytes\":%zu,\"depth_width\":%d,\"depth_height\":%d}\n",
+      distance, submaps.size(), submaps.memory_bytes(), monolithic.memory_bytes(), small.width, small.height);
   return 0;
 }
