@@ -15,7 +15,7 @@ std::string graph(bool per_frame_states) {
   return std::string(R"(clock: sim
 executor: lockstep
 realtime_factor: 0
-dds: {export: [/map/cloud]}    # a subscriber for the viewer cloud (the DDS bridge), on this test's own domain
+dds: {export: [/map/cloud, /map/status]}    # subscribers (the DDS bridge), on this test's own domain
 components:
   sim:
     type: sim.forest
@@ -35,7 +35,7 @@ components:
     type: submapper.octomap
     params: {camera.focal_px: 95, keyframes_per_submap: 2, publish_rate_hz: 5}
     inputs: {depth: /depth, update: /estimator/update}
-    outputs: {submaps: /map/submaps, poses: /map/submap_poses, cloud: /map/cloud}
+    outputs: {submaps: /map/submaps, poses: /map/submap_poses, cloud: /map/cloud, status: /map/status}
 )";
 }
 
@@ -51,6 +51,7 @@ TEST(Submapper, IntegratesEveryFrameWithItsState) {
   EXPECT_THAT(r.err, ContainsRegex("/map/submap_poses +[1-9]"));
   EXPECT_THAT(r.err, ContainsRegex("wrote [1-9][0-9]* triangles to "));
   EXPECT_THAT(r.err, ContainsRegex("dds out /map/cloud: [1-9][0-9]* sent"));
+  EXPECT_THAT(r.err, ContainsRegex("/map/status +[1-9][0-9]* "));
   EXPECT_TRUE(dir.read("map.ply").starts_with("ply\nformat ascii 1.0\n"));
 }
 

@@ -6,6 +6,8 @@
 //            poses   (canopy_msgs/msg/SubmapPoses) whenever an update moves a submap
 //            cloud   (sensor_msgs/msg/PointCloud2) occupied voxel centres of all submaps in W,
 //                    with the active submap's snapshots, for viewers
+//            status  (canopy_msgs/msg/MapStatus) at publish_rate_hz: memory per submap and in
+//                    total, frames integrated and dropped (also logged at stop)
 // At stop it can write the merged mesh of all submaps (export_mesh), each placed by
 // its keyframe's latest pose.
 // A depth frame is integrated with the estimator state of exactly its stamp; frames
@@ -17,6 +19,7 @@
 #include <cstring>
 #include "canopy/component.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
+#include "canopy/msgs/canopy_msgs/MapStatus.hpp"
 #include "canopy/msgs/canopy_msgs/Submap.hpp"
 #include "canopy/msgs/canopy_msgs/SubmapPoses.hpp"
 #include "canopy/msgs/eigen.hpp"
@@ -60,6 +63,7 @@ class SubmapperComponent final : public Component {
     poses_out_ = ctx.publisher<canopy_msgs::msg::SubmapPoses>("poses", "poses of all submaps");
     cloud_out_ = ctx.publisher<sensor_msgs::msg::PointCloud2>(
         "cloud", "occupied voxel centres in W (x, y, z float32)");
+    status_out_ = ctx.publisher<canopy_msgs::msg::MapStatus>("status", "memory and frame counts");
     ctx.subscribe<sensor_msgs::msg::Image>(
         "depth", [this](const std::shared_ptr<const sensor_msgs::msg::Image>& d) { on_depth(d); },
         SubscribeOptions{.queue_depth = 10, .description = "depth frames (32FC1)"});
@@ -156,7 +160,20 @@ class SubmapperComponent final : public Component {
     published_version_[i] = map_->version(i);
   }
 
+  void publish_status() {
+    canopy_msgs::msg::MapStatus status;
+    status.header().stamp(msgs::to_msg(ctx_->now()));
+    status.header().frame_id("W");
+    status.submaps(static_cast<std::uint32_t>(map_->size()));
+    status.memory_bytes(map_->memory_bytes());
+    for (std::size_t i = 0; i < map_->size(); ++i) status.submap_bytes().push_back(map_->memory_bytes(i));
+    status.frames_integrated(integrated_);
+    status.frames_dropped(dropped_);
+    status_out_.publish(std::move(status));
+  }
+
   void publish_active() {
+    if (map_ && status_out_.has_subscribers()) publish_status();
     if (!map_ || map_->size() == 0) return;
     const std::size_t active = map_->size() - 1;
     if (published_version_.contains(active) && published_version_[active] == map_->version(active)) return;
@@ -240,6 +257,7 @@ class SubmapperComponent final : public Component {
   Publisher<canopy_msgs::msg::Submap> submaps_out_;
   Publisher<canopy_msgs::msg::SubmapPoses> poses_out_;
   Publisher<sensor_msgs::msg::PointCloud2> cloud_out_;
+  Publisher<canopy_msgs::msg::MapStatus> status_out_;
 };
 
 }  // namespace canopy::submapper
