@@ -105,17 +105,6 @@ void ComponentRuntime::post_job_completion(std::uint64_t generation, const std::
   });
 }
 
-bool ComponentRuntime::has_work() const {
-  {
-    const std::lock_guard lock(mutex_);
-    if (!tasks_.empty()) return true;
-  }
-  for (const auto& input : inputs_) {
-    if (input.queue->front_sequence() != std::numeric_limits<std::uint64_t>::max()) return true;
-  }
-  return false;
-}
-
 bool ComponentRuntime::run_one() {
   // The oldest item by bus sequence, among the input queues and the task queue.
   std::uint64_t best = std::numeric_limits<std::uint64_t>::max();

@@ -72,7 +72,6 @@ class ComponentRuntime : private ContextServices {
   void post_timer(std::size_t timer_index, std::uint64_t generation, const std::string& name,
                   std::shared_ptr<std::atomic<bool>> pending = nullptr);
   void post_job_completion(std::uint64_t generation, const std::string& name, std::function<void()> done);
-  bool has_work() const;
   bool run_one();
   // Waits (threaded executor) until there is work or `stop_waiting()` holds.
   void wait_for_work(const std::function<bool()>& stop_waiting);

@@ -1,6 +1,5 @@
 #include "dds/bridge.hpp"
 
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -129,20 +128,6 @@ void DdsBridge::write_loop() {
       }
     }
   }
-}
-
-bool DdsBridge::wait_for_readers(std::chrono::milliseconds timeout) const {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (const auto& out : outgoing_) {
-    for (;;) {
-      dds::PublicationMatchedStatus status;
-      out->writer->get_publication_matched_status(status);
-      if (status.current_count > 0) break;
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
-  return true;
 }
 
 std::vector<BridgeStats> DdsBridge::stats() const {

@@ -38,8 +38,6 @@ class DdsBridge {
   // The clock the bridge stamps incoming messages' publish times with.
   void set_clock(std::function<Time()> now) { now_ = std::move(now); }
   std::vector<BridgeStats> stats() const;
-  // Blocks until every outgoing writer has matched at least one reader or `timeout`.
-  bool wait_for_readers(std::chrono::milliseconds timeout) const;
 
  private:
   struct Outgoing;
