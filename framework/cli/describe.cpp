@@ -2,10 +2,10 @@
 // throw-away instance with default parameters (configure only declares).
 #include <iostream>
 
+#include "cli_common.hpp"
 #include "commands.hpp"
 #include "context_state.hpp"
 #include "diagnostics.hpp"
-#include "plugin_loader.hpp"
 
 namespace canopy::cli {
 
@@ -60,10 +60,7 @@ ExitCode components_command(const std::vector<std::string>& raw) {
       std::cout << "usage: canopy components [TYPE]\n\noptions:\n" << format_options(options);
       return ExitCode::ok;
     }
-    detail::ComponentRegistry registry;
-    auto folders = args.all("--plugin-path");
-    for (auto& folder : detail::default_plugin_path()) folders.push_back(folder);
-    detail::load_plugins(folders, registry);
+    const detail::ComponentRegistry registry = load_registry(args);
     if (args.positional.empty()) {
       for (const auto& name : registry.type_names()) {
         std::cout << name << " — " << registry.find(name)->entry.description << '\n';

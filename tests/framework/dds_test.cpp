@@ -5,7 +5,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fstream>
 #include <sstream>
@@ -21,17 +20,6 @@ namespace {
 
 using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
-
-bool wait_matched(eprosima::fastdds::dds::DataWriter* writer, std::chrono::seconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    eprosima::fastdds::dds::PublicationMatchedStatus status;
-    writer->get_publication_matched_status(status);
-    if (status.current_count > 0) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
 
 sensor_msgs::msg::Image mono_image(std::uint32_t step, std::size_t bytes) {
   sensor_msgs::msg::Image image;
@@ -66,8 +54,8 @@ TEST(DdsBridge, DropsInvalidSamples) {
   auto* numbers =
       peer.create_writer("/numbers", *msgs::find_message_type("canopy_msgs/msg/ScalarStamped"), {});
   auto* images = peer.create_writer("/images", *msgs::find_message_type("sensor_msgs/msg/Image"), {});
-  ASSERT_TRUE(wait_matched(numbers, std::chrono::seconds(10)));
-  ASSERT_TRUE(wait_matched(images, std::chrono::seconds(10)));
+  ASSERT_TRUE(wait_for_match(numbers, std::chrono::seconds(10)));
+  ASSERT_TRUE(wait_for_match(images, std::chrono::seconds(10)));
   for (const double value : {1.0, 2.0, std::nan(""), 3.0, std::nan("")}) {
     canopy_msgs::msg::ScalarStamped sample;
     sample.value(value);

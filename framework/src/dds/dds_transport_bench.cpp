@@ -5,8 +5,6 @@
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
-#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -54,20 +52,6 @@ class LatencyReader : public dds::DataReaderListener {
   std::int64_t last_ns = 0;
 };
 
-// Both ends must know each other: a writer can see its match before the reader
-// has matched the writer, and samples sent in between are lost.
-bool wait_matched(dds::DataWriter* writer, dds::DataReader* reader) {
-  for (int i = 0; i < 500; ++i) {
-    dds::PublicationMatchedStatus published;
-    dds::SubscriptionMatchedStatus subscribed;
-    writer->get_publication_matched_status(published);
-    reader->get_subscription_matched_status(subscribed);
-    if (published.current_count > 0 && subscribed.current_count > 0) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
-
 double percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -102,7 +86,7 @@ Measured measure(const std::string& transport, std::size_t bytes, const DdsTrans
     const TopicQos qos{Reliability::reliable, 100, Durability::volatile_};
     auto* reader = receiver.create_reader("/bench/latency", type, qos, &listener);
     auto* writer = sender.create_writer("/bench/latency", type, qos);
-    if (!wait_matched(writer, reader))
+    if (!wait_for_match(writer, std::chrono::seconds(10), reader))
       throw std::runtime_error(transport + ": writer and reader did not match");
     auto image = payload(bytes);
     const auto period = std::chrono::microseconds(bytes > 100000 ? 2000 : 500);
@@ -126,7 +110,7 @@ Measured measure(const std::string& transport, std::size_t bytes, const DdsTrans
                        Durability::volatile_};
     auto* reader = receiver.create_reader("/bench/throughput", type, qos, &listener);
     auto* writer = sender.create_writer("/bench/throughput", type, qos);
-    if (!wait_matched(writer, reader))
+    if (!wait_for_match(writer, std::chrono::seconds(10), reader))
       throw std::runtime_error(transport + ": writer and reader did not match");
     const auto image = payload(bytes);
     const std::int64_t start = steady_ns();

@@ -5,6 +5,8 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <cstdlib>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -14,6 +16,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <stdexcept>
+#include <thread>
 
 namespace canopy::detail {
 
@@ -21,6 +24,19 @@ namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 
 std::string dds_topic_name(const std::string& topic) { return "rt" + topic; }
+
+bool wait_for_match(dds::DataWriter* writer, std::chrono::milliseconds timeout, dds::DataReader* reader) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    dds::PublicationMatchedStatus published;
+    writer->get_publication_matched_status(published);
+    dds::SubscriptionMatchedStatus subscribed;
+    if (reader != nullptr) reader->get_subscription_matched_status(subscribed);
+    if (published.current_count > 0 && (reader == nullptr || subscribed.current_count > 0)) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
 
 std::string ros_topic_name(const std::string& dds_topic) {
   return dds_topic.starts_with("rt/") ? dds_topic.substr(2) : dds_topic;

@@ -3,6 +3,7 @@
 // rt/a/b, type pkg::msg::dds_::Type_). Fast DDS headers stay inside participant.cpp.
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <set>
@@ -25,7 +26,13 @@ class DataReaderListener;
 
 namespace canopy::detail {
 
-std::string dds_topic_name(const std::string& topic);      // "/a/b" -> "rt/a/b"
+std::string dds_topic_name(const std::string& topic);  // "/a/b" -> "rt/a/b"
+
+// Waits until `writer` has matched a reader (and, when given, `reader` has matched a
+// writer too: a writer can see its match before the reader knows it, and samples sent
+// in between are lost). False when `timeout` passed first.
+bool wait_for_match(eprosima::fastdds::dds::DataWriter* writer, std::chrono::milliseconds timeout,
+                    eprosima::fastdds::dds::DataReader* reader = nullptr);
 std::string ros_topic_name(const std::string& dds_topic);  // "rt/a/b" -> "/a/b" (others unchanged)
 std::string ros_type_name(const std::string& dds_type);    // "pkg::msg::dds_::T_" -> "pkg/msg/T"
 

@@ -4,7 +4,6 @@
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <yaml-cpp/yaml.h>
 #include <deque>
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -188,13 +187,10 @@ void pub_topic(const PubOptions& options, std::ostream& out, const StopControl& 
   }
   DdsParticipant participant(effective_discovery({}), dds_domain_from_environment(), "canopy/topic/pub");
   auto* writer = participant.create_writer(options.topic, type, TopicQos{});
+  // Wait for a subscriber (in slices, so Ctrl-C still ends it); publish anyway when nobody listens.
   const auto match_deadline = std::chrono::steady_clock::now() + options.match_wait;
-  for (;;) {
-    dds::PublicationMatchedStatus status;
-    writer->get_publication_matched_status(status);
-    if (status.current_count > 0 || std::chrono::steady_clock::now() > match_deadline || stop.requested())
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  while (!wait_for_match(writer, std::chrono::milliseconds(50)) && !stop.requested() &&
+         std::chrono::steady_clock::now() < match_deadline) {
   }
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / options.rate_hz));
