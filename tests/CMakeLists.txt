@@ -81,6 +81,7 @@ canopy_add_test(sim_unit_tests unit SOURCES
 add_executable(sim_bench bench/sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE canopy_sim_core)
 set_target_properties(sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(sim_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 
 canopy_add_test(sim_integration_tests integration SOURCES sim/forest_sim_component_test.cpp)
 add_dependencies(sim_integration_tests canopy canopy_sim canopy_test_components)
@@ -96,6 +97,7 @@ canopy_add_test(mpc_unit_tests unit SOURCES mpc/box_qp_test.cpp mpc/linear_mpc_t
 add_executable(tracking_bench bench/tracking_bench.cpp)
 target_link_libraries(tracking_bench PRIVATE canopy_mpc_core canopy_sim_core)
 set_target_properties(tracking_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(tracking_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 
 canopy_add_test(mpc_integration_tests integration SOURCES mpc/controller_component_test.cpp LINK Eigen3::Eigen)
 add_dependencies(mpc_integration_tests canopy canopy_sim canopy_mpc canopy_estimator_reference canopy_test_components)
@@ -108,6 +110,7 @@ target_include_directories(submapper_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE
 add_executable(submapper_bench bench/submapper_bench.cpp)
 target_link_libraries(submapper_bench PRIVATE canopy_submapper_core canopy_sim_core)
 set_target_properties(submapper_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(submapper_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 
 canopy_add_test(submapper_integration_tests integration SOURCES submapper/submapper_component_test.cpp)
 add_dependencies(submapper_integration_tests canopy canopy_sim canopy_submapper canopy_depth canopy_estimator_reference

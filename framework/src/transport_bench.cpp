@@ -5,11 +5,15 @@
 #include <cmath>
 #include <mutex>
 
+#include "bench_statistics.hpp"
 #include "canopy/component.hpp"
 #include "graph_builder.hpp"
 #include "host.hpp"
 
 namespace canopy::detail {
+
+using bench::percentile;
+using bench::steady_ns;
 
 namespace {
 
@@ -17,10 +21,6 @@ struct BenchPayload {
   std::int64_t sent_ns = 0;  // steady clock, set just before publishing
   std::vector<std::uint8_t> bytes;
 };
-
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(WallClock::now().time_since_epoch()).count();
-}
 
 // Shared by the bench's components and the harness (one case runs at a time).
 struct BenchRecord {
@@ -134,13 +134,6 @@ void run_case(const ComponentRegistry& registry, ExecutorKind executor, std::siz
   auto built = build_graph(graph, registry);
   StopControl stop;
   run_graph(*built, stop, ExecutionLimits{std::chrono::seconds(60)}, /*log_stats=*/false);
-}
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const auto index = static_cast<std::size_t>(std::lround(q * static_cast<double>(values.size() - 1)));
-  return values[std::min(index, values.size() - 1)];
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "bench_statistics.hpp"
 #include "canopy/sim/simulator.hpp"
 
 int main(int argc, char** argv) {
@@ -27,11 +28,11 @@ int main(int argc, char** argv) {
     ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
     if (images.left.empty()) return 1;
   }
-  std::sort(ms.begin(), ms.end());
   std::printf(
       "{\"bench\":\"sim_render\",\"width\":%d,\"height\":%d,\"samples\":%d,\"p50_ms\":%.3f,\"min_ms\":%.3f}"
       "\n",
-      options.camera.camera.width, options.camera.camera.height, renders, ms[ms.size() / 2], ms.front());
+      options.camera.camera.width, options.camera.camera.height, renders, canopy::bench::percentile(ms, 0.5),
+      *std::min_element(ms.begin(), ms.end()));
   // Sim alone: advance event by event for 60 s of sim time (hover).
   const auto start = clock::now();
   std::int64_t events = 0;

@@ -12,16 +12,14 @@
 #include <cstdio>
 #include <vector>
 
+#include "bench_statistics.hpp"
 #include "canopy/sim/forest.hpp"
 #include "canopy/sim/stereo_camera.hpp"
 #include "canopy/submapper/submap_collection.hpp"
 
 namespace {
 
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
-}
+using canopy::bench::percentile;
 
 Eigen::Isometry3d pose(double x, double y) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

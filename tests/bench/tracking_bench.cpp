@@ -9,12 +9,15 @@
 #include <cstdio>
 #include <vector>
 
+#include "bench_statistics.hpp"
 #include "canopy/mpc/geometric_controller.hpp"
 #include "canopy/mpc/linear_mpc.hpp"
 #include "canopy/mpc/reference_trajectory.hpp"
 #include "canopy/sim/quadrotor.hpp"
 
 namespace {
+
+using canopy::bench::percentile;
 
 using canopy::mpc::ReferencePoint;
 
@@ -27,11 +30,6 @@ ReferencePoint lemniscate(double t) {
   p.acceleration = Eigen::Vector3d(-A * w * w * std::sin(w * t), -2 * A * w * w * std::sin(2 * w * t), 0);
   p.yaw = std::atan2(p.velocity.y(), p.velocity.x());
   return p;
-}
-
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
 }
 
 void run(bool use_mpc) {

@@ -14,20 +14,18 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bench_statistics.hpp"
 #include "canopy/msgs/sensor_msgs/Image.hpp"
 #include "dds/participant_qos.hpp"
 
 namespace canopy::detail {
 
+using bench::percentile;
+using bench::steady_ns;
+
 namespace dds = eprosima::fastdds::dds;
 
 namespace {
-
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 // Records the latency of every sample (send time travels in header.stamp).
 class LatencyReader : public dds::DataReaderListener {
@@ -51,12 +49,6 @@ class LatencyReader : public dds::DataReaderListener {
   std::vector<double> latencies_us;
   std::int64_t last_ns = 0;
 };
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(std::lround(q * static_cast<double>(values.size() - 1)))];
-}
 
 sensor_msgs::msg::Image payload(std::size_t bytes) {
   sensor_msgs::msg::Image image;
