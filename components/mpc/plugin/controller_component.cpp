@@ -45,8 +45,7 @@ std::optional<ReferenceTrajectory> trajectory_from(const canopy_msgs::msg::Traje
     sample.point.position = msgs::to_eigen(s.position());
     sample.point.velocity = msgs::to_eigen(s.velocity());
     sample.point.acceleration = msgs::to_eigen(s.acceleration());
-    const Eigen::Matrix3d R = msgs::to_eigen(s.orientation()).normalized().toRotationMatrix();
-    sample.point.yaw = std::atan2(R(1, 0), R(0, 0));
+    sample.point.yaw = euler_zyx(msgs::to_eigen(s.orientation()).normalized().toRotationMatrix()).yaw;
     if (!std::isfinite(s.t()) || !sample.point.position.allFinite() || !sample.point.velocity.allFinite() ||
         !sample.point.acceleration.allFinite() || !std::isfinite(sample.point.yaw)) {
       return std::nullopt;
@@ -161,8 +160,7 @@ class ControllerComponent : public Component {
   static ReferencePoint hold_point(const VehicleState& s) {
     ReferencePoint p;
     p.position = s.position;
-    const Eigen::Matrix3d R = s.attitude.normalized().toRotationMatrix();
-    p.yaw = std::atan2(R(1, 0), R(0, 0));
+    p.yaw = euler_zyx(s.attitude.normalized().toRotationMatrix()).yaw;
     return p;
   }
 

@@ -32,11 +32,10 @@ AttitudeCommand geometric_control(const GeometricControllerOptions& o, const Veh
   R_desired << b1, b2, b3;
   // As ZYX angles, for the shared command type.
   AttitudeCommand command;
-  command.yaw = std::atan2(R_desired(1, 0), R_desired(0, 0));
-  const Eigen::Matrix3d R_tilt =
-      Eigen::AngleAxisd(command.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() * R_desired;
-  command.pitch = std::asin(std::clamp(-R_tilt(2, 0), -1.0, 1.0));
-  command.roll = std::atan2(R_tilt(2, 1), R_tilt(2, 2));
+  const EulerZYX angles = euler_zyx(R_desired);
+  command.roll = angles.roll;
+  command.pitch = angles.pitch;
+  command.yaw = angles.yaw;
   const Eigen::Vector3d current_axis = state.attitude.normalized() * Eigen::Vector3d::UnitZ();
   command.thrust_n = std::clamp(force.dot(current_axis), o.min_thrust_n, o.max_thrust_n);
   return command;

@@ -42,6 +42,16 @@ DiscreteModel discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   return {E.topLeftCorner(n, n), E.topRightCorner(n, m)};
 }
 
+EulerZYX euler_zyx(const Eigen::Matrix3d& R) {
+  EulerZYX e;
+  e.yaw = std::atan2(R(1, 0), R(0, 0));
+  const Eigen::Matrix3d R_tilt =
+      Eigen::AngleAxisd(e.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() * R;
+  e.pitch = std::asin(std::clamp(-R_tilt(2, 0), -1.0, 1.0));  // R_tilt = Ry(pitch)·Rx(roll)
+  e.roll = std::atan2(R_tilt(2, 1), R_tilt(2, 2));
+  return e;
+}
+
 Eigen::Quaterniond AttitudeCommand::attitude() const {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
@@ -134,11 +144,8 @@ AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<Re
   const double g = options_.gravity_mps2;
   // Current yaw and tilt, and everything in the yaw-aligned frame.
   const Eigen::Matrix3d R = state.attitude.normalized().toRotationMatrix();
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const auto [roll, pitch, yaw] = euler_zyx(R);
   const Eigen::Matrix3d R_yaw = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d R_tilt = R_yaw.transpose() * R;  // = Ry(pitch)·Rx(roll)
-  const double pitch = std::asin(std::clamp(-R_tilt(2, 0), -1.0, 1.0));
-  const double roll = std::atan2(R_tilt(2, 1), R_tilt(2, 2));
   const Eigen::Vector3d p = R_yaw.transpose() * state.position, v = R_yaw.transpose() * state.velocity;
   Eigen::VectorXd rx(3 * N), ry(3 * N), rz(2 * N), ux(N), uy(N), uz(N);
   for (int k = 0; k < N; ++k) {  // inputs u_0 … u_{N-1}

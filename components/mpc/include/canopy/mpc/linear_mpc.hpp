@@ -53,6 +53,12 @@ struct VehicleState {
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // q_WS
 };
 
+// ZYX Euler angles of a rotation R = Rz(yaw)·Ry(pitch)·Rx(roll) [rad].
+struct EulerZYX {
+  double roll = 0, pitch = 0, yaw = 0;
+};
+EulerZYX euler_zyx(const Eigen::Matrix3d& R);
+
 struct AttitudeCommand {
   double roll = 0, pitch = 0, yaw = 0;  // ZYX Euler angles of the desired q_WS [rad]
   double thrust_n = 0;
