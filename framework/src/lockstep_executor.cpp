@@ -9,20 +9,11 @@
 #include "executor.hpp"
 #include "job_pool.hpp"
 #include "log_output.hpp"
+#include "timer_schedule.hpp"
 
 namespace canopy::detail {
 
 namespace {
-
-struct ScheduledTimer {
-  Time due;
-  std::size_t order;  // ties fire in declaration order
-  ComponentRuntime* runtime;
-  std::size_t index;
-  std::uint64_t generation;
-  Duration period;
-  std::string name;
-};
 
 struct PendingJob {
   ComponentRuntime* runtime;
@@ -39,7 +30,7 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
     JobPool pool(std::max(1u, std::thread::hardware_concurrency()));
     pool_ = &pool;
     for (auto& runtime : graph.components) runtime->attach(this);
-    for (auto& runtime : graph.components) schedule_timers(*runtime);
+    for (auto& runtime : graph.components) timers_.schedule(*runtime, now_);
     for (auto& runtime : graph.components) {
       if (stop.requested()) break;
       runtime->start();
@@ -51,8 +42,8 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
       const Time next = owner.step_clock(now_);
       drain();
       while (!stop.requested()) {
-        auto timer = earliest_timer_until(next);
-        if (timer == timers_.end()) break;
+        TimerSchedule::Entry* timer = timers_.earliest(next);
+        if (timer == nullptr) break;
         now_ = timer->due;
         timer->runtime->post_timer(timer->index, timer->generation, timer->name);
         timer->due = timer->due + timer->period;
@@ -102,29 +93,7 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
     stop_->request(std::move(reason), failed ? Ending::failed : Ending::finished);
   }
   void wake(ComponentRuntime&) override {}
-  void restarted(ComponentRuntime& runtime) override {
-    std::erase_if(timers_, [&](const ScheduledTimer& t) { return t.runtime == &runtime; });
-    schedule_timers(runtime);
-  }
-
-  void schedule_timers(ComponentRuntime& runtime) {
-    const auto& timers = runtime.declared().timers;
-    for (std::size_t i = 0; i < timers.size(); ++i) {
-      timers_.push_back({now_ + timers[i].period, next_order_++, &runtime, i, runtime.generation(),
-                         timers[i].period, timers[i].name});
-    }
-  }
-
-  std::vector<ScheduledTimer>::iterator earliest_timer_until(Time limit) {
-    auto best = timers_.end();
-    for (auto it = timers_.begin(); it != timers_.end(); ++it) {
-      if (it->due > limit) continue;
-      if (best == timers_.end() || it->due < best->due || (it->due == best->due && it->order < best->order)) {
-        best = it;
-      }
-    }
-    return best;
-  }
+  void restarted(ComponentRuntime& runtime) override { timers_.schedule(runtime, now_); }
 
   // Runs callbacks until every queue is empty and no background job is pending.
   void drain() {
@@ -154,8 +123,7 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
   StopControl* stop_ = nullptr;
   JobPool* pool_ = nullptr;
   Time now_{};
-  std::vector<ScheduledTimer> timers_;
-  std::size_t next_order_ = 0;
+  TimerSchedule timers_;
   std::vector<PendingJob> jobs_;
 };
 

@@ -9,21 +9,11 @@
 #include "executor.hpp"
 #include "job_pool.hpp"
 #include "log_output.hpp"
+#include "timer_schedule.hpp"
 
 namespace canopy::detail {
 
 namespace {
-
-struct ScheduledTimer {
-  Time due;
-  std::size_t order;
-  ComponentRuntime* runtime;
-  std::size_t index;
-  std::uint64_t generation;
-  Duration period;
-  std::string name;
-  std::shared_ptr<std::atomic<bool>> pending;
-};
 
 class ThreadedExecutor final : public Executor, private ExecutorHooks {
  public:
@@ -36,7 +26,7 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
     for (auto& runtime : graph.components) runtime->attach(this);
     {
       const std::lock_guard lock(timer_mutex_);
-      for (auto& runtime : graph.components) schedule_timers(*runtime);
+      for (auto& runtime : graph.components) timers_.schedule(*runtime, now());
     }
     for (auto& runtime : graph.components) {
       if (stop.requested()) break;
@@ -126,31 +116,16 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
   void restarted(ComponentRuntime& runtime) override {
     {
       const std::lock_guard lock(timer_mutex_);
-      std::erase_if(timers_, [&](const ScheduledTimer& t) { return t.runtime == &runtime; });
-      schedule_timers(runtime);
+      timers_.schedule(runtime, now());
     }
     notify_clock_changed();
-  }
-
-  void schedule_timers(ComponentRuntime& runtime) {
-    const auto& timers = runtime.declared().timers;
-    for (std::size_t i = 0; i < timers.size(); ++i) {
-      timers_.push_back({now() + timers[i].period, next_order_++, &runtime, i, runtime.generation(),
-                         timers[i].period, timers[i].name, std::make_shared<std::atomic<bool>>(false)});
-    }
   }
 
   void fire_timers() {
     std::unique_lock lock(timer_mutex_);
     while (!stop_->requested()) {
-      auto best = timers_.end();
-      for (auto it = timers_.begin(); it != timers_.end(); ++it) {
-        if (best == timers_.end() || it->due < best->due ||
-            (it->due == best->due && it->order < best->order)) {
-          best = it;
-        }
-      }
-      if (best == timers_.end()) {
+      TimerSchedule::Entry* best = timers_.earliest();
+      if (best == nullptr) {
         clock_changed_.wait(lock, [&] { return stop_->requested() || !timers_.empty(); });
         continue;
       }
@@ -208,8 +183,7 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
   std::atomic<std::int64_t> sim_now_{0};
   std::mutex timer_mutex_;
   std::condition_variable clock_changed_;
-  std::vector<ScheduledTimer> timers_;
-  std::size_t next_order_ = 0;
+  TimerSchedule timers_;
 };
 
 }  // namespace
