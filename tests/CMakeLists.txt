@@ -115,3 +115,15 @@ target_include_directories(submapper_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework
 canopy_add_test(submapper_integration_tests integration SOURCES submapper/submapper_component_test.cpp)
 add_dependencies(submapper_integration_tests canopy canopy_sim canopy_submapper canopy_depth canopy_estimator_reference
                  canopy_test_components)
+
+find_package(ompl REQUIRED)
+add_library(canopy_planner_test_maps STATIC planner/planner_test_maps.cpp)
+target_link_libraries(canopy_planner_test_maps PUBLIC canopy_planner_core canopy_submapper_core canopy_sim_core)
+canopy_add_test(planner_unit_tests unit SOURCES
+  planner/covisibility_test.cpp
+  planner/free_space_grid_test.cpp
+  planner/path_planner_test.cpp
+  planner/replanner_test.cpp
+  planner/submap_space_test.cpp
+  planner/trajectory_generator_test.cpp
+  LINK canopy_planner_test_maps)

@@ -77,7 +77,7 @@ TEST(StereoCamera, DisparityMatchesDepth) {
   for (int v = 100; v < cam.height; v += 37) {
     for (int u = 40; u < cam.width; u += 41) {
       const float z = images.depth[static_cast<std::size_t>(v) * cam.width + u];
-      if (std::isnan(z)) continue;
+      if (!std::isfinite(z)) continue;
       // The surface point seen at (u, v), seen again from camera 2.
       const Eigen::Vector3d in_c1((u - cam.cx) / cam.fx * z, (v - cam.cy) / cam.fy * z, z);
       const Eigen::Vector3d in_c2 = (rig.T_SC2().inverse() * rig.T_SC1) * in_c1;

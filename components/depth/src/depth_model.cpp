@@ -14,11 +14,12 @@ bool DepthModelOptions::IsValid(std::string* error) const {
 }
 
 void apply_depth_model(std::span<float> depth, const DepthModelOptions& options, std::mt19937_64& rng) {
+  constexpr float kFar = std::numeric_limits<float>::infinity();
   std::normal_distribution<double> normal(0.0, 1.0);
   for (float& z : depth) {
-    if (std::isnan(z)) continue;
+    if (std::isnan(z) || z == kFar) continue;
     if (options.max_depth_m > 0 && z > options.max_depth_m) {
-      z = std::numeric_limits<float>::quiet_NaN();
+      z = kFar;
       continue;
     }
     if (options.stddev_per_m2 > 0) {

@@ -3,7 +3,7 @@
 //   outputs: stereo (canopy_msgs/msg/StereoFrame) at camera.rate_hz, rectified mono8 pair
 //            imu (sensor_msgs/msg/Imu) at imu.rate_hz, in S
 //            truth (nav_msgs/msg/Odometry) at truth_rate_hz: pose of S in W, twist in S
-//            depth (sensor_msgs/msg/Image, 32FC1, metres, NaN = none) of camera 1, per frame
+//            depth (sensor_msgs/msg/Image, 32FC1, metres, +Inf = nothing in range) of camera 1, per frame
 //            status (canopy_msgs/msg/SimStatus) at 10 Hz and on every new contact
 //            clock (rosgraph_msgs/msg/Clock) at every step
 //            trees (visualization_msgs/msg/MarkerArray) once, at the start

@@ -44,7 +44,7 @@ void render_view(const World& world, const PinholeCamera& camera, const Eigen::I
       const Eigen::Vector3d ray_w = R * (ray_c / norm);
       const auto hit = world.cast(origin, ray_w, options.max_range_m);
       double intensity;
-      float z = std::numeric_limits<float>::quiet_NaN();
+      float z = std::numeric_limits<float>::infinity();
       if (hit) {
         intensity = surface_intensity(hit->point, hit->surface, hit->tree, options.texture_seed);
         if (hit->surface == Surface::trunk) {

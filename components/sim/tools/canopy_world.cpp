@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < w * h; ++i) {
       const float z = images.depth[static_cast<std::size_t>(i)];
       depth.data[i] =
-          std::isnan(z) ? 0 : static_cast<std::uint8_t>(std::clamp(255.0 - z / 20.0 * 255.0, 1.0, 255.0));
+          !std::isfinite(z) ? 0 : static_cast<std::uint8_t>(std::clamp(255.0 - z / 20.0 * 255.0, 1.0, 255.0));
     }
     write_png(dir / "depth.png", depth);
     std::cout << forest.trees.size() << " trees (" << forest.trees_per_hectare()

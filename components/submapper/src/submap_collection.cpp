@@ -101,8 +101,11 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
   const int stride = options_.pixel_stride;
   for (int v = 0; v < image.height; v += stride) {
     for (int u = 0; u < image.width; u += stride) {
-      const float z = image.depth[static_cast<std::size_t>(v) * image.width + u];
-      if (!(z > 0) || z > options_.max_range_m) continue;  // NaN fails both
+      float z = image.depth[static_cast<std::size_t>(v) * image.width + u];
+      if (!(z > 0)) continue;  // NaN (no measurement) too
+      // Farther than the range (+Inf: nothing in range): the ray is free up to the range;
+      // OctoMap truncates beams longer than max_range and marks no end point.
+      if (z > options_.max_range_m) z = static_cast<float>(2 * options_.max_range_m);
       const Eigen::Vector3d p_C((u - image.cx) / image.fx * z, (v - image.cy) / image.fy * z, z);
       const Eigen::Vector3d p_K = R * p_C + t;
       cloud.push_back(static_cast<float>(p_K.x()), static_cast<float>(p_K.y()), static_cast<float>(p_K.z()));

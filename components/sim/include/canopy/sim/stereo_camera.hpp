@@ -31,14 +31,14 @@ struct StereoRig {
 };
 
 struct RenderOptions {
-  double max_range_m = 60.0;        // farther surfaces (and the sky) have no depth
+  double max_range_m = 60.0;        // farther surfaces (and the sky) have depth +Inf
   double pixel_noise_stddev = 0.0;  // grey levels of Gaussian noise per pixel
   std::uint64_t texture_seed = 1;
 };
 
 struct StereoImages {
   std::vector<std::uint8_t> left, right;  // mono8, row-major, width × height
-  std::vector<float> depth;               // camera 1, metres along z; NaN where nothing is in range
+  std::vector<float> depth;  // camera 1, metres along z; +Inf where nothing is in range (REP 117)
 };
 
 // Renders one camera at T_WC into `image` (width × height) and, when given, `depth`.

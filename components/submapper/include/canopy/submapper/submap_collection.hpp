@@ -27,7 +27,8 @@ struct SubmapperOptions {
 };
 
 // A depth image as it comes from the depth component: metres along the optical axis
-// of a pinhole camera (C: x right, y down, z forward); NaN or <= 0 means invalid.
+// of a pinhole camera (C: x right, y down, z forward); NaN or <= 0 means invalid;
+// farther than max_range_m (+Inf: nothing in range, REP 117) clears the ray up to the range.
 struct DepthImage {
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
@@ -35,7 +36,7 @@ struct DepthImage {
 };
 
 struct IntegrationReport {
-  std::size_t points = 0;  // depth pixels integrated (valid, in range)
+  std::size_t points = 0;  // depth pixels integrated (valid; beyond the range: free rays)
   std::size_t submap = 0;  // index of the submap they went into
 };
 

@@ -1,0 +1,82 @@
+// One submap's navigable space for collision checking, precomputed once per submap
+// version: a bit per voxel, set when a ball of the clearance radius centred anywhere
+// in that voxel lies entirely in observed free voxels (unknown is never free).
+//
+// How: the non-free voxels (occupied, and unknown — including everything outside the
+// observed box) are dilated by the set of voxel offsets d a ball centred anywhere in a
+// voxel can reach, Σ max(0, |d_i| − 1)² · res² ≤ r² (the ball ⊕ the 3×3×3 cube), with
+// three separable min-plus passes. The test is conservative by at most one voxel,
+// never optimistic. A query is one bit lookup.
+// A second bit per voxel says the ball reaches no observed *occupied* voxel (unknown
+// allowed), for the vehicle's own neighbourhood, which its forward camera cannot see.
+// OctoMap stays in the implementation.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace canopy::planner {
+
+class FreeSpaceGrid {
+ public:
+  // Voxel states of a dense box of voxels (x fastest), for building grids without OctoMap.
+  enum class Voxel : std::uint8_t { unknown, free, occupied };
+  struct DenseVoxels {
+    double resolution_m = 0.1;
+    std::array<int, 3> origin_cell{0, 0, 0};  // cell index of voxel (0, 0, 0): centre (c + 0.5)·res
+    std::array<int, 3> size{0, 0, 0};
+    std::vector<Voxel> voxels;
+  };
+
+  FreeSpaceGrid() = default;
+  static FreeSpaceGrid from_voxels(const DenseVoxels& voxels, double clearance_m);
+  // From OctoMap's binary stream (octomap_msgs binary data) of a tree at `resolution_m`.
+  // Throws std::invalid_argument when the data does not parse.
+  static FreeSpaceGrid from_octomap_binary(const std::string& data, double resolution_m, double clearance_m);
+
+  // The ball of the clearance radius around p (in the submap frame) is observed free.
+  bool safe(const Eigen::Vector3d& p) const {
+    const std::int64_t i = index_of(p);
+    return i >= 0 && ((safe_[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U) != 0;
+  }
+  // No observed occupied voxel reaches the ball around p; true outside the grid.
+  bool unobstructed(const Eigen::Vector3d& p) const {
+    const std::int64_t i = index_of(p);
+    if (i == kOutside) return true;
+    return i >= 0 && ((unobstructed_[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U) != 0;
+  }
+  double resolution_m() const { return resolution_; }
+  double clearance_m() const { return clearance_; }
+  Eigen::Vector3d box_min() const;  // of the voxels held, in the submap frame
+  Eigen::Vector3d box_max() const;
+  std::size_t safe_voxels() const { return safe_count_; }
+  std::size_t memory_bytes() const { return (safe_.size() + unobstructed_.size()) * sizeof(std::uint64_t); }
+  // Centres of safe voxels, every `stride`-th in each direction.
+  std::vector<Eigen::Vector3d> safe_centres(int stride) const;
+
+ private:
+  static constexpr std::int64_t kOutside = -1, kNotANumber = -2;
+  std::int64_t index_of(const Eigen::Vector3d& p) const {
+    std::int64_t index = 0, scale = 1;
+    for (int a = 0; a < 3; ++a) {
+      const double cell = std::floor(p[a] * inverse_resolution_) - origin_[a];
+      if (std::isnan(cell)) return kNotANumber;
+      if (!(cell >= 0 && cell < size_[a])) return kOutside;
+      index += static_cast<std::int64_t>(cell) * scale;
+      scale *= size_[a];
+    }
+    return index;
+  }
+
+  double resolution_ = 0.1, inverse_resolution_ = 10, clearance_ = 0;
+  std::array<int, 3> origin_{0, 0, 0};
+  std::array<int, 3> size_{0, 0, 0};
+  std::vector<std::uint64_t> safe_, unobstructed_;
+  std::size_t safe_count_ = 0;
+};
+
+}  // namespace canopy::planner

@@ -1,0 +1,55 @@
+// Geometric path planning over the submap space with OMPL (RealVectorStateSpace(3),
+// path length objective): the paper's Informed RRT* by default, any OMPL planner of
+// `available_planners()` by name. States are checked with SubmapSpace::point_valid and
+// motions with SubmapSpace::segment_valid, whose sample spacing is in metres — OMPL's
+// default resolution is a fraction of the space's extent and would skip thin trunks.
+// OMPL stays in the implementation.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "canopy/planner/submap_space.hpp"
+
+namespace canopy::planner {
+
+struct PathPlannerOptions {
+  std::string planner = "InformedRRTstar";
+  double time_limit_s = 0.5;
+  // > 0: stop after this many termination checks (about one per planner iteration)
+  // instead of after time_limit_s, so that seeded runs plan identically; ten times
+  // time_limit_s stays a safety limit.
+  int iterations = 0;
+  double range_m = 0;  // longest tree extension (0: OMPL's default, a fifth of the space's extent)
+  bool simplify = true;
+  double altitude_min_m = 0.5;  // planning bounds in z of W (under the canopy, above the ground)
+  double altitude_max_m = 4.0;
+  double goal_tolerance_m = 0.05;
+  bool IsValid(std::string* error) const;
+};
+
+const std::vector<std::string>& available_planners();
+
+enum class PlanOutcome { solved, invalid_start, invalid_goal, no_solution, empty_map };
+const char* to_string(PlanOutcome outcome);
+
+struct PathResult {
+  PlanOutcome outcome = PlanOutcome::no_solution;
+  std::vector<Eigen::Vector3d> path;  // start … goal, every segment valid
+  double first_solution_ms = 0;       // wall time to the first exact solution
+  double total_ms = 0;
+  double length_m = 0;
+  bool ok() const { return outcome == PlanOutcome::solved; }
+};
+
+// Seeds OMPL's random numbers; effective once per process, before the first plan.
+void seed_planning(std::uint32_t seed);
+
+PathResult plan_path(const SubmapSpace& space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                     const PathPlannerOptions& options);
+
+double path_length(const std::vector<Eigen::Vector3d>& path);
+
+}  // namespace canopy::planner

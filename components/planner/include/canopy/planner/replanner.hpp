@@ -1,0 +1,108 @@
+// When and what to plan (the paper's Section III-F, DESIGN.md §4): keeps the current
+// trajectory unless there is a reason to replan —
+//   new_goal         the mission sent a different goal;
+//   invalid          the rest of the current trajectory is no longer valid in the latest map;
+//   subgoal_reached  the trajectory ends at a sub-goal and little of it is left;
+//   periodic         every replan_period_s, accepted only when it gets closer or faster;
+//   retry            the last attempt found nothing (the vehicle hovers meanwhile).
+// The map is the submap subset P of the current keyframe's covisibility neighbourhood.
+// A goal outside known free space is approached through the known-free point closest
+// to it (a sub-goal, replanned as the map grows); when no known point gets closer, the
+// vehicle turns in place to look towards the goal. It never plans into unknown space.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "canopy/planner/covisibility.hpp"
+#include "canopy/planner/path_planner.hpp"
+#include "canopy/planner/submap_space.hpp"
+#include "canopy/planner/trajectory_generator.hpp"
+
+namespace canopy::planner {
+
+struct ReplannerOptions {
+  SubmapSpaceOptions space;
+  PathPlannerOptions path;
+  TrajectoryOptions trajectory;
+  int max_covisibility_edges = 15;  // the paper's subset P
+  double replan_period_s = 2.0;
+  double retry_period_s = 0.5;
+  double subgoal_remaining_s = 1.5;   // replan a sub-goal trajectory with this little left
+  double min_progress_m = 1.0;        // a sub-goal must bring the vehicle this much closer
+  double improvement_fraction = 0.1;  // a periodic plan must be this much faster to replace
+  int subgoal_attempts = 3;           // candidates tried, at least 1 m apart
+  double turn_rate_rad_s = 1.0;       // when turning to look
+  bool IsValid(std::string* error) const;
+};
+
+enum class ReplanReason { none, new_goal, invalid, subgoal_reached, periodic, retry };
+const char* to_string(ReplanReason reason);
+
+struct PlannedTrajectory {
+  std::uint64_t plan_id = 0;
+  std::int64_t start_ns = 0;  // time of t = 0
+  std::vector<TrajectoryState> states;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  // where it ends
+  bool to_subgoal = false;
+  bool holding = false;  // hover or turn in place: no path was found (or none needed)
+  // Linear interpolation of the states at a time (the last state after the end).
+  TrajectoryState at(std::int64_t time_ns) const;
+  double remaining_s(std::int64_t time_ns) const;
+};
+
+struct PlanningReport {
+  ReplanReason reason = ReplanReason::none;
+  PlanOutcome outcome = PlanOutcome::no_solution;
+  bool accepted = false;  // the new trajectory replaced the current one
+  bool to_subgoal = false;
+  bool turned_to_look = false;
+  double planning_ms = 0;  // all attempts
+  double first_solution_ms = 0;
+  double length_m = 0;
+  int attempts = 0;
+  std::size_t submaps_in_subset = 0;
+};
+
+class Replanner {
+ public:
+  explicit Replanner(const ReplannerOptions& options);
+
+  SubmapSpace& space() { return space_; }
+  const SubmapSpace& space() const { return space_; }
+  CovisibilityGraph& covisibility() { return graph_; }
+  void set_current_keyframe(std::uint64_t id) { current_keyframe_ = id; }
+  void set_goal(const Eigen::Vector3d& goal_W);
+  void clear_goal() { goal_.reset(); }
+
+  // One decision at `now_ns` for the vehicle's estimated state: nullopt when nothing
+  // needed planning, else what was tried. The trajectory to fly is trajectory().
+  std::optional<PlanningReport> step(std::int64_t now_ns, const Eigen::Vector3d& position,
+                                     const Eigen::Vector3d& velocity, double yaw);
+  const std::optional<PlannedTrajectory>& trajectory() const { return trajectory_; }
+  // Whether the rest of the current trajectory from `now_ns` is valid in the current map.
+  bool trajectory_valid(std::int64_t now_ns) const;
+
+ private:
+  void select_subset();
+  ReplanReason reason(std::int64_t now_ns) const;
+  std::vector<Eigen::Vector3d> targets(const Eigen::Vector3d& start) const;
+  bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
+  PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);
+
+  ReplannerOptions options_;
+  SubmapSpace space_;
+  CovisibilityGraph graph_;
+  std::optional<std::uint64_t> current_keyframe_;
+  std::optional<Eigen::Vector3d> goal_;
+  bool goal_changed_ = false;
+  std::optional<PlannedTrajectory> trajectory_;
+  std::int64_t last_plan_ns_ = 0, last_attempt_ns_ = 0;
+  bool failed_ = false;
+  std::uint64_t next_plan_id_ = 1;
+};
+
+}  // namespace canopy::planner

@@ -1,0 +1,96 @@
+// Navigable space over the submap subset P (the paper's Section III-F): a point is
+// valid when the robot's ball around it is observed free in at least one submap of P,
+// checked in that submap's own frame K, so each submap moves with its keyframe.
+//
+// A segment is valid when every sample along it, spaced `check_step_m`, is valid, each
+// in whichever submap of P holds it: the union is per sample, not per segment. This
+// removes the weakness of "free in one single submap" (a free segment that straddles
+// two submaps would be rejected) and stays safe, because each sample's whole ball is
+// free in one consistent submap. Between samples the swept capsule is covered by
+// checking balls of radius √(r² + (step/2)²) instead of r.
+//
+// The vehicle's own neighbourhood (`vehicle_zone_m` around its position) is mostly
+// unobserved — the camera looks forward and sits ahead of the body — yet the vehicle
+// is there: in that zone only observed occupied space is avoided.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "canopy/planner/free_space_grid.hpp"
+
+namespace canopy::planner {
+
+struct SubmapSpaceOptions {
+  double robot_radius_m = 0.35;  // the drone's collision sphere plus a margin
+  double check_step_m = 0.05;    // sample spacing along segments
+  double vehicle_zone_m = 1.0;   // around the vehicle only occupied space is avoided
+  bool IsValid(std::string* error) const;
+  // The ball radius the grids are built for.
+  double clearance_m() const;
+};
+
+struct Box {
+  Eigen::Vector3d min, max;
+};
+
+class SubmapSpace {
+ public:
+  explicit SubmapSpace(const SubmapSpaceOptions& options);
+
+  // A submap's content; rebuilt only when (id, version) is new. Throws
+  // std::invalid_argument when the octree does not parse.
+  void set_submap(std::uint64_t id, std::uint64_t anchor_state, std::uint32_t version,
+                  const Eigen::Isometry3d& T_WK, const std::string& octomap_binary, double resolution_m);
+  // Dense voxels from elsewhere (tests, tools).
+  void set_submap(std::uint64_t id, std::uint64_t anchor_state, std::uint32_t version,
+                  const Eigen::Isometry3d& T_WK, const FreeSpaceGrid::DenseVoxels& voxels);
+  bool has(std::uint64_t id, std::uint32_t version) const;
+  void set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK);  // unknown ids are ignored
+  // The subset P (ids); all submaps when never called.
+  void select(const std::vector<std::uint64_t>& ids);
+  const std::vector<std::uint64_t>& selected() const { return selected_; }
+  // Submap id → anchor keyframe id, of every submap held.
+  std::map<std::uint64_t, std::uint64_t> anchors() const;
+  void set_vehicle(const Eigen::Vector3d& p_W) { vehicle_W_ = p_W; }
+
+  bool point_valid(const Eigen::Vector3d& p_W) const;
+  bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
+  // The last valid fraction of the segment (0..1) and whether all of it is valid.
+  bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double* last_valid) const;
+  // Bounds of P's grids in W (each box's corners transformed); nullopt when P is empty.
+  std::optional<Box> bounds() const;
+  // Centres of safe voxels of P in W, every `stride`-th voxel per axis.
+  std::vector<Eigen::Vector3d> safe_points(int stride) const;
+  std::size_t memory_bytes() const;
+  const SubmapSpaceOptions& options() const { return options_; }
+
+ private:
+  struct Entry {
+    std::uint64_t anchor_state = 0;
+    std::uint32_t version = 0;
+    Eigen::Isometry3d T_KW = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d T_WK = Eigen::Isometry3d::Identity();
+    std::shared_ptr<const FreeSpaceGrid> grid;
+  };
+  void store(std::uint64_t id, std::uint64_t anchor_state, std::uint32_t version,
+             const Eigen::Isometry3d& T_WK, FreeSpaceGrid grid);
+  bool safe_in_selected(const Eigen::Vector3d& p_W) const;
+  bool unobstructed_in_selected(const Eigen::Vector3d& p_W) const;
+
+  SubmapSpaceOptions options_;
+  std::map<std::uint64_t, Entry> submaps_;
+  std::vector<std::uint64_t> selected_;
+  bool select_all_ = true;
+  std::vector<const Entry*> active_;  // the entries of P, for the checks
+  Eigen::Vector3d vehicle_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  void refresh_active();
+};
+
+}  // namespace canopy::planner

@@ -1,0 +1,240 @@
+// planner.ompl — OMPL planning over the submap subset P (Section III-F of the paper).
+//   inputs:  goal         (geometry_msgs/msg/PoseStamped): the mission's goal in W
+//            odometry     (nav_msgs/msg/Odometry): the vehicle's estimated state
+//            update       (canopy_msgs/msg/EstimatorUpdate): keyframes and covisibility edges
+//            submaps      (canopy_msgs/msg/Submap): submap contents, cached by (id, version)
+//            submap_poses (canopy_msgs/msg/SubmapPoses): submaps moved by re-estimation
+//   outputs: trajectory   (canopy_msgs/msg/Trajectory): every accepted plan (or hover)
+//            path         (nav_msgs/msg/Path): the same for viewers
+//            status       (canopy_msgs/msg/PlannerStatus): every planning attempt
+// Decisions (when to replan, sub-goals, hover) are the core's Replanner, checked at rate_hz.
+#include <chrono>
+#include <cmath>
+
+#include "canopy/component.hpp"
+#include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
+#include "canopy/msgs/canopy_msgs/PlannerStatus.hpp"
+#include "canopy/msgs/canopy_msgs/Submap.hpp"
+#include "canopy/msgs/canopy_msgs/SubmapPoses.hpp"
+#include "canopy/msgs/canopy_msgs/Trajectory.hpp"
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/geometry_msgs/PoseStamped.hpp"
+#include "canopy/msgs/nav_msgs/Odometry.hpp"
+#include "canopy/msgs/nav_msgs/Path.hpp"
+#include "canopy/msgs/stamp.hpp"
+#include "canopy/planner/replanner.hpp"
+
+namespace canopy::planner {
+
+class PlannerComponent final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ReplannerOptions& o = options_;
+    o.space.robot_radius_m =
+        ctx.param("robot_radius_m", 0.35, "collision radius the plan keeps free [m]", Bounds::range(0.01, 5));
+    o.space.check_step_m =
+        ctx.param("check_step_m", 0.05, "sample spacing of segment checks [m]", Bounds::range(0.005, 1));
+    o.space.vehicle_zone_m =
+        ctx.param("vehicle_zone_m", 1.0, "around the vehicle only observed occupied space is avoided [m]",
+                  Bounds::range(0, 5));
+    std::vector<std::string> names(available_planners().begin(), available_planners().end());
+    o.path.planner = ctx.param("planner", "InformedRRTstar", "OMPL geometric planner", Bounds::one_of(names));
+    o.path.time_limit_s =
+        ctx.param("time_limit_s", 0.5, "planning time per attempt [s]", Bounds::range(1e-3, 60));
+    o.path.iterations = ctx.param<int>(
+        "iterations", 0, "> 0: stop after this many planner iterations instead (deterministic runs)",
+        Bounds::range(0, 100000000));
+    o.path.range_m =
+        ctx.param("range_m", 0.0, "longest tree extension [m] (0: OMPL's default)", Bounds::at_least(0));
+    o.path.simplify = ctx.param("simplify", true, "shorten and smooth the path (OMPL's PathSimplifier)");
+    o.path.altitude_min_m = ctx.param("altitude.min_m", 0.5, "lowest planned altitude in W [m]");
+    o.path.altitude_max_m = ctx.param("altitude.max_m", 4.0, "highest planned altitude in W [m]");
+    o.trajectory.v_max = ctx.param("v_max", 3.0, "speed limit [m/s]", Bounds::range(0.01, 30));
+    o.trajectory.a_max = ctx.param("a_max", 2.0, "acceleration limit [m/s^2]", Bounds::range(0.01, 30));
+    o.trajectory.dt_s = ctx.param("dt_s", 0.05, "trajectory sample spacing [s]", Bounds::range(0.001, 1));
+    o.trajectory.smoothing_spacing_m =
+        ctx.param("smoothing_spacing_m", 0.5, "B-spline control point spacing [m] (0: no smoothing)",
+                  Bounds::range(0, 10));
+    o.max_covisibility_edges = ctx.param<int>(
+        "max_covisibility_edges", 15, "subset P: keyframes this many edges away", Bounds::range(0, 100000));
+    o.replan_period_s =
+        ctx.param("replan_period_s", 2.0, "try a better plan this often [s]", Bounds::range(0.01, 1e6));
+    o.retry_period_s = ctx.param("retry_period_s", 0.5, "after a failure, try again this often [s]",
+                                 Bounds::range(0.01, 1e6));
+    o.subgoal_remaining_s =
+        ctx.param("subgoal_remaining_s", 1.5, "replan a sub-goal trajectory with this little left [s]",
+                  Bounds::at_least(0));
+    o.min_progress_m = ctx.param("min_progress_m", 1.0,
+                                 "a sub-goal must get this much closer to the goal [m]", Bounds::at_least(0));
+    seed_ = static_cast<std::uint32_t>(
+        ctx.param<int>("seed", 1, "OMPL's random seed", Bounds::range(1, 2147483647)));
+    const double rate =
+        ctx.param("rate_hz", 5.0, "decide about replanning this often [Hz]", Bounds::range(0.1, 100));
+    std::string error;
+    if (!o.IsValid(&error)) throw std::invalid_argument(error);
+
+    trajectory_out_ =
+        ctx.publisher<canopy_msgs::msg::Trajectory>("trajectory", "time-parametrised reference in W");
+    path_out_ = ctx.publisher<nav_msgs::msg::Path>("path", "the trajectory as a path, for viewers");
+    status_out_ = ctx.publisher<canopy_msgs::msg::PlannerStatus>("status", "every planning attempt");
+    ctx.subscribe<geometry_msgs::msg::PoseStamped>(
+        "goal", [this](const geometry_msgs::msg::PoseStamped& g) { on_goal(g); },
+        SubscribeOptions{.description = "goal in W"});
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "odometry", [this](const nav_msgs::msg::Odometry& o) { on_odometry(o); },
+        SubscribeOptions{.queue_depth = 1, .description = "vehicle state (the latest is enough)"});
+    ctx.subscribe<canopy_msgs::msg::EstimatorUpdate>(
+        "update", [this](const canopy_msgs::msg::EstimatorUpdate& u) { on_update(u); },
+        SubscribeOptions{
+            .queue_depth = 50, .policy = QueuePolicy::block, .description = "keyframes, covisibility"});
+    ctx.subscribe<canopy_msgs::msg::Submap>(
+        "submaps", [this](const canopy_msgs::msg::Submap& m) { on_submap(m); },
+        SubscribeOptions{.queue_depth = 20, .policy = QueuePolicy::block, .description = "submap contents"});
+    ctx.subscribe<canopy_msgs::msg::SubmapPoses>(
+        "submap_poses", [this](const canopy_msgs::msg::SubmapPoses& p) { on_poses(p); },
+        SubscribeOptions{.queue_depth = 10, .description = "submap poses"});
+    ctx.timer("plan", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)), [this] { plan(); });
+  }
+
+  void start() override {
+    seed_planning(seed_);
+    replanner_.emplace(options_);
+  }
+
+  void stop() override {
+    ctx_->log().info(attempts_, " planning attempts, ", plans_, " plans, ", failures_, " without a solution");
+  }
+
+ private:
+  void on_goal(const geometry_msgs::msg::PoseStamped& goal) {
+    const Eigen::Vector3d p = msgs::to_eigen(goal.pose().position());
+    if (!p.allFinite()) {
+      ctx_->log().warn("ignored a goal with non-finite coordinates on input 'goal'");
+      return;
+    }
+    replanner_->set_goal(p);
+  }
+
+  void on_odometry(const nav_msgs::msg::Odometry& odometry) {
+    const Eigen::Isometry3d T_WS = msgs::to_eigen(odometry.pose().pose());
+    const Eigen::Vector3d v_W = T_WS.linear() * msgs::to_eigen(odometry.twist().twist().linear());
+    if (!T_WS.matrix().allFinite() || !v_W.allFinite()) {
+      ctx_->log().warn("ignored odometry with non-finite values on input 'odometry'");
+      return;
+    }
+    position_ = T_WS.translation();
+    velocity_ = v_W;
+    yaw_ = std::atan2(T_WS.linear()(1, 0), T_WS.linear()(0, 0));
+    have_state_ = true;
+  }
+
+  void on_update(const canopy_msgs::msg::EstimatorUpdate& update) {
+    auto& graph = replanner_->covisibility();
+    for (const auto& s : update.changed_states()) {
+      if (!s.keyframe()) continue;
+      graph.add_keyframe(s.id());
+      if (!current_keyframe_ || s.id() > *current_keyframe_) current_keyframe_ = s.id();
+    }
+    for (const auto& e : update.covisibility()) graph.add_edge(e.from_id(), e.to_id());
+    if (current_keyframe_) replanner_->set_current_keyframe(*current_keyframe_);
+  }
+
+  void on_submap(const canopy_msgs::msg::Submap& submap) {
+    if (!submap.octomap().binary()) {
+      ctx_->log().warn("ignored submap ", submap.id(),
+                       ": only binary octomaps are supported (input 'submaps')");
+      return;
+    }
+    const auto& data = submap.octomap().data();
+    replanner_->space().set_submap(submap.id(), submap.anchor_state_id(), submap.version(),
+                                   msgs::to_eigen(submap.pose()), std::string(data.begin(), data.end()),
+                                   submap.octomap().resolution());
+  }
+
+  void on_poses(const canopy_msgs::msg::SubmapPoses& poses) {
+    for (const auto& p : poses.submaps()) replanner_->space().set_pose(p.id(), msgs::to_eigen(p.pose()));
+  }
+
+  void plan() {
+    if (!have_state_) return;
+    const Time now = ctx_->now();
+    const auto report = replanner_->step(now.ns, position_, velocity_, yaw_);
+    if (!report) return;
+    ++attempts_;
+    if (report->outcome != PlanOutcome::solved) ++failures_;
+    publish_status(*report, now);
+    if (!report->accepted) return;
+    ++plans_;
+    if (report->outcome != PlanOutcome::solved && (failures_ <= 3 || failures_ % 50 == 0)) {
+      ctx_->log().warn("planning (", to_string(report->reason), ") failed: ", to_string(report->outcome),
+                       report->turned_to_look ? "; turning towards the goal" : "; hovering", " (", failures_,
+                       " failures so far)");
+    }
+    publish_trajectory(*replanner_->trajectory());
+  }
+
+  void publish_status(const PlanningReport& r, Time now) {
+    canopy_msgs::msg::PlannerStatus s;
+    s.header().stamp(msgs::to_msg(now));
+    s.header().frame_id("W");
+    s.plan_id(replanner_->trajectory() ? replanner_->trajectory()->plan_id : 0);
+    s.reason(to_string(r.reason));
+    s.outcome(to_string(r.outcome));
+    s.accepted(r.accepted);
+    s.to_subgoal(r.to_subgoal);
+    s.turned_to_look(r.turned_to_look);
+    s.planning_ms(r.planning_ms);
+    s.first_solution_ms(r.first_solution_ms);
+    s.path_length_m(r.length_m);
+    s.attempts(static_cast<std::uint32_t>(r.attempts));
+    s.submaps_in_subset(static_cast<std::uint32_t>(r.submaps_in_subset));
+    status_out_.publish(std::move(s));
+  }
+
+  void publish_trajectory(const PlannedTrajectory& planned) {
+    canopy_msgs::msg::Trajectory trajectory;
+    trajectory.header().stamp(msgs::to_msg(Time{planned.start_ns}));
+    trajectory.header().frame_id("W");
+    trajectory.plan_id(planned.plan_id);
+    nav_msgs::msg::Path path;
+    path.header(trajectory.header());
+    for (const TrajectoryState& s : planned.states) {
+      canopy_msgs::msg::TrajectoryState state;
+      state.t(s.t);
+      state.position(msgs::to_point(s.position));
+      state.orientation(
+          msgs::to_quaternion(Eigen::Quaterniond(Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()))));
+      state.velocity(msgs::to_vector3(s.velocity));
+      state.acceleration(msgs::to_vector3(s.acceleration));
+      trajectory.states().push_back(state);
+      geometry_msgs::msg::PoseStamped pose;
+      pose.header().stamp(msgs::to_msg(Time{planned.start_ns + static_cast<std::int64_t>(s.t * 1e9)}));
+      pose.header().frame_id("W");
+      pose.pose().position(state.position());
+      pose.pose().orientation(state.orientation());
+      path.poses().push_back(pose);
+    }
+    trajectory_out_.publish(std::move(trajectory));
+    if (path_out_.has_subscribers()) path_out_.publish(std::move(path));
+  }
+
+  Context* ctx_ = nullptr;
+  ReplannerOptions options_;
+  std::uint32_t seed_ = 1;
+  std::optional<Replanner> replanner_;
+  std::optional<std::uint64_t> current_keyframe_;
+  bool have_state_ = false;
+  Eigen::Vector3d position_ = Eigen::Vector3d::Zero(), velocity_ = Eigen::Vector3d::Zero();
+  double yaw_ = 0;
+  std::uint64_t attempts_ = 0, plans_ = 0, failures_ = 0;
+  Publisher<canopy_msgs::msg::Trajectory> trajectory_out_;
+  Publisher<nav_msgs::msg::Path> path_out_;
+  Publisher<canopy_msgs::msg::PlannerStatus> status_out_;
+};
+
+}  // namespace canopy::planner
+
+CANOPY_REGISTER_COMPONENT(
+    canopy::planner::PlannerComponent, "planner.ompl",
+    "OMPL planning (Informed RRT* by default) over the covisible submaps, with sub-goals");

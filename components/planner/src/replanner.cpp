@@ -1,0 +1,227 @@
+#include "canopy/planner/replanner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace canopy::planner {
+
+namespace {
+
+constexpr double kNsPerS = 1e9;
+
+double seconds(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
+
+}  // namespace
+
+bool ReplannerOptions::IsValid(std::string* error) const {
+  if (!space.IsValid(error) || !path.IsValid(error) || !trajectory.IsValid(error)) return false;
+  auto fail = [&](const char* what) {
+    if (error != nullptr) *error = std::string("ReplannerOptions: ") + what;
+    return false;
+  };
+  if (max_covisibility_edges < 0) return fail("max_covisibility_edges must be >= 0");
+  if (!(replan_period_s > 0) || !(retry_period_s > 0))
+    return fail("replan_period_s and retry_period_s must be > 0");
+  if (!(subgoal_remaining_s >= 0)) return fail("subgoal_remaining_s must be >= 0");
+  if (!(min_progress_m >= 0)) return fail("min_progress_m must be >= 0");
+  if (!(improvement_fraction >= 0 && improvement_fraction < 1))
+    return fail("improvement_fraction must be in [0, 1)");
+  if (subgoal_attempts < 1) return fail("subgoal_attempts must be >= 1");
+  if (!(turn_rate_rad_s > 0)) return fail("turn_rate_rad_s must be > 0");
+  return true;
+}
+
+const char* to_string(ReplanReason reason) {
+  switch (reason) {
+    case ReplanReason::none:
+      return "none";
+    case ReplanReason::new_goal:
+      return "new goal";
+    case ReplanReason::invalid:
+      return "trajectory no longer valid";
+    case ReplanReason::subgoal_reached:
+      return "sub-goal reached";
+    case ReplanReason::periodic:
+      return "periodic";
+    case ReplanReason::retry:
+      return "retry";
+  }
+  return "unknown";
+}
+
+TrajectoryState PlannedTrajectory::at(std::int64_t time_ns) const {
+  const double t = seconds(time_ns - start_ns);
+  if (states.empty()) return {};
+  if (t <= states.front().t) return states.front();
+  if (t >= states.back().t) return states.back();
+  const auto next = std::upper_bound(states.begin(), states.end(), t,
+                                     [](double value, const TrajectoryState& s) { return value < s.t; });
+  const TrajectoryState& a = *(next - 1);
+  const TrajectoryState& b = *next;
+  const double f = (t - a.t) / (b.t - a.t);
+  TrajectoryState s;
+  s.t = t;
+  s.position = a.position + f * (b.position - a.position);
+  s.velocity = a.velocity + f * (b.velocity - a.velocity);
+  s.acceleration = a.acceleration + f * (b.acceleration - a.acceleration);
+  s.yaw = a.yaw + f * std::remainder(b.yaw - a.yaw, 2 * M_PI);
+  return s;
+}
+
+double PlannedTrajectory::remaining_s(std::int64_t time_ns) const {
+  return states.empty() ? 0.0 : std::max(0.0, states.back().t - seconds(time_ns - start_ns));
+}
+
+Replanner::Replanner(const ReplannerOptions& options) : options_(options), space_(options.space) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+}
+
+void Replanner::set_goal(const Eigen::Vector3d& goal_W) {
+  if (!goal_ || (*goal_ - goal_W).norm() > 1e-6) goal_changed_ = true;
+  goal_ = goal_W;
+}
+
+void Replanner::select_subset() {
+  if (!current_keyframe_ || !graph_.contains(*current_keyframe_)) return;  // all submaps until keyframes come
+  space_.select(
+      submaps_hosting(space_.anchors(), graph_.within(*current_keyframe_, options_.max_covisibility_edges)));
+}
+
+bool Replanner::trajectory_valid(std::int64_t now_ns) const {
+  if (!trajectory_ || trajectory_->holding) return true;
+  const double t = seconds(now_ns - trajectory_->start_ns);
+  Eigen::Vector3d previous = trajectory_->at(now_ns).position;
+  for (const TrajectoryState& s : trajectory_->states) {
+    if (s.t <= t) continue;
+    if (!space_.segment_valid(previous, s.position)) return false;
+    previous = s.position;
+  }
+  return true;
+}
+
+ReplanReason Replanner::reason(std::int64_t now_ns) const {
+  if (goal_changed_) return ReplanReason::new_goal;
+  if (failed_ || !trajectory_ || trajectory_->holding)
+    return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ? ReplanReason::retry
+                                                                         : ReplanReason::none;
+  if (!trajectory_valid(now_ns)) return ReplanReason::invalid;
+  if (trajectory_->to_subgoal && trajectory_->remaining_s(now_ns) <= options_.subgoal_remaining_s)
+    return ReplanReason::subgoal_reached;
+  if (seconds(now_ns - last_plan_ns_) >= options_.replan_period_s) return ReplanReason::periodic;
+  return ReplanReason::none;
+}
+
+// The goal when it is known free, else known-free points closest to it that bring the
+// vehicle at least min_progress_m closer, at least 1 m apart.
+std::vector<Eigen::Vector3d> Replanner::targets(const Eigen::Vector3d& start) const {
+  if (space_.point_valid(*goal_)) return {*goal_};
+  std::vector<Eigen::Vector3d> candidates;
+  const double start_distance = (start - *goal_).norm();
+  for (const Eigen::Vector3d& p : space_.safe_points(2)) {
+    if (p.z() < options_.path.altitude_min_m || p.z() > options_.path.altitude_max_m) continue;
+    if ((p - *goal_).norm() <= start_distance - options_.min_progress_m) candidates.push_back(p);
+  }
+  std::sort(candidates.begin(), candidates.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (a - *goal_).squaredNorm() < (b - *goal_).squaredNorm();
+  });
+  std::vector<Eigen::Vector3d> chosen;
+  for (const Eigen::Vector3d& c : candidates) {
+    if (static_cast<int>(chosen.size()) == options_.subgoal_attempts) break;
+    const bool apart =
+        std::all_of(chosen.begin(), chosen.end(), [&](const auto& d) { return (c - d).norm() >= 1.0; });
+    if (apart) chosen.push_back(c);
+  }
+  return chosen;
+}
+
+bool Replanner::accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const {
+  if (why != ReplanReason::periodic || !trajectory_ || trajectory_->holding) return true;
+  const double closer = (trajectory_->target - *goal_).norm() - (candidate.target - *goal_).norm();
+  if (trajectory_->to_subgoal && closer > 0.5) return true;
+  return candidate.states.back().t < (1 - options_.improvement_fraction) * trajectory_->remaining_s(now_ns);
+}
+
+PlannedTrajectory Replanner::hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal) {
+  PlannedTrajectory held;
+  held.plan_id = next_plan_id_++;
+  held.start_ns = now_ns;
+  held.states = std::move(states);
+  held.target = held.states.back().position;
+  held.to_subgoal = to_subgoal;
+  held.holding = true;
+  return held;
+}
+
+std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::Vector3d& position,
+                                              const Eigen::Vector3d& velocity, double yaw) {
+  if (!goal_) return std::nullopt;
+  select_subset();
+  space_.set_vehicle(position);
+  PlanningReport report;
+  report.reason = reason(now_ns);
+  if (report.reason == ReplanReason::none) return std::nullopt;
+  report.submaps_in_subset = space_.selected().size();
+  goal_changed_ = false;
+  last_attempt_ns_ = now_ns;
+
+  // Continue from where the reference is now, so that the new trajectory joins the old one.
+  Eigen::Vector3d start = position, start_velocity = velocity;
+  double start_yaw = yaw;
+  if (trajectory_ && !trajectory_->holding && report.reason != ReplanReason::invalid) {
+    const TrajectoryState now = trajectory_->at(now_ns);
+    if (space_.point_valid(now.position)) {
+      start = now.position;
+      start_velocity = now.velocity;
+      start_yaw = now.yaw;
+    }
+  }
+  if ((start - *goal_).norm() < 1e-3) return std::nullopt;  // there already; the mission decides what next
+
+  const std::vector<Eigen::Vector3d> candidates = targets(start);
+  for (const Eigen::Vector3d& target : candidates) {
+    ++report.attempts;
+    const PathResult path = plan_path(space_, start, target, options_.path);
+    report.planning_ms += path.total_ms;
+    report.outcome = path.outcome;
+    if (!path.ok()) continue;
+    const Eigen::Vector3d direction = (path.path[1] - path.path[0]).normalized();
+    PlannedTrajectory candidate;
+    candidate.plan_id = next_plan_id_;
+    candidate.start_ns = now_ns;
+    candidate.states = make_trajectory(
+        path.path, std::max(0.0, start_velocity.dot(direction)), start_yaw, options_.trajectory,
+        [this](const auto& a, const auto& b) { return space_.segment_valid(a, b); });
+    candidate.target = target;
+    candidate.to_subgoal = target != *goal_;
+    report.first_solution_ms = path.first_solution_ms;
+    report.length_m = path.length_m;
+    report.to_subgoal = candidate.to_subgoal;
+    failed_ = false;
+    if (!accept(candidate, report.reason, now_ns)) return report;
+    ++next_plan_id_;
+    report.accepted = true;
+    trajectory_ = std::move(candidate);
+    last_plan_ns_ = now_ns;
+    return report;
+  }
+
+  if (report.reason == ReplanReason::periodic && trajectory_valid(now_ns)) return report;  // keep flying it
+  failed_ = true;
+  report.accepted = true;
+  if (candidates.empty()) {
+    // Nothing known brings the vehicle closer: look towards the goal from where it is.
+    report.turned_to_look = true;
+    const Eigen::Vector3d to_goal = *goal_ - position;
+    const double goal_yaw = to_goal.head<2>().norm() > 1e-3 ? std::atan2(to_goal.y(), to_goal.x()) : yaw;
+    trajectory_ = hold(
+        now_ns, turn_in_place(position, yaw, goal_yaw, options_.turn_rate_rad_s, options_.trajectory.dt_s),
+        true);
+  } else {
+    trajectory_ = hold(now_ns, turn_in_place(position, yaw, yaw, 1.0, options_.trajectory.dt_s), false);
+  }
+  return report;
+}
+
+}  // namespace canopy::planner

@@ -1,0 +1,191 @@
+#include "canopy/planner/trajectory_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace canopy::planner {
+
+namespace {
+
+// Points spaced at most `spacing` along the polyline, its vertices included.
+std::vector<Eigen::Vector3d> densify(const std::vector<Eigen::Vector3d>& path, double spacing) {
+  std::vector<Eigen::Vector3d> out{path.front()};
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double length = (path[i] - path[i - 1]).norm();
+    const int pieces = std::max(1, static_cast<int>(std::ceil(length / spacing)));
+    for (int k = 1; k <= pieces; ++k)
+      out.push_back(path[i - 1] + (path[i] - path[i - 1]) * (double(k) / pieces));
+  }
+  return out;
+}
+
+// A uniform cubic B-spline over the control points, the ends clamped by repeating
+// them, sampled `per_span` times per span.
+std::vector<Eigen::Vector3d> bspline(const std::vector<Eigen::Vector3d>& control, int per_span) {
+  std::vector<Eigen::Vector3d> c{control.front(), control.front()};
+  c.insert(c.end(), control.begin(), control.end());
+  c.push_back(control.back());
+  c.push_back(control.back());
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i + 3 < c.size(); ++i) {
+    for (int k = 0; k < per_span; ++k) {
+      const double u = static_cast<double>(k) / per_span, u2 = u * u, u3 = u2 * u;
+      out.push_back((c[i] * (1 - u) * (1 - u) * (1 - u) + c[i + 1] * (3 * u3 - 6 * u2 + 4) +
+                     c[i + 2] * (-3 * u3 + 3 * u2 + 3 * u + 1) + c[i + 3] * u3) /
+                    6.0);
+    }
+  }
+  out.push_back(control.back());
+  return out;
+}
+
+std::vector<Eigen::Vector3d> drop_duplicates(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& p : points)
+    if (out.empty() || (p - out.back()).norm() > 1e-6) out.push_back(p);
+  return out;
+}
+
+// A dense curve timed along its arc length.
+struct TimedCurve {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> s, v, t;             // arc length, speed, time at the points
+  std::vector<Eigen::Vector3d> tangent;    // unit direction of travel at the points
+  std::vector<Eigen::Vector3d> curvature;  // curvature vector dT/ds at the points
+};
+
+TimedCurve time_curve(std::vector<Eigen::Vector3d> points, double start_speed, const TrajectoryOptions& o) {
+  TimedCurve c;
+  c.points = std::move(points);
+  const std::size_t n = c.points.size();
+  c.s.assign(n, 0);
+  for (std::size_t i = 1; i < n; ++i) c.s[i] = c.s[i - 1] + (c.points[i] - c.points[i - 1]).norm();
+  c.curvature.assign(n, Eigen::Vector3d::Zero());
+  c.tangent.assign(n, Eigen::Vector3d::Zero());
+  c.tangent.front() = (c.points[1] - c.points[0]).normalized();
+  c.tangent.back() = (c.points[n - 1] - c.points[n - 2]).normalized();
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Eigen::Vector3d in = (c.points[i] - c.points[i - 1]).normalized();
+    const Eigen::Vector3d out = (c.points[i + 1] - c.points[i]).normalized();
+    c.curvature[i] = (out - in) / (0.5 * (c.s[i + 1] - c.s[i - 1]));
+    const Eigen::Vector3d mean = in + out;
+    c.tangent[i] = mean.norm() > 1e-9 ? mean.normalized() : out;  // a full reversal: leave along `out`
+  }
+  // Each part gets a_max/√2, less 2 % for the discretisation of the curve.
+  const double a_split = 0.98 * o.a_max / std::numbers::sqrt2;
+  c.v.assign(n, o.v_max);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double kappa = c.curvature[i].norm();
+    if (kappa > 1e-9) c.v[i] = std::min(c.v[i], std::sqrt(a_split / kappa));
+    // A sharp corner of the unsmoothed polyline: stop there (its curvature is a spike).
+    if (o.smoothing_spacing_m == 0 && kappa > 1e-6) c.v[i] = 0;
+  }
+  c.v.front() = std::min(std::max(start_speed, 0.0), c.v.front());
+  c.v.back() = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    c.v[i] = std::min(c.v[i], std::sqrt(c.v[i - 1] * c.v[i - 1] + 2 * a_split * (c.s[i] - c.s[i - 1])));
+  for (std::size_t i = n - 1; i-- > 0;)
+    c.v[i] = std::min(c.v[i], std::sqrt(c.v[i + 1] * c.v[i + 1] + 2 * a_split * (c.s[i + 1] - c.s[i])));
+  c.t.assign(n, 0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double mean = 0.5 * (c.v[i] + c.v[i - 1]);
+    c.t[i] = c.t[i - 1] + (c.s[i] - c.s[i - 1]) / std::max(mean, 1e-6);
+  }
+  return c;
+}
+
+double yaw_of(const Eigen::Vector3d& direction, double otherwise) {
+  return direction.head<2>().norm() > 1e-3 ? std::atan2(direction.y(), direction.x()) : otherwise;
+}
+
+std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, double dt) {
+  std::vector<TrajectoryState> states;
+  const std::size_t n = c.points.size();
+  const double duration = c.t.back();
+  const int count = static_cast<int>(std::ceil(duration / dt));
+  double yaw = start_yaw;
+  std::size_t i = 0;  // segment [i, i + 1] holds the sample time
+  for (int k = 0; k <= count; ++k) {
+    const double time = std::min(k * dt, duration);
+    while (i + 2 < n && c.t[i + 1] <= time) ++i;
+    const double ds = c.s[i + 1] - c.s[i], dt_seg = c.t[i + 1] - c.t[i];
+    const double accel = dt_seg > 0 ? (c.v[i + 1] - c.v[i]) / dt_seg : 0.0;  // constant along the segment
+    const double tau = time - c.t[i];
+    const double travelled = std::clamp(c.v[i] * tau + 0.5 * accel * tau * tau, 0.0, ds);
+    const double f = ds > 0 ? travelled / ds : 0.0;
+    const double speed = std::max(0.0, c.v[i] + accel * tau);
+    // Direction interpolated between the points, so that velocity is continuous; next
+    // to a stop (a corner of the polyline) the segment's own direction.
+    const Eigen::Vector3d blend = (1 - f) * c.tangent[i] + f * c.tangent[i + 1];
+    const bool stop = c.v[i] == 0 || c.v[i + 1] == 0;
+    const Eigen::Vector3d tangent = !stop && blend.norm() > 1e-9
+                                        ? blend.normalized()
+                                        : Eigen::Vector3d((c.points[i + 1] - c.points[i]) / ds);
+    Eigen::Vector3d kappa = (1 - f) * c.curvature[i] + f * c.curvature[i + 1];
+    kappa -= kappa.dot(tangent) * tangent;  // normal to the direction of travel
+    TrajectoryState state;
+    state.t = time;
+    state.position = c.points[i] + f * (c.points[i + 1] - c.points[i]);
+    state.velocity = speed * tangent;
+    state.acceleration = accel * tangent + speed * speed * kappa;
+    yaw = yaw_of(tangent, yaw);
+    state.yaw = yaw;
+    states.push_back(state);
+  }
+  states.back().velocity.setZero();
+  states.back().acceleration.setZero();
+  return states;
+}
+
+}  // namespace
+
+bool TrajectoryOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error != nullptr) *error = std::string("TrajectoryOptions: ") + what;
+    return false;
+  };
+  if (!(v_max > 0)) return fail("v_max must be > 0");
+  if (!(a_max > 0)) return fail("a_max must be > 0");
+  if (!(dt_s > 0)) return fail("dt_s must be > 0");
+  if (!(smoothing_spacing_m >= 0)) return fail("smoothing_spacing_m must be >= 0");
+  return true;
+}
+
+std::vector<TrajectoryState> make_trajectory(
+    const std::vector<Eigen::Vector3d>& path, double start_speed, double start_yaw,
+    const TrajectoryOptions& options,
+    const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>& curve_valid) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const std::vector<Eigen::Vector3d> polyline = drop_duplicates(path);
+  if (polyline.size() < 2) throw std::invalid_argument("make_trajectory: the path needs two distinct points");
+  if (options.smoothing_spacing_m > 0) {
+    const auto curve = drop_duplicates(bspline(densify(polyline, options.smoothing_spacing_m), 32));
+    bool valid = curve.size() >= 2;
+    for (std::size_t i = 1; valid && i < curve.size(); ++i) valid = curve_valid(curve[i - 1], curve[i]);
+    if (valid) return sample(time_curve(curve, start_speed, options), start_yaw, options.dt_s);
+  }
+  TrajectoryOptions corners = options;
+  corners.smoothing_spacing_m = 0;
+  // Dense points along the straight pieces, so the timing has room to accelerate.
+  return sample(time_curve(densify(polyline, 0.05), start_speed, corners), start_yaw, options.dt_s);
+}
+
+std::vector<TrajectoryState> turn_in_place(const Eigen::Vector3d& position, double from_yaw, double to_yaw,
+                                           double yaw_rate, double dt_s) {
+  const double turn = std::remainder(to_yaw - from_yaw, 2 * std::numbers::pi);
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / (yaw_rate * dt_s))));
+  std::vector<TrajectoryState> states;
+  for (int k = 0; k <= steps; ++k) {
+    TrajectoryState s;
+    s.t = k * dt_s;
+    s.position = position;
+    s.yaw = from_yaw + turn * k / steps;
+    states.push_back(s);
+  }
+  return states;
+}
+
+}  // namespace canopy::planner

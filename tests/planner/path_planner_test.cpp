@@ -1,0 +1,90 @@
+#include "canopy/planner/path_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "planner_test_maps.hpp"
+
+namespace canopy::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+// 20 m × 10 m × 3 m of observed free space with a wall at x = 10 that has one gap
+// (y in [6, 8]); `closed` removes the gap.
+SubmapSpace walled_space(bool closed) {
+  SubmapSpace space({});
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                   test::dense_box({0, 0, 0}, {200, 100, 30}, 0.1, [closed](const Vector3d& c) {
+                     const bool wall = std::abs(c.x() - 10) < 0.15;
+                     return wall && (closed || c.y() < 6 || c.y() > 8);
+                   }));
+  return space;
+}
+
+PathPlannerOptions fast(const std::string& planner) {
+  PathPlannerOptions o;
+  o.planner = planner;
+  o.time_limit_s = 0.3;
+  o.altitude_min_m = 0.5;
+  o.altitude_max_m = 2.5;
+  return o;
+}
+
+class PlannerByName : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlannerByName, FindsTheGapInTheWall) {
+  const SubmapSpace space = walled_space(false);
+  const Vector3d start(2, 2, 1.5), goal(18, 2, 1.5);
+  const PathResult result = plan_path(space, start, goal, fast(GetParam()));
+  ASSERT_TRUE(result.ok()) << to_string(result.outcome);
+  EXPECT_EQ(result.path.front(), start);
+  EXPECT_EQ(result.path.back(), goal);
+  bool through_gap = false;
+  for (std::size_t i = 1; i < result.path.size(); ++i) {
+    EXPECT_TRUE(space.segment_valid(result.path[i - 1], result.path[i]));
+    const Vector3d& a = result.path[i - 1];
+    const Vector3d& b = result.path[i];
+    if ((a.x() - 10) * (b.x() - 10) <= 0) {
+      const double f = (10 - a.x()) / (b.x() - a.x());
+      const double y = a.y() + f * (b.y() - a.y());
+      through_gap = through_gap || (y > 6 && y < 8);
+    }
+  }
+  EXPECT_TRUE(through_gap);
+  EXPECT_GT(result.length_m, (goal - start).norm());
+  EXPECT_LE(result.first_solution_ms, result.total_ms);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planners, PlannerByName,
+                         ::testing::Values("InformedRRTstar", "RRTConnect", "BITstar"));
+
+TEST(PlanPath, ClosedWallHasNoSolution) {
+  const SubmapSpace space = walled_space(true);
+  const PathResult result = plan_path(space, {2, 2, 1.5}, {18, 2, 1.5}, fast("RRTConnect"));
+  EXPECT_EQ(result.outcome, PlanOutcome::no_solution);
+  EXPECT_TRUE(result.path.empty());
+}
+
+TEST(PlanPath, ReportsInvalidEndsAndEmptyMaps) {
+  const SubmapSpace space = walled_space(false);
+  EXPECT_EQ(plan_path(space, {2, 2, 1.5}, {10, 2, 1.5}, fast("RRTConnect")).outcome,
+            PlanOutcome::invalid_goal);
+  EXPECT_EQ(plan_path(space, {-5, 2, 1.5}, {18, 2, 1.5}, fast("RRTConnect")).outcome,
+            PlanOutcome::invalid_start);
+  const SubmapSpace empty({});
+  EXPECT_EQ(plan_path(empty, {0, 0, 1}, {1, 0, 1}, fast("RRTConnect")).outcome, PlanOutcome::empty_map);
+}
+
+TEST(PathPlannerOptions, UnknownPlannerNamesTheAvailableOnes) {
+  PathPlannerOptions o;
+  o.planner = "RRTfast";
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("RRTfast"), std::string::npos);
+  EXPECT_NE(error.find("InformedRRTstar"), std::string::npos);
+  EXPECT_NE(error.find("BITstar"), std::string::npos);
+  EXPECT_THROW(plan_path(walled_space(false), {2, 2, 1.5}, {18, 2, 1.5}, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace canopy::planner

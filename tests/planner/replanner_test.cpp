@@ -1,0 +1,150 @@
+#include "canopy/planner/replanner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "planner_test_maps.hpp"
+
+namespace canopy::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+ReplannerOptions fast_options() {
+  ReplannerOptions o;
+  o.path.planner = "RRTConnect";
+  o.path.time_limit_s = 0.2;
+  o.path.altitude_min_m = 0.5;
+  o.path.altitude_max_m = 2.5;
+  return o;
+}
+
+// Observed free space x in [0, 12), y in [-5, 5), z in [0, 3), with optional pillars.
+FreeSpaceGrid::DenseVoxels free_box(const std::vector<Eigen::Vector2d>& pillars = {}) {
+  return test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1, [pillars](const Vector3d& c) {
+    for (const auto& p : pillars)
+      if ((c.head<2>() - p).norm() < 0.3) return true;
+    return false;
+  });
+}
+
+double clearance_to(const PlannedTrajectory& t, const Eigen::Vector2d& pillar) {
+  double nearest = 1e9;
+  for (const auto& s : t.states) nearest = std::min(nearest, (s.position.head<2>() - pillar).norm());
+  return nearest;
+}
+
+TEST(Replanner, PlansToAKnownGoalAndKeepsTheTrajectory) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  EXPECT_FALSE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());  // no goal yet
+  planner.set_goal({10, 2, 1.5});
+  const auto report = planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->reason, ReplanReason::new_goal);
+  EXPECT_TRUE(report->accepted);
+  ASSERT_TRUE(planner.trajectory().has_value());
+  EXPECT_FALSE(planner.trajectory()->to_subgoal);
+  EXPECT_LT((planner.trajectory()->states.back().position - Vector3d(10, 2, 1.5)).norm(), 1e-9);
+  const auto id = planner.trajectory()->plan_id;
+  // Nothing changed: the trajectory stays (stability).
+  EXPECT_FALSE(planner.step(kSecond / 5, {1.1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  EXPECT_EQ(planner.trajectory()->plan_id, id);
+}
+
+// A goal beyond the map: plan to the known-free point closest to it.
+TEST(Replanner, GoalInUnknownSpaceGoesToTheClosestKnownFreeSubgoal) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  planner.set_goal({30, 0, 1.5});
+  const auto report = planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_TRUE(report->to_subgoal);
+  const auto& t = *planner.trajectory();
+  EXPECT_TRUE(t.to_subgoal);
+  EXPECT_GT(t.target.x(), 11.0);  // at the edge of the known space towards the goal
+  EXPECT_LT(t.target.x(), 12.0);
+  for (const auto& s : t.states)
+    EXPECT_TRUE(planner.space().point_valid(s.position)) << s.position.transpose();
+  // Near its end, it replans towards the goal as the map grows.
+  planner.space().set_submap(1, 10, 1, Eigen::Isometry3d(Eigen::Translation3d(10, 0, 0)), free_box());
+  const std::int64_t near_end = t.start_ns + static_cast<std::int64_t>((t.states.back().t - 1.0) * kSecond);
+  const auto again = planner.step(near_end, t.at(near_end).position, t.at(near_end).velocity, 0);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->reason, ReplanReason::subgoal_reached);
+  EXPECT_GT(planner.trajectory()->target.x(), 21.0);
+}
+
+// An obstacle appears on the trajectory in a newer submap version: the trajectory is
+// no longer valid, and the new one goes around it.
+TEST(Replanner, ReplansWhenAnObstacleAppears) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  planner.set_goal({11, 0, 1.5});
+  ASSERT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  const Eigen::Vector2d pillar(6, 0);
+  ASSERT_LT(clearance_to(*planner.trajectory(), pillar), 0.3);  // straight through it
+  planner.space().set_submap(0, 0, 2, Eigen::Isometry3d::Identity(), free_box({pillar}));
+  EXPECT_FALSE(planner.trajectory_valid(kSecond / 10));
+  const auto report = planner.step(kSecond / 5, {1.1, 0, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->reason, ReplanReason::invalid);
+  EXPECT_TRUE(report->accepted);
+  EXPECT_GT(clearance_to(*planner.trajectory(), pillar), 0.3 + 0.35);
+  EXPECT_TRUE(planner.trajectory_valid(kSecond / 5));
+}
+
+// A known-free goal behind a closed wall: no solution, so hover where the vehicle is
+// and retry later.
+TEST(Replanner, NoSolutionHovers) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
+                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
+  planner.set_goal({10, 0, 1.5});
+  const Vector3d position(1, 0.2, 1.4);
+  const auto report = planner.step(0, position, Vector3d::Zero(), 0.7);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->outcome, PlanOutcome::no_solution);
+  ASSERT_TRUE(planner.trajectory().has_value());
+  EXPECT_TRUE(planner.trajectory()->holding);
+  for (const auto& s : planner.trajectory()->states) {
+    EXPECT_EQ(s.position, position);
+    EXPECT_EQ(s.velocity, Vector3d::Zero());
+    EXPECT_NEAR(s.yaw, 0.7, 1e-12);
+  }
+  EXPECT_FALSE(planner.step(kSecond / 10, position, Vector3d::Zero(), 0.7).has_value());
+  const auto retry = planner.step(kSecond, position, Vector3d::Zero(), 0.7);
+  ASSERT_TRUE(retry.has_value());
+  EXPECT_EQ(retry->reason, ReplanReason::retry);
+}
+
+// Nothing known lies closer to the goal: turn towards it to look.
+TEST(Replanner, TurnsToLookWhenNothingKnownGetsCloser) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  planner.set_goal({-20, 0, 1.5});  // behind: nothing observed there
+  const auto report = planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_TRUE(report->turned_to_look);
+  EXPECT_NEAR(std::abs(planner.trajectory()->states.back().yaw), M_PI, 1e-9);
+}
+
+TEST(Replanner, UsesTheCovisibleSubsetOnly) {
+  ReplannerOptions o = fast_options();
+  o.max_covisibility_edges = 2;
+  Replanner planner(o);
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  planner.space().set_submap(1, 10, 1, Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0)), free_box());
+  for (std::uint64_t k = 0; k < 20; ++k) planner.covisibility().add_edge(k, k + 1);
+  planner.set_current_keyframe(20);
+  planner.set_goal({5, 0, 1.5});
+  const auto report = planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->submaps_in_subset, 1u);
+  EXPECT_EQ(planner.space().selected(), std::vector<std::uint64_t>{1});
+}
+
+}  // namespace
+}  // namespace canopy::planner

@@ -1,0 +1,108 @@
+#include "canopy/planner/trajectory_generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace canopy::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+const auto kAlwaysValid = [](const Vector3d&, const Vector3d&) { return true; };
+
+struct Extremes {
+  double speed = 0, acceleration = 0, finite_difference_acceleration = 0;
+};
+
+Extremes extremes(const std::vector<TrajectoryState>& states) {
+  Extremes e;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    e.speed = std::max(e.speed, states[i].velocity.norm());
+    e.acceleration = std::max(e.acceleration, states[i].acceleration.norm());
+    if (i > 0) {
+      const double dt = states[i].t - states[i - 1].t;
+      if (dt > 1e-9)
+        e.finite_difference_acceleration = std::max(
+            e.finite_difference_acceleration, ((states[i].velocity - states[i - 1].velocity) / dt).norm());
+    }
+  }
+  return e;
+}
+
+// A zig-zag through a forest: every sample within v_max and a_max (+1 %), also by
+// finite differences of the velocities; starts at the start, ends at rest at the goal.
+TEST(MakeTrajectory, RespectsSpeedAndAccelerationLimits) {
+  const std::vector<Vector3d> path{{0, 0, 1.5}, {8, 3, 1.5}, {10, -4, 2.0}, {20, -4, 2.0}, {22, 6, 1.5}};
+  TrajectoryOptions o;
+  o.v_max = 3;
+  o.a_max = 2;
+  const auto states = make_trajectory(path, 0, 0, o, kAlwaysValid);
+  ASSERT_GT(states.size(), 10u);
+  const Extremes e = extremes(states);
+  EXPECT_LE(e.speed, o.v_max * 1.01);
+  EXPECT_GT(e.speed, o.v_max * 0.95);  // the long straight reaches the limit
+  EXPECT_LE(e.acceleration, o.a_max * 1.01);
+  EXPECT_LE(e.finite_difference_acceleration, o.a_max * 1.01);
+  EXPECT_LT((states.front().position - path.front()).norm(), 1e-9);
+  EXPECT_LT((states.back().position - path.back()).norm(), 1e-9);
+  EXPECT_EQ(states.back().velocity.norm(), 0.0);
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    EXPECT_NEAR(states[i].t - states[i - 1].t, o.dt_s, 1e-9 + (i + 1 == states.size() ? o.dt_s : 0));
+    // Consecutive states no farther apart than v_max · dt.
+    EXPECT_LE((states[i].position - states[i - 1].position).norm(), o.v_max * o.dt_s * 1.01);
+  }
+}
+
+TEST(MakeTrajectory, YawFollowsTheDirectionOfTravel) {
+  const std::vector<Vector3d> path{{0, 0, 1}, {0, 10, 1}};
+  const auto states = make_trajectory(path, 0, 0.3, {}, kAlwaysValid);
+  for (std::size_t i = 1; i + 1 < states.size(); ++i) EXPECT_NEAR(states[i].yaw, std::numbers::pi / 2, 1e-9);
+  // A straight line stays exactly on the line.
+  for (const auto& s : states) EXPECT_NEAR(s.position.x(), 0, 1e-12);
+}
+
+TEST(MakeTrajectory, StartsAtTheGivenSpeed) {
+  const std::vector<Vector3d> path{{0, 0, 1}, {30, 0, 1}};
+  const auto states = make_trajectory(path, 2.0, 0, {}, kAlwaysValid);
+  EXPECT_NEAR(states.front().velocity.x(), 2.0, 1e-9);
+}
+
+// When the smoothed curve is not valid, the polyline is flown, stopping at corners.
+TEST(MakeTrajectory, FallsBackToThePolylineWhenTheCurveIsInvalid) {
+  const std::vector<Vector3d> path{{0, 0, 1}, {5, 0, 1}, {5, 5, 1}};
+  const auto smooth = make_trajectory(path, 0, 0, {}, kAlwaysValid);
+  double closest_to_corner = 1e9;
+  for (const auto& s : smooth) closest_to_corner = std::min(closest_to_corner, (s.position - path[1]).norm());
+  EXPECT_GT(closest_to_corner, 0.03);  // the curve rounds the corner…
+  EXPECT_LT(closest_to_corner, 0.3);   // …within about a third of the control spacing
+  const auto polyline =
+      make_trajectory(path, 0, 0, {}, [](const Vector3d&, const Vector3d&) { return false; });
+  double corner_speed = 1e9;
+  for (const auto& s : polyline) {
+    EXPECT_TRUE(std::abs(s.position.y()) < 1e-9 || std::abs(s.position.x() - 5) < 1e-9)
+        << s.position.transpose();
+    if ((s.position - path[1]).norm() < 0.05) corner_speed = std::min(corner_speed, s.velocity.norm());
+  }
+  EXPECT_LT(corner_speed, 0.3);
+  EXPECT_LE(extremes(polyline).finite_difference_acceleration, 2.0 * 1.01);
+}
+
+TEST(MakeTrajectory, RejectsDegeneratePathsAndOptions) {
+  EXPECT_THROW(make_trajectory({{1, 1, 1}, {1, 1, 1}}, 0, 0, {}, kAlwaysValid), std::invalid_argument);
+  TrajectoryOptions o;
+  o.v_max = 0;
+  EXPECT_THROW(make_trajectory({{0, 0, 1}, {1, 0, 1}}, 0, 0, o, kAlwaysValid), std::invalid_argument);
+}
+
+TEST(TurnInPlace, TurnsTheShortWayAtTheRate) {
+  const auto states = turn_in_place({1, 2, 3}, 3.0, -3.0, 1.0, 0.05);
+  EXPECT_NEAR(states.back().yaw - states.front().yaw, 2 * std::numbers::pi - 6.0, 1e-9);
+  for (std::size_t i = 1; i < states.size(); ++i)
+    EXPECT_LE(std::abs(states[i].yaw - states[i - 1].yaw), 0.05 + 1e-9);
+  for (const auto& s : states) EXPECT_EQ(s.position, Vector3d(1, 2, 3));
+}
+
+}  // namespace
+}  // namespace canopy::planner
