@@ -127,3 +127,24 @@ canopy_add_test(planner_unit_tests unit SOURCES
   planner/submap_space_test.cpp
   planner/trajectory_generator_test.cpp
   LINK canopy_planner_test_maps)
+
+canopy_add_test(mission_unit_tests unit SOURCES mission/mission_test.cpp LINK canopy_mission_core)
+
+canopy_add_test(closed_loop_tests e2e SOURCES planner/closed_loop_test.cpp)
+add_dependencies(closed_loop_tests canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper
+                 canopy_planner canopy_mpc canopy_mission)
+
+add_executable(planner_bench bench/planner_bench.cpp)
+target_link_libraries(planner_bench PRIVATE canopy_planner_core canopy_sim_core)
+set_target_properties(planner_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(planner_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
+
+add_executable(closed_loop_bench bench/closed_loop_bench.cpp)
+set_target_properties(closed_loop_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(closed_loop_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
+target_compile_definitions(closed_loop_bench PRIVATE
+  CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  CANOPY_BINARY="$<TARGET_FILE:canopy>"
+  CANOPY_TEST_PLUGIN_DIR="${CANOPY_TEST_PLUGIN_OUTPUT_DIRECTORY}")
+add_dependencies(closed_loop_bench canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper
+                 canopy_planner canopy_mpc canopy_mission canopy_test_components)

@@ -44,15 +44,6 @@ TEST(FreeSpaceGrid, OccupiedVoxelsBlockABallAroundThem) {
   EXPECT_FALSE(grid.unobstructed({std::numeric_limits<double>::quiet_NaN(), 0, 0}));
 }
 
-TEST(FreeSpaceGrid, SafeCentresAreSafe) {
-  const auto dense = test::dense_box({-10, -10, 0}, {10, 10, 20}, 0.1, [](const Vector3d&) { return false; });
-  const FreeSpaceGrid grid = FreeSpaceGrid::from_voxels(dense, 0.2);
-  const auto centres = grid.safe_centres(1);
-  EXPECT_EQ(centres.size(), grid.safe_voxels());
-  for (const Vector3d& c : centres) ASSERT_TRUE(grid.safe(c)) << c.transpose();
-  EXPECT_LT(grid.safe_centres(2).size(), centres.size() / 4);
-}
-
 TEST(FreeSpaceGrid, RejectsInconsistentInput) {
   FreeSpaceGrid::DenseVoxels dense;
   dense.size = {2, 2, 2};

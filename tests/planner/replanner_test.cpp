@@ -95,13 +95,17 @@ TEST(Replanner, ReplansWhenAnObstacleAppears) {
   EXPECT_TRUE(planner.trajectory_valid(kSecond / 5));
 }
 
-// A known-free goal behind a closed wall: no solution, so hover where the vehicle is
-// and retry later.
+// The planner finds nothing within its limit (one iteration for a goal behind a
+// wall's gap): hover where the vehicle is and retry later.
 TEST(Replanner, NoSolutionHovers) {
-  Replanner planner(fast_options());
+  ReplannerOptions o = fast_options();
+  o.path.iterations = 1;
+  o.subgoal_attempts = 1;
+  Replanner planner(o);
   planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
-                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
-                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1, [](const Vector3d& c) {
+                               return std::abs(c.x() - 6) < 0.15 && c.y() < 3;  // a wall, open for y > 3
+                             }));
   planner.set_goal({10, 0, 1.5});
   const Vector3d position(1, 0.2, 1.4);
   const auto report = planner.step(0, position, Vector3d::Zero(), 0.7);
@@ -118,6 +122,23 @@ TEST(Replanner, NoSolutionHovers) {
   const auto retry = planner.step(kSecond, position, Vector3d::Zero(), 0.7);
   ASSERT_TRUE(retry.has_value());
   EXPECT_EQ(retry->reason, ReplanReason::retry);
+}
+
+// A known-free goal behind a closed wall: the reachable point closest to it instead.
+TEST(Replanner, UnreachableGoalGoesToTheClosestReachablePoint) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
+                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
+  planner.set_goal({10, 0, 1.5});
+  const auto report = planner.step(0, {1, 0.2, 1.4}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->outcome, PlanOutcome::solved);
+  EXPECT_TRUE(report->to_subgoal);
+  EXPECT_EQ(report->attempts, 2);  // the goal (no way through), then the sub-goal
+  const Vector3d target = planner.trajectory()->target;
+  EXPECT_LT(target.x(), 6 - 0.15 - 0.35);
+  EXPECT_GT(target.x(), 6 - 0.15 - 0.35 - 0.5);
 }
 
 // Nothing known lies closer to the goal: turn towards it to look.

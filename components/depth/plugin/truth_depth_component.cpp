@@ -19,6 +19,9 @@ class TruthDepthComponent final : public Component {
     options_.max_depth_m =
         ctx.param("max_depth_m", 0.0, "cut depth beyond this [m] (0 = keep all)", Bounds::at_least(0));
     seed_ = static_cast<std::uint64_t>(ctx.param<std::int64_t>("seed", 1, "noise seed", Bounds::at_least(0)));
+    frame_stride_ =
+        ctx.param<int>("frame_stride", 1, "publish every n-th frame (a depth network slower than the camera)",
+                       Bounds::range(1, 1000));
     out_ = ctx.publisher<sensor_msgs::msg::Image>("depth", "depth in metres (32FC1)");
     ctx.subscribe<sensor_msgs::msg::Image>(
         "truth", [this](const sensor_msgs::msg::Image& image) { on_depth(image); },
@@ -30,6 +33,7 @@ class TruthDepthComponent final : public Component {
  private:
   void on_depth(const sensor_msgs::msg::Image& truth) {
     const msgs::ImageView<float> view(truth, "32FC1");  // throws with the reason on a malformed image
+    if (frames_++ % frame_stride_ != 0) return;
     sensor_msgs::msg::Image out;
     out.header(truth.header());
     out.width(view.width());
@@ -47,6 +51,8 @@ class TruthDepthComponent final : public Component {
 
   DepthModelOptions options_;
   std::uint64_t seed_ = 1;
+  int frame_stride_ = 1;
+  std::uint64_t frames_ = 0;
   std::mt19937_64 rng_;
   Publisher<sensor_msgs::msg::Image> out_;
 };

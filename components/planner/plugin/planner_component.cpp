@@ -147,9 +147,13 @@ class PlannerComponent final : public Component {
       return;
     }
     const auto& data = submap.octomap().data();
+    const auto began = std::chrono::steady_clock::now();
     replanner_->space().set_submap(submap.id(), submap.anchor_state_id(), submap.version(),
                                    msgs::to_eigen(submap.pose()), std::string(data.begin(), data.end()),
                                    submap.octomap().resolution());
+    ctx_->log().debug(
+        "submap ", submap.id(), " version ", submap.version(), " (", data.size(), " bytes): ",
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count(), " ms");
   }
 
   void on_poses(const canopy_msgs::msg::SubmapPoses& poses) {
@@ -164,12 +168,24 @@ class PlannerComponent final : public Component {
     ++attempts_;
     if (report->outcome != PlanOutcome::solved) ++failures_;
     publish_status(*report, now);
+    const auto& planned = replanner_->trajectory();
+    ctx_->log().debug("plan (", to_string(report->reason), "): ", to_string(report->outcome), ", accepted ",
+                      report->accepted, ", from ", position_.transpose(), " to ",
+                      (planned ? planned->target : Eigen::Vector3d::Zero()).transpose(),
+                      report->to_subgoal ? " (sub-goal)" : "", ", ", report->length_m, " m, ",
+                      report->planning_ms, " ms, P = ", report->submaps_in_subset, " submaps");
     if (!report->accepted) return;
     ++plans_;
     if (report->outcome != PlanOutcome::solved && (failures_ <= 3 || failures_ % 50 == 0)) {
-      ctx_->log().warn("planning (", to_string(report->reason), ") failed: ", to_string(report->outcome),
-                       report->turned_to_look ? "; turning towards the goal" : "; hovering", " (", failures_,
-                       " failures so far)");
+      if (report->turned_to_look) {
+        ctx_->log().warn(
+            "planning (", to_string(report->reason),
+            "): nothing reachable in known free space is closer to the goal; turning towards it (", failures_,
+            " failures so far)");
+      } else {
+        ctx_->log().warn("planning (", to_string(report->reason), ") failed: ", to_string(report->outcome),
+                         "; hovering (", failures_, " failures so far)");
+      }
     }
     publish_trajectory(*replanner_->trajectory());
   }

@@ -177,20 +177,4 @@ Eigen::Vector3d FreeSpaceGrid::box_max() const {
   return Eigen::Vector3d(origin_[0] + size_[0], origin_[1] + size_[1], origin_[2] + size_[2]) * resolution_;
 }
 
-std::vector<Eigen::Vector3d> FreeSpaceGrid::safe_centres(int stride) const {
-  std::vector<Eigen::Vector3d> centres;
-  stride = std::max(stride, 1);
-  for (int z = 0; z < size_[2]; z += stride) {
-    for (int y = 0; y < size_[1]; y += stride) {
-      for (int x = 0; x < size_[0]; x += stride) {
-        const std::size_t i = (static_cast<std::size_t>(z) * size_[1] + y) * size_[0] + x;
-        if ((safe_[i >> 6] >> (i & 63)) & 1U)
-          centres.emplace_back((origin_[0] + x + 0.5) * resolution_, (origin_[1] + y + 0.5) * resolution_,
-                               (origin_[2] + z + 0.5) * resolution_);
-      }
-    }
-  }
-  return centres;
-}
-
 }  // namespace canopy::planner

@@ -56,7 +56,12 @@ const std::map<std::string, Factory>& factories() {
       {"SORRTstar", with_range<og::SORRTstar>()},
       {"RRTConnect", with_range<og::RRTConnect>()},
       {"RRT", with_range<og::RRT>()},
-      {"BITstar", plain<og::BITstar>()},
+      {"BITstar",
+       [](const ob::SpaceInformationPtr& si, double) -> ob::PlannerPtr {
+         auto planner = std::make_shared<og::BITstar>(si);
+         planner->setUseKNearest(false);  // the r-disc original; OMPL reserves the name for it
+         return planner;
+       }},
       {"ABITstar", plain<og::ABITstar>()},
       {"AITstar", plain<og::AITstar>()},
       {"PRMstar", plain<og::PRMstar>()},

@@ -1,8 +1,10 @@
 #include "canopy/planner/replanner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_set>
 
 namespace canopy::planner {
 
@@ -28,6 +30,8 @@ bool ReplannerOptions::IsValid(std::string* error) const {
   if (!(improvement_fraction >= 0 && improvement_fraction < 1))
     return fail("improvement_fraction must be in [0, 1)");
   if (subgoal_attempts < 1) return fail("subgoal_attempts must be >= 1");
+  if (!(subgoal_lattice_m > 0) || !(subgoal_radius_m > 0))
+    return fail("subgoal_lattice_m and subgoal_radius_m must be > 0");
   if (!(turn_rate_rad_s > 0)) return fail("turn_rate_rad_s must be > 0");
   return true;
 }
@@ -113,22 +117,53 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
   return ReplanReason::none;
 }
 
-// The goal when it is known free, else known-free points closest to it that bring the
-// vehicle at least min_progress_m closer, at least 1 m apart.
+// Lattice points reachable from the start through valid points (6-neighbour flood,
+// within the altitude band and subgoal_radius_m). Points only: an estimate of what is
+// reachable for choosing sub-goals; the path to one is planned and checked as usual.
+std::vector<Eigen::Vector3d> Replanner::reachable(const Eigen::Vector3d& start) const {
+  const double step = options_.subgoal_lattice_m;
+  const int radius = static_cast<int>(options_.subgoal_radius_m / step);
+  auto key = [](int x, int y, int z) {
+    return (static_cast<std::int64_t>(x + 32768) << 32) | (static_cast<std::int64_t>(y + 32768) << 16) |
+           static_cast<std::int64_t>(z + 32768);
+  };
+  std::unordered_set<std::int64_t> seen{key(0, 0, 0)};
+  std::vector<std::array<int, 3>> queue{{0, 0, 0}};
+  std::vector<Eigen::Vector3d> points{start};
+  constexpr std::array<std::array<int, 3>, 6> kSteps{
+      {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    for (const auto& d : kSteps) {
+      const std::array<int, 3> n{queue[head][0] + d[0], queue[head][1] + d[1], queue[head][2] + d[2]};
+      if (std::abs(n[0]) > radius || std::abs(n[1]) > radius || std::abs(n[2]) > radius) continue;
+      if (!seen.insert(key(n[0], n[1], n[2])).second) continue;
+      const Eigen::Vector3d p = start + step * Eigen::Vector3d(n[0], n[1], n[2]);
+      if (p.z() < options_.path.altitude_min_m || p.z() > options_.path.altitude_max_m) continue;
+      if (!space_.point_valid(p)) continue;
+      queue.push_back(n);
+      points.push_back(p);
+    }
+  }
+  return points;
+}
+
+// The goal when it is known free; then reachable points closest to it that bring the
+// vehicle at least min_progress_m closer, at least 1 m apart (used when the goal is
+// unknown, or the plan to it fails).
 std::vector<Eigen::Vector3d> Replanner::targets(const Eigen::Vector3d& start) const {
-  if (space_.point_valid(*goal_)) return {*goal_};
+  std::vector<Eigen::Vector3d> chosen;
+  if (space_.point_valid(*goal_)) chosen.push_back(*goal_);
   std::vector<Eigen::Vector3d> candidates;
   const double start_distance = (start - *goal_).norm();
-  for (const Eigen::Vector3d& p : space_.safe_points(2)) {
-    if (p.z() < options_.path.altitude_min_m || p.z() > options_.path.altitude_max_m) continue;
+  for (const Eigen::Vector3d& p : reachable(start)) {
     if ((p - *goal_).norm() <= start_distance - options_.min_progress_m) candidates.push_back(p);
   }
   std::sort(candidates.begin(), candidates.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - *goal_).squaredNorm() < (b - *goal_).squaredNorm();
   });
-  std::vector<Eigen::Vector3d> chosen;
+  const std::size_t wanted = chosen.size() + static_cast<std::size_t>(options_.subgoal_attempts);
   for (const Eigen::Vector3d& c : candidates) {
-    if (static_cast<int>(chosen.size()) == options_.subgoal_attempts) break;
+    if (chosen.size() == wanted) break;
     const bool apart =
         std::all_of(chosen.begin(), chosen.end(), [&](const auto& d) { return (c - d).norm() >= 1.0; });
     if (apart) chosen.push_back(c);
@@ -179,13 +214,24 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   }
   if ((start - *goal_).norm() < 1e-3) return std::nullopt;  // there already; the mission decides what next
 
-  const std::vector<Eigen::Vector3d> candidates = targets(start);
+  // A moving vehicle keeps its direction for its braking distance before the new path
+  // begins (when that stretch is valid), so the reference stays continuous in velocity
+  // even when the new path turns back.
+  const double speed = start_velocity.norm();
+  const double braking = speed * speed / (2 * options_.trajectory.a_max / std::sqrt(2.0));
+  std::optional<Eigen::Vector3d> lead;
+  if (speed > 0.2) {
+    const Eigen::Vector3d ahead = start + std::max(0.3, braking) * start_velocity / speed;
+    if (space_.segment_valid(start, ahead)) lead = ahead;
+  }
+  const std::vector<Eigen::Vector3d> candidates = targets(lead.value_or(start));
   for (const Eigen::Vector3d& target : candidates) {
     ++report.attempts;
-    const PathResult path = plan_path(space_, start, target, options_.path);
+    PathResult path = plan_path(space_, lead.value_or(start), target, options_.path);
     report.planning_ms += path.total_ms;
     report.outcome = path.outcome;
     if (!path.ok()) continue;
+    if (lead) path.path.insert(path.path.begin(), start);
     const Eigen::Vector3d direction = (path.path[1] - path.path[0]).normalized();
     PlannedTrajectory candidate;
     candidate.plan_id = next_plan_id_;

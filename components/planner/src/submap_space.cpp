@@ -144,14 +144,6 @@ std::optional<Box> SubmapSpace::bounds() const {
   return box;
 }
 
-std::vector<Eigen::Vector3d> SubmapSpace::safe_points(int stride) const {
-  std::vector<Eigen::Vector3d> points;
-  for (const Entry* e : active_) {
-    for (const Eigen::Vector3d& c : e->grid->safe_centres(stride)) points.push_back(e->T_WK * c);
-  }
-  return points;
-}
-
 std::size_t SubmapSpace::memory_bytes() const {
   std::size_t bytes = 0;
   for (const auto& [id, entry] : submaps_) bytes += entry.grid->memory_bytes();

@@ -55,8 +55,6 @@ class FreeSpaceGrid {
   Eigen::Vector3d box_max() const;
   std::size_t safe_voxels() const { return safe_count_; }
   std::size_t memory_bytes() const { return (safe_.size() + unobstructed_.size()) * sizeof(std::uint64_t); }
-  // Centres of safe voxels, every `stride`-th in each direction.
-  std::vector<Eigen::Vector3d> safe_centres(int stride) const;
 
  private:
   static constexpr std::int64_t kOutside = -1, kNotANumber = -2;

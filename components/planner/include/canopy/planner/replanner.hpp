@@ -6,9 +6,11 @@
 //   periodic         every replan_period_s, accepted only when it gets closer or faster;
 //   retry            the last attempt found nothing (the vehicle hovers meanwhile).
 // The map is the submap subset P of the current keyframe's covisibility neighbourhood.
-// A goal outside known free space is approached through the known-free point closest
-// to it (a sub-goal, replanned as the map grows); when no known point gets closer, the
-// vehicle turns in place to look towards the goal. It never plans into unknown space.
+// A goal outside known free space (or not reachable in it) is approached through the
+// reachable known-free point closest to it — a sub-goal, replanned as the map grows.
+// Reachable: a breadth-first flood over a lattice of valid points from the start.
+// When no reachable point gets closer, the vehicle turns in place to look towards the
+// goal. It never plans into unknown space.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,6 +37,8 @@ struct ReplannerOptions {
   double min_progress_m = 1.0;        // a sub-goal must bring the vehicle this much closer
   double improvement_fraction = 0.1;  // a periodic plan must be this much faster to replace
   int subgoal_attempts = 3;           // candidates tried, at least 1 m apart
+  double subgoal_lattice_m = 0.3;     // spacing of the reachability flood
+  double subgoal_radius_m = 25.0;     // how far from the start the flood looks
   double turn_rate_rad_s = 1.0;       // when turning to look
   bool IsValid(std::string* error) const;
 };
@@ -90,6 +94,7 @@ class Replanner {
   void select_subset();
   ReplanReason reason(std::int64_t now_ns) const;
   std::vector<Eigen::Vector3d> targets(const Eigen::Vector3d& start) const;
+  std::vector<Eigen::Vector3d> reachable(const Eigen::Vector3d& start) const;
   bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
   PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);
 

@@ -66,8 +66,6 @@ class SubmapSpace {
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double* last_valid) const;
   // Bounds of P's grids in W (each box's corners transformed); nullopt when P is empty.
   std::optional<Box> bounds() const;
-  // Centres of safe voxels of P in W, every `stride`-th voxel per axis.
-  std::vector<Eigen::Vector3d> safe_points(int stride) const;
   std::size_t memory_bytes() const;
   const SubmapSpaceOptions& options() const { return options_; }
 
