@@ -1,6 +1,6 @@
 # Closed loop through the simulated forest with the honest stand-ins for perception
-# (ground-truth estimator and depth): submaps, planning over them, linear MPC, and a
-# mission of goals. Deterministic (lockstep, seeded, iteration-limited planning).
+# (ground-truth estimator and depth): submaps, planning over them, trajectory anchoring,
+# linear MPC, and a mission of goals. Deterministic (lockstep, seeded, iteration-limited planning).
 #   build/bin/canopy run launch/forest_goals.yaml
 graph: forest_goals
 clock: sim
@@ -42,9 +42,14 @@ components:
              submaps: /map/submaps, submap_poses: /map/submap_poses}
     outputs: {trajectory: /planner/trajectory, path: /planner/path, status: /planner/status}
 
+  anchor:
+    type: anchor.elastic     # anchor.rigid | anchor.none: the strategies of the paper's Table I
+    inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: /estimator/odometry}
+    outputs: {reference: /control/reference, path: /anchor/path}
+
   controller:
     type: mpc.linear
-    inputs: {odometry: /estimator/odometry, trajectory: /planner/trajectory}
+    inputs: {reference: /control/reference}
     outputs: {command: /control/command}
 
   mission:

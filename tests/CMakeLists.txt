@@ -132,7 +132,7 @@ canopy_add_test(mission_unit_tests unit SOURCES mission/mission_test.cpp LINK ca
 
 canopy_add_test(closed_loop_tests e2e SOURCES planner/closed_loop_test.cpp)
 add_dependencies(closed_loop_tests canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper
-                 canopy_planner canopy_mpc canopy_mission)
+                 canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_test_components)
 
 add_executable(planner_bench bench/planner_bench.cpp)
 target_link_libraries(planner_bench PRIVATE canopy_planner_core canopy_sim_core)
@@ -148,3 +148,11 @@ target_compile_definitions(closed_loop_bench PRIVATE
   CANOPY_TEST_PLUGIN_DIR="${CANOPY_TEST_PLUGIN_OUTPUT_DIRECTORY}")
 add_dependencies(closed_loop_bench canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper
                  canopy_planner canopy_mpc canopy_mission canopy_test_components)
+
+canopy_add_test(anchor_unit_tests unit SOURCES anchor/quaternion_average_test.cpp anchor/trajectory_anchor_test.cpp
+  LINK canopy_anchor_core)
+
+add_executable(anchor_bench bench/anchor_bench.cpp)
+target_link_libraries(anchor_bench PRIVATE canopy_anchor_core)
+set_target_properties(anchor_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(anchor_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp

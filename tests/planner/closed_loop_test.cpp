@@ -68,6 +68,30 @@ TEST(ClosedLoop, FliesASeededMissionThroughTheForest) {
   EXPECT_THAT(r.err, ContainsRegex("/planner/trajectory +[1-9][0-9]*"));
 }
 
+// Out and back with a drifting estimator: coming back closes a loop, the estimator
+// re-estimates the keyframes, submaps and the anchored reference move with them.
+TEST(ClosedLoop, FliesThroughALoopClosureWithAnchoring) {
+  test::TempDir dir;
+  std::string graph = mission_graph(
+      "type: mission.out_and_back\n    params: {distance_m: 14, legs: 2, spacing_m: 7}", "iterations: 1500");
+  graph.replace(graph.find("type: estimator.truth"), 21, "type: estimator.drift");
+  graph.replace(graph.find("params: {camera.focal_px: 95, camera.width"), 9,
+                "params: {drift_fraction: 0.03, ");
+  graph.replace(graph.find("inputs: {odometry: /estimator/odometry, trajectory: /planner/trajectory}"), 72,
+                "inputs: {reference: /control/reference}");
+  graph +=
+      "  anchor:\n    type: anchor.elastic\n"
+      "    inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: "
+      "/estimator/odometry}\n"
+      "    outputs: {reference: /control/reference}\n";
+  const auto r = test::run_canopy({"run", dir.write("loop.yaml", graph)});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("mission completed: 4 of 4 goals reached"));
+  EXPECT_THAT(r.err, Not(HasSubstr("contact with")));
+  EXPECT_THAT(r.err, ContainsRegex("estimator: .*[1-9][0-9]* loop closures"));
+  EXPECT_THAT(r.err, ContainsRegex("anchor: [1-9][0-9]* trajectories, [1-9][0-9]* deformations"));
+}
+
 // Lockstep, seeded simulation and iteration-limited planning: the same flight twice.
 TEST(ClosedLoop, SeededFlightsRepeatExactly) {
   test::TempDir dir;

@@ -86,6 +86,12 @@ class ReferenceEstimatorComponent : public Component {
     estimator_.emplace(options_);
     frames_bound_ = ctx_->input_bound("frames");
   }
+  void stop() override {
+    if (!estimator_) return;
+    ctx_->log().info(estimator_->keyframes().size(), " keyframes, ", estimator_->loop_closures(),
+                     " loop closures, ", estimator_->distance_travelled_m(), " m travelled, drift at stop ",
+                     estimator_->current_drift_m(), " m");
+  }
 
  private:
   struct TruthSample {

@@ -1,0 +1,82 @@
+// Trajectory anchoring (the paper's Section III-F, eqs. 2–4): when the estimator
+// re-estimates states — above all on loop closure — the reference planned through the
+// submaps must move and deform with them. Three strategies behind one interface:
+//   none     the trajectory as planned (no adaptation);
+//   rigid    the whole trajectory moved by the correction T_WS' · T_WS⁻¹ of the newest
+//            re-estimated state known when it was planned (Liu et al. 2022);
+//   elastic  each reference state j tied to its S nearest estimator states s, with
+//            T_{S_s S_j} and inverse-distance weights summing to 1 over s; on every
+//            update r_j' = Σ_s w_js T_WSs' r_SsSj, q_j' the weighted rotation average
+//            of q_WSs' ⊗ q_SsSj, velocity and acceleration rotated by q_j' ⊗ q_j⁻¹.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace canopy::anchor {
+
+struct ReferenceState {
+  double t = 0;                                                     // [s] since the trajectory's start
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // in W
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // q_WS
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();               // in W
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();           // in W
+};
+
+struct EstimatedState {
+  std::uint64_t id = 0;
+  Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+  bool keyframe = false;
+};
+
+// The estimator's latest state estimates: every keyframe, and the most recent frames.
+class EstimatorStates {
+ public:
+  explicit EstimatorStates(std::size_t recent_frames = 50) : recent_limit_(recent_frames) {}
+  void update(const std::vector<EstimatedState>& changed);
+  const Eigen::Isometry3d* pose(std::uint64_t id) const;
+  // Anchor candidates: the keyframes and the recent frames.
+  std::vector<std::uint64_t> candidates() const;
+  std::size_t size() const { return poses_.size(); }
+
+ private:
+  std::map<std::uint64_t, Eigen::Isometry3d> poses_;
+  std::map<std::uint64_t, bool> keyframe_;
+  std::deque<std::uint64_t> recent_;
+  std::size_t recent_limit_;
+};
+
+enum class Strategy { none, rigid, elastic };
+
+struct AnchorOptions {
+  Strategy strategy = Strategy::elastic;
+  int neighbours = 4;            // S, for elastic
+  double min_distance_m = 1e-3;  // guard of the inverse-distance weights (d → 0)
+  bool IsValid(std::string* error) const;
+};
+
+// Inverse-distance weights summing to 1; a distance below `min_distance` counts as it.
+std::vector<double> inverse_distance_weights(const std::vector<double>& distances, double min_distance);
+
+class TrajectoryAnchor {
+ public:
+  virtual ~TrajectoryAnchor() = default;
+  // A new trajectory, planned in the current estimates `states`.
+  virtual void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates& states) = 0;
+  // The states changed (ids): re-deform. Returns whether the trajectory changed.
+  virtual bool update(const EstimatorStates& states, const std::vector<std::uint64_t>& changed) = 0;
+  const std::vector<ReferenceState>& trajectory() const { return current_; }
+
+ protected:
+  std::vector<ReferenceState> current_;
+};
+
+// Throws std::invalid_argument for invalid options.
+std::unique_ptr<TrajectoryAnchor> make_anchor(const AnchorOptions& options);
+
+}  // namespace canopy::anchor

@@ -1,0 +1,191 @@
+#include "canopy/anchor/trajectory_anchor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace canopy::anchor {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+Isometry3d pose(double x, double y, double yaw) {
+  Isometry3d T = Isometry3d::Identity();
+  T.translation() = Vector3d(x, y, 1.5);
+  T.linear() = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+// Keyframes every metre along x, as estimated with a drift that grows along the path:
+// the estimate of keyframe k is D(k) · truth with D(x) a yaw of 0.001 rad (about the
+// start) and a shift of 0.01 m in y per metre travelled — after 50 m, 1.3 m and 3°.
+Isometry3d drift(double x) {
+  Isometry3d D = Isometry3d::Identity();
+  D.linear() = Eigen::AngleAxisd(0.001 * x, Vector3d::UnitZ()).toRotationMatrix();
+  D.translation() = Vector3d(0, 0.01 * x, 0);
+  return D;
+}
+
+std::vector<EstimatedState> keyframes(bool drifted, int count = 51) {
+  std::vector<EstimatedState> states;
+  for (int k = 0; k < count; ++k)
+    states.push_back(
+        {static_cast<std::uint64_t>(k), (drifted ? drift(k) : Isometry3d::Identity()) * pose(k, 0, 0), true});
+  return states;
+}
+
+// A reference 0.5 m beside the path, every 0.1 m, planned in the drifted estimate.
+std::vector<ReferenceState> reference_in(const std::function<Isometry3d(double)>& frame) {
+  std::vector<ReferenceState> out;
+  for (int i = 0; i <= 500; ++i) {
+    const double x = 0.1 * i;
+    ReferenceState r;
+    r.t = 0.05 * i;
+    const Isometry3d T = frame(x) * pose(x, 0.5, 0);
+    r.position = T.translation();
+    r.orientation = Eigen::Quaterniond(T.linear());
+    r.velocity = T.linear() * Vector3d(2, 0, 0);
+    r.acceleration = T.linear() * Vector3d(0, 0.3, 0);
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<std::uint64_t> ids_of(const std::vector<EstimatedState>& states) {
+  std::vector<std::uint64_t> ids;
+  for (const auto& s : states) ids.push_back(s.id);
+  return ids;
+}
+
+std::unique_ptr<TrajectoryAnchor> anchor(Strategy strategy) {
+  AnchorOptions o;
+  o.strategy = strategy;
+  return make_anchor(o);
+}
+
+TEST(InverseDistanceWeights, SumToOneAndStayFiniteOnTopOfAnAnchor) {
+  const auto w = inverse_distance_weights({0.0, 1.0, 2.0, 4.0}, 1e-3);
+  double sum = 0;
+  for (const double x : w) {
+    EXPECT_TRUE(std::isfinite(x));
+    sum += x;
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_GT(w[0], 0.99);
+  const auto equal = inverse_distance_weights({2.0, 2.0}, 1e-3);
+  EXPECT_DOUBLE_EQ(equal[0], 0.5);
+}
+
+// Every anchor moved by one rigid transform: elastic and rigid move the trajectory by
+// exactly that transform.
+TEST(TrajectoryAnchor, OneRigidMotionOfAllAnchorsMovesTheTrajectoryByIt) {
+  const Isometry3d G = pose(3, -2, 0.3) * Isometry3d(Eigen::AngleAxisd(0.1, Vector3d::UnitX()));
+  for (const Strategy strategy : {Strategy::elastic, Strategy::rigid}) {
+    EstimatorStates states;
+    states.update(keyframes(false));
+    auto a = anchor(strategy);
+    const auto planned = reference_in([](double) { return Isometry3d::Identity(); });
+    a->set_trajectory(planned, states);
+    std::vector<EstimatedState> moved = keyframes(false);
+    for (auto& s : moved) s.T_WS = G * s.T_WS;
+    states.update(moved);
+    ASSERT_TRUE(a->update(states, ids_of(moved)));
+    const auto& out = a->trajectory();
+    ASSERT_EQ(out.size(), planned.size());
+    const Eigen::Quaterniond q_G(G.linear());
+    for (std::size_t j = 0; j < out.size(); ++j) {
+      EXPECT_LT((out[j].position - G * planned[j].position).norm(), 1e-9);
+      EXPECT_LT(out[j].orientation.angularDistance(q_G * planned[j].orientation), 1e-9);
+      EXPECT_LT((out[j].velocity - G.linear() * planned[j].velocity).norm(), 1e-9);
+      EXPECT_LT((out[j].acceleration - G.linear() * planned[j].acceleration).norm(), 1e-9);
+      EXPECT_EQ(out[j].t, planned[j].t);
+    }
+  }
+}
+
+// A loop closure removes a drift that grew along the path: the elastic trajectory
+// lands where the plan meant (beside the true path), the rigid one, moved by the
+// newest state's correction only, does not.
+TEST(TrajectoryAnchor, ElasticFollowsADriftThatGrowsAlongThePathRigidDoesNot) {
+  double max_error[2] = {0, 0};
+  int index = 0;
+  for (const Strategy strategy : {Strategy::elastic, Strategy::rigid}) {
+    EstimatorStates states;
+    states.update(keyframes(true));
+    auto a = anchor(strategy);
+    a->set_trajectory(reference_in(drift), states);
+    const auto corrected = keyframes(false);
+    states.update(corrected);
+    ASSERT_TRUE(a->update(states, ids_of(corrected)));
+    const auto truth = reference_in([](double) { return Isometry3d::Identity(); });
+    const auto& out = a->trajectory();
+    for (std::size_t j = 0; j < out.size(); ++j)
+      max_error[index] = std::max(max_error[index], (out[j].position - truth[j].position).norm());
+    // Continuity: consecutive states no farther apart than 1.5 × the planned 0.1 m.
+    for (std::size_t j = 1; j < out.size(); ++j)
+      EXPECT_LT((out[j].position - out[j - 1].position).norm(), 0.15);
+    ++index;
+  }
+  RecordProperty("elastic_max_error_m", std::to_string(max_error[0]));
+  RecordProperty("rigid_max_error_m", std::to_string(max_error[1]));
+  EXPECT_LT(max_error[0], 0.06);  // measured 0.046 m: inverse-distance blending of anchors 1 m apart
+  EXPECT_GT(max_error[1], 0.5);
+}
+
+TEST(TrajectoryAnchor, NoneKeepsThePlan) {
+  EstimatorStates states;
+  states.update(keyframes(true));
+  auto a = anchor(Strategy::none);
+  const auto planned = reference_in(drift);
+  a->set_trajectory(planned, states);
+  const auto corrected = keyframes(false);
+  states.update(corrected);
+  EXPECT_FALSE(a->update(states, ids_of(corrected)));
+  for (std::size_t j = 0; j < planned.size(); ++j)
+    EXPECT_EQ(a->trajectory()[j].position, planned[j].position);
+}
+
+// Only changes of the states a trajectory is tied to deform it.
+TEST(TrajectoryAnchor, UnrelatedUpdatesLeaveItAlone) {
+  for (const Strategy strategy : {Strategy::elastic, Strategy::rigid}) {
+    EstimatorStates states;
+    states.update(keyframes(false, 10));
+    auto a = anchor(strategy);
+    a->set_trajectory(reference_in([](double) { return Isometry3d::Identity(); }), states);
+    const std::vector<EstimatedState> later{{1000, pose(60, 0, 0), false}};
+    states.update(later);
+    EXPECT_FALSE(a->update(states, {1000}));
+  }
+}
+
+TEST(TrajectoryAnchor, WithoutStatesTheTrajectoryPassesThrough) {
+  const EstimatorStates empty;
+  auto a = anchor(Strategy::elastic);
+  const auto planned = reference_in([](double) { return Isometry3d::Identity(); });
+  a->set_trajectory(planned, empty);
+  EXPECT_EQ(a->trajectory().size(), planned.size());
+  EXPECT_FALSE(a->update(empty, {1, 2}));
+}
+
+TEST(EstimatorStates, KeepsKeyframesAndRecentFrames) {
+  EstimatorStates states(3);
+  states.update({{0, pose(0, 0, 0), true}});
+  for (std::uint64_t id = 1; id <= 10; ++id) states.update({{id, pose(id, 0, 0), false}});
+  const auto ids = states.candidates();
+  EXPECT_EQ(ids, (std::vector<std::uint64_t>{0, 8, 9, 10}));
+  EXPECT_EQ(states.pose(5), nullptr);
+}
+
+TEST(AnchorOptions, Validation) {
+  AnchorOptions o;
+  o.neighbours = 0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("neighbours"), std::string::npos);
+  EXPECT_THROW(make_anchor(o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace canopy::anchor
