@@ -89,7 +89,11 @@ add_dependencies(sim_integration_tests canopy canopy_sim canopy_test_components)
 canopy_add_test(estimator_unit_tests unit SOURCES estimator/reference_estimator_test.cpp
   LINK canopy_estimator_reference_core)
 
-canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp LINK canopy_depth_core)
+canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp depth/learned_stereo_test.cpp
+  depth/stereo_matcher_test.cpp
+  LINK canopy_depth_core canopy_sim_core)
+add_dependencies(depth_unit_tests canopy-depth-eval)
+target_compile_definitions(depth_unit_tests PRIVATE CANOPY_DEPTH_EVAL="$<TARGET_FILE:canopy-depth-eval>")
 
 canopy_add_test(mpc_unit_tests unit SOURCES mpc/box_qp_test.cpp mpc/linear_mpc_test.cpp
   LINK canopy_mpc_core canopy_sim_core)
@@ -103,6 +107,7 @@ canopy_add_test(mpc_integration_tests integration SOURCES mpc/controller_compone
 add_dependencies(mpc_integration_tests canopy canopy_sim canopy_mpc canopy_estimator_reference canopy_test_components)
 
 find_package(octomap REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core)
 canopy_add_test(submapper_unit_tests unit SOURCES submapper/submap_collection_test.cpp
   LINK canopy_submapper_core canopy_sim_core ${OCTOMAP_LIBRARIES})
 target_include_directories(submapper_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
@@ -156,3 +161,13 @@ add_executable(anchor_bench bench/anchor_bench.cpp)
 target_link_libraries(anchor_bench PRIVATE canopy_anchor_core)
 set_target_properties(anchor_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(anchor_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
+
+add_executable(depth_bench bench/depth_bench.cpp)
+target_link_libraries(depth_bench PRIVATE canopy_depth_core canopy_sim_core opencv_core)
+set_target_properties(depth_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(depth_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
+target_include_directories(depth_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+canopy_add_test(depth_integration_tests integration SOURCES depth/sgbm_depth_component_test.cpp)
+add_dependencies(depth_integration_tests canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper
+                 canopy_test_components)

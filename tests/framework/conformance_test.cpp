@@ -1,7 +1,9 @@
 // The conformance suite every component type on the build's plugin path passes:
-// its defaults are valid, configure is harmless to repeat, its declarations are
+// its defaults are valid (given the files it needs), configure is harmless to repeat, its declarations are
 // complete, and it starts, runs and stops promptly in a graph.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 #include "context_state.hpp"
 #include "host.hpp"
@@ -26,10 +28,27 @@ struct Configured {
   const ContextState& state() const { return context->state(); }
 };
 
+// Types that cannot run without a file the user brings get one made for the suite:
+// depth.onnx a tiny model from tests/depth/make_onnx_model.py (Debian's python3-onnx).
+std::map<std::string, ProvidedParam> required_params(const std::string& type) {
+  if (type != "depth.onnx") return {};
+  static const std::string model = [] {
+    const std::string path = ::testing::TempDir() + "/conformance_stereo.onnx";
+    const std::string command =
+        "/usr/bin/python3 " CANOPY_SOURCE_DIR "/tests/depth/make_onnx_model.py " + path + " 32 24";
+    if (std::system(command.c_str()) != 0) ADD_FAILURE() << "could not make a test model with: " << command;
+    return path;
+  }();
+  const SourceLocation where{"conformance", 0, 0};
+  return {{"model_path", {YAML::Node(model), where}},
+          {"input.width", {YAML::Node(32), where}},
+          {"input.height", {YAML::Node(24), where}}};
+}
+
 Configured configure_with_defaults(const RegisteredType& type) {
   Configured c;
   c.context = std::make_unique<Context>(std::make_unique<ContextState>(
-      "conformance", type.entry.type_name, std::map<std::string, ProvidedParam>{}, false));
+      "conformance", type.entry.type_name, required_params(type.entry.type_name), false));
   c.instance = type.entry.create();
   c.instance->configure(*c.context);
   c.context->state().finish_configure({"conformance", 0, 0});
@@ -76,6 +95,7 @@ TEST_P(Conformance, StartsAndStopsPromptly) {
   ComponentSpec spec;
   spec.name = "under_test";
   spec.type = GetParam();
+  spec.params = required_params(GetParam());
   spec.where = {"conformance", 0, 0};
   for (const auto& in : declared->inputs)
     spec.inputs.push_back({in.port, "/in/" + in.port, {}, {}, spec.where});

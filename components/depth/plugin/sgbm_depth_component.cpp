@@ -1,0 +1,76 @@
+// depth.sgbm — stereo depth by OpenCV's semi-global block matching.
+//   inputs:  stereo (canopy_msgs/msg/StereoFrame): rectified mono8 (or bgr8) pair with its
+//            calibration (fx from left_info.p[0], baseline from -right_info.p[3] / p[0])
+//   outputs: depth  (sensor_msgs/msg/Image, 32FC1 metres; NaN invalid, +Inf beyond max_depth_m),
+//            with the stereo frame's stamp
+#include <optional>
+
+#include "canopy/component.hpp"
+#include "canopy/depth/stereo_matcher.hpp"
+#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/sensor_msgs/Image.hpp"
+#include "stereo_frame_view.hpp"
+
+namespace canopy::depth {
+
+class SgbmDepthComponent final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    SgbmOptions& o = options_;
+    o.mode = ctx.param("mode", "3way", "SGBM variant", Bounds::one_of({"sgbm", "hh", "3way", "hh4"}));
+    o.min_disparity = ctx.param<int>("min_disparity", 0, "smallest disparity [px]", Bounds::range(-256, 256));
+    o.num_disparities = ctx.param<int>("num_disparities", 64, "disparity range [px], a multiple of 16",
+                                       Bounds::range(16, 512));
+    o.block_size = ctx.param<int>("block_size", 5, "matching block size [px], odd", Bounds::range(1, 51));
+    o.p1 = ctx.param<int>("p1", 0, "smoothness penalty for ±1 px changes (0: 8·channels·block²)",
+                          Bounds::at_least(0));
+    o.p2 = ctx.param<int>("p2", 0, "penalty for larger changes (0: 32·channels·block²)", Bounds::at_least(0));
+    o.disp12_max_diff = ctx.param<int>("disp12_max_diff", 1, "left-right check tolerance [px] (< 0: off)",
+                                       Bounds::range(-1, 1000));
+    o.pre_filter_cap = ctx.param<int>("pre_filter_cap", 63, "prefilter clipping", Bounds::range(0, 255));
+    o.uniqueness_ratio =
+        ctx.param<int>("uniqueness_ratio", 10, "margin of the best match [%]", Bounds::range(0, 100));
+    o.speckle_window = ctx.param<int>("speckle_window", 100, "largest speckle removed [px] (0: off)",
+                                      Bounds::range(0, 100000));
+    o.speckle_range =
+        ctx.param<int>("speckle_range", 32, "disparity variation within a speckle", Bounds::range(0, 1000));
+    o.wls = ctx.param("wls", false, "weighted-least-squares filtering with a right matcher (denser, slower)");
+    o.wls_lambda = ctx.param("wls_lambda", 8000.0, "WLS smoothness", Bounds::at_least(0));
+    o.wls_sigma = ctx.param("wls_sigma", 1.5, "WLS edge sensitivity", Bounds::at_least(0));
+    o.downscale =
+        ctx.param("downscale", 1.0, "match at this fraction of the resolution", Bounds::range(0.25, 1));
+    max_depth_m_ =
+        ctx.param("max_depth_m", 6.5, "farther depth becomes +Inf [m] (0: keep all)", Bounds::at_least(0));
+    std::string error;
+    if (!o.IsValid(&error)) throw std::invalid_argument(error);
+    out_ = ctx.publisher<sensor_msgs::msg::Image>("depth",
+                                                  "depth in metres (32FC1), NaN invalid, +Inf beyond range");
+    ctx.subscribe<canopy_msgs::msg::StereoFrame>(
+        "stereo", [this](const canopy_msgs::msg::StereoFrame& f) { on_frame(f); },
+        SubscribeOptions{.queue_depth = 2, .description = "rectified stereo pair with calibration"});
+  }
+
+  void start() override { matcher_.emplace(options_); }
+
+ private:
+  void on_frame(const canopy_msgs::msg::StereoFrame& frame) {
+    const StereoCalibration calibration = calibration_of(frame);
+    const std::vector<float> disparity =
+        matcher_->disparity(view_of(frame.left(), "left"), view_of(frame.right(), "right"));
+    out_.publish(depth_image(
+        depth_from_disparity(disparity, calibration.fx, calibration.baseline_m, max_depth_m_), frame));
+  }
+
+  Context* ctx_ = nullptr;
+  SgbmOptions options_;
+  double max_depth_m_ = 6.5;
+  std::optional<StereoMatcher> matcher_;
+  Publisher<sensor_msgs::msg::Image> out_;
+};
+
+}  // namespace canopy::depth
+
+CANOPY_REGISTER_COMPONENT(
+    canopy::depth::SgbmDepthComponent, "depth.sgbm",
+    "Stereo depth by OpenCV semi-global block matching (3-way), optional WLS filtering");

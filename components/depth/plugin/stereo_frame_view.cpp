@@ -1,0 +1,53 @@
+#include "stereo_frame_view.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace canopy::depth {
+
+ImageView8 view_of(const sensor_msgs::msg::Image& image, const char* side) {
+  const std::string& encoding = image.encoding();
+  const int channels = encoding == "mono8" ? 1 : (encoding == "bgr8" || encoding == "rgb8") ? 3 : 0;
+  if (channels == 0)
+    throw std::invalid_argument(std::string(side) + " image has encoding '" + encoding +
+                                "' (need mono8, bgr8 or rgb8)");
+  const std::size_t need = static_cast<std::size_t>(image.step()) * image.height();
+  if (image.width() == 0 || image.height() == 0 || image.step() < image.width() * channels ||
+      image.data().size() < need) {
+    throw std::invalid_argument(std::string(side) + " image " + std::to_string(image.width()) + "×" +
+                                std::to_string(image.height()) + " (step " + std::to_string(image.step()) +
+                                ") has " + std::to_string(image.data().size()) + " bytes of data");
+  }
+  return {static_cast<int>(image.width()), static_cast<int>(image.height()), channels, image.step(),
+          image.data().data()};
+}
+
+StereoCalibration calibration_of(const canopy_msgs::msg::StereoFrame& frame) {
+  StereoCalibration c;
+  c.fx = frame.left_info().p()[0];
+  const double right_fx = frame.right_info().p()[0];
+  c.baseline_m = right_fx > 0 ? -frame.right_info().p()[3] / right_fx : 0.0;
+  if (!(c.fx > 0) || !(c.baseline_m > 0) || !std::isfinite(c.fx) || !std::isfinite(c.baseline_m)) {
+    throw std::invalid_argument(
+        "stereo frame without calibration: left_info.p[0] (fx) = " + std::to_string(c.fx) +
+        ", baseline -right_info.p[3]/p[0] = " + std::to_string(c.baseline_m) + " (both must be > 0)");
+  }
+  return c;
+}
+
+sensor_msgs::msg::Image depth_image(const std::vector<float>& depth,
+                                    const canopy_msgs::msg::StereoFrame& frame) {
+  sensor_msgs::msg::Image out;
+  out.header(frame.header());
+  out.width(frame.left().width());
+  out.height(frame.left().height());
+  out.encoding("32FC1");
+  out.step(frame.left().width() * 4);
+  out.data().resize(depth.size() * sizeof(float));
+  std::memcpy(out.data().data(), depth.data(), out.data().size());
+  return out;
+}
+
+}  // namespace canopy::depth

@@ -1,0 +1,27 @@
+// What both stereo depth adapters need from a StereoFrame: views of its images, its
+// calibration, and the depth image message to answer with.
+#pragma once
+
+#include <vector>
+
+#include "canopy/depth/stereo_matcher.hpp"
+#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/sensor_msgs/Image.hpp"
+
+namespace canopy::depth {
+
+// A view of a mono8 / bgr8 / rgb8 image; throws std::invalid_argument saying what is wrong.
+ImageView8 view_of(const sensor_msgs::msg::Image& image, const char* side);
+
+struct StereoCalibration {
+  double fx = 0, baseline_m = 0;
+};
+// fx from left_info.p[0], baseline from -right_info.p[3] / right_info.p[0]; throws
+// std::invalid_argument when either is missing (≤ 0 or not finite).
+StereoCalibration calibration_of(const canopy_msgs::msg::StereoFrame& frame);
+
+// 32FC1 metres of the left camera, with the frame's header.
+sensor_msgs::msg::Image depth_image(const std::vector<float>& depth,
+                                    const canopy_msgs::msg::StereoFrame& frame);
+
+}  // namespace canopy::depth
