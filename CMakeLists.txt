@@ -44,6 +44,7 @@ include(framework/cmake/CanopyPlugin.cmake)
 add_subdirectory(idl)
 add_subdirectory(framework)
 add_subdirectory(components)
+add_subdirectory(tools/eval)
 
 include(CTest)
 if(BUILD_TESTING)

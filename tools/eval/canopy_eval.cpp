@@ -1,0 +1,76 @@
+// canopy-eval: evaluation of runs.
+//   canopy-eval ate --ref FILE --est FILE --format tum|euroc|kitti [--align se3|sim3|none]
+//                   [--max-dt S] [--json]
+// Absolute trajectory (position) error like evo's `evo_ape`: timestamp association
+// (nearest within max-dt, default 0.01 s), Umeyama alignment (default SE(3)); prints
+// rmse, mean, median, max and n (one JSON object with --json).
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "canopy/eval/trajectory.hpp"
+
+namespace {
+
+int ate(const std::vector<std::string>& args) {
+  std::string ref, est, format = "tum", align = "se3";
+  double max_dt = 0.01;
+  bool json = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    auto next = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--ref")
+      ref = next();
+    else if (args[i] == "--est")
+      est = next();
+    else if (args[i] == "--format")
+      format = next();
+    else if (args[i] == "--align")
+      align = next();
+    else if (args[i] == "--max-dt")
+      max_dt = std::stod(next());
+    else if (args[i] == "--json")
+      json = true;
+    else
+      throw std::invalid_argument("ate: unknown argument '" + args[i] + "' (see canopy-eval --help)");
+  }
+  if (ref.empty() || est.empty()) throw std::invalid_argument("ate needs --ref FILE and --est FILE");
+  const auto f = canopy::eval::parse_format(format);
+  const auto s = canopy::eval::absolute_position_error(canopy::eval::read_trajectory(ref, f),
+                                                       canopy::eval::read_trajectory(est, f),
+                                                       canopy::eval::parse_alignment(align), max_dt);
+  if (json) {
+    std::printf("{\"rmse\":%.9g,\"mean\":%.9g,\"median\":%.9g,\"max\":%.9g,\"n\":%zu}\n", s.rmse, s.mean,
+                s.median, s.max, s.n);
+  } else {
+    std::printf(
+        "APE (translation, %s alignment), %zu pairs\n  rmse   %.6f m\n  mean   %.6f m\n  median %.6f m\n"
+        "  max    %.6f m\n",
+        align.c_str(), s.n, s.rmse, s.mean, s.median, s.max);
+  }
+  return 0;
+}
+
+constexpr const char* kUsage =
+    "usage: canopy-eval ate --ref FILE --est FILE --format tum|euroc|kitti [--align se3|sim3|none] "
+    "[--max-dt S] [--json]\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+      std::printf("%s", kUsage);
+      return args.empty() ? 2 : 0;
+    }
+    if (args[0] == "ate") return ate({args.begin() + 1, args.end()});
+    throw std::invalid_argument("unknown command '" + args[0] + "' (available: ate)");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "canopy-eval: %s\n", e.what());
+    return 2;
+  }
+}
