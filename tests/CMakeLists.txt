@@ -145,6 +145,7 @@ set_target_properties(planner_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_
 target_include_directories(planner_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 
 add_executable(closed_loop_bench bench/closed_loop_bench.cpp)
+target_link_libraries(closed_loop_bench PRIVATE canopy_sim_core)
 set_target_properties(closed_loop_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(closed_loop_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 target_compile_definitions(closed_loop_bench PRIVATE

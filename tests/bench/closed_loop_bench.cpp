@@ -1,10 +1,11 @@
 // Closed-loop benchmark (JSON lines): seeded missions through the simulated forest
 // (378 trees/ha) with ground-truth estimator and depth, submapper.octomap, planner.ompl
 // and mpc.linear — launch/forest_goals.yaml with a seed and goals per mission, each
-// goal 30–40 m from the previous one. Per mission a "closed_loop_mission" line, then
+// goal 30–40 m from the previous one and clear of trunks. Per mission a "closed_loop_mission" line, then
 // the "closed_loop_goals" summary: collisions, goals reached, speed (from the
 // simulator's ground truth).
 //   closed_loop_bench [MISSIONS] [GOALS]      defaults: 10 missions of 5 goals
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "bench_statistics.hpp"
+#include "canopy/sim/forest.hpp"
 
 namespace {
 
@@ -36,8 +38,17 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-// Goals 30–40 m apart, inside the forest's ±50 m.
+// Goals 30–40 m apart, inside the forest's ±50 m and at least 1.5 m from every trunk
+// (the forest is the simulator's: the default options with this seed).
 std::string waypoints(int seed, int goals) {
+  canopy::sim::ForestOptions forest_options;
+  forest_options.seed = static_cast<std::uint64_t>(seed);
+  const canopy::sim::Forest forest = canopy::sim::generate_forest(forest_options);
+  auto clear = [&](double x, double y) {
+    return std::all_of(forest.trees.begin(), forest.trees.end(), [&](const canopy::sim::Tree& t) {
+      return std::hypot(t.x - x, t.y - y) >= t.radius + 1.5;
+    });
+  };
   std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
   std::uniform_real_distribution<double> step(30, 40), heading(-std::numbers::pi, std::numbers::pi);
   double x = 0, y = 0;
@@ -46,7 +57,7 @@ std::string waypoints(int seed, int goals) {
   for (int g = 0; g < goals;) {
     const double d = step(rng), h = heading(rng);
     const double nx = x + d * std::cos(h), ny = y + d * std::sin(h);
-    if (std::abs(nx) > 50 || std::abs(ny) > 50) continue;
+    if (std::abs(nx) > 50 || std::abs(ny) > 50 || !clear(nx, ny)) continue;
     x = nx;
     y = ny;
     list << (g++ ? ", " : "") << x << ", " << y << ", 1.5";

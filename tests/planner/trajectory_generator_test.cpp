@@ -55,10 +55,19 @@ TEST(MakeTrajectory, RespectsSpeedAndAccelerationLimits) {
   }
 }
 
+// Yaw turns from the vehicle's yaw towards the direction of travel within the rate
+// limit, then follows it.
 TEST(MakeTrajectory, YawFollowsTheDirectionOfTravel) {
   const std::vector<Vector3d> path{{0, 0, 1}, {0, 10, 1}};
-  const auto states = make_trajectory(path, 0, 0.3, {}, kAlwaysValid);
-  for (std::size_t i = 1; i + 1 < states.size(); ++i) EXPECT_NEAR(states[i].yaw, std::numbers::pi / 2, 1e-9);
+  TrajectoryOptions o;
+  o.yaw_rate_max = 1.5;
+  const auto states = make_trajectory(path, 0, 0.3, o, kAlwaysValid);
+  EXPECT_NEAR(states.front().yaw, 0.3, 1e-12);
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    EXPECT_LE(std::abs(states[i].yaw - states[i - 1].yaw), o.yaw_rate_max * o.dt_s + 1e-12);
+    if (states[i].t > (std::numbers::pi / 2 - 0.3) / o.yaw_rate_max + o.dt_s)
+      EXPECT_NEAR(states[i].yaw, std::numbers::pi / 2, 1e-9) << states[i].t;
+  }
   // A straight line stays exactly on the line.
   for (const auto& s : states) EXPECT_NEAR(s.position.x(), 0, 1e-12);
 }

@@ -53,6 +53,8 @@ class PlannerComponent final : public Component {
     o.trajectory.v_max = ctx.param("v_max", 3.0, "speed limit [m/s]", Bounds::range(0.01, 30));
     o.trajectory.a_max = ctx.param("a_max", 2.0, "acceleration limit [m/s^2]", Bounds::range(0.01, 30));
     o.trajectory.dt_s = ctx.param("dt_s", 0.05, "trajectory sample spacing [s]", Bounds::range(0.001, 1));
+    o.trajectory.yaw_rate_max =
+        ctx.param("yaw_rate_max", 1.5, "fastest yaw turn of the reference [rad/s]", Bounds::range(0.01, 20));
     o.trajectory.smoothing_spacing_m =
         ctx.param("smoothing_spacing_m", 0.5, "B-spline control point spacing [m] (0: no smoothing)",
                   Bounds::range(0, 10));

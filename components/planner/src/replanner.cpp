@@ -220,7 +220,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   const double speed = start_velocity.norm();
   const double braking = speed * speed / (2 * options_.trajectory.a_max / std::sqrt(2.0));
   std::optional<Eigen::Vector3d> lead;
-  if (speed > 0.2) {
+  if (speed > 1.0) {  // slower, the velocity step of a turning path is small
     const Eigen::Vector3d ahead = start + std::max(0.3, braking) * start_velocity / speed;
     if (space_.segment_valid(start, ahead)) lead = ahead;
   }

@@ -100,7 +100,7 @@ double yaw_of(const Eigen::Vector3d& direction, double otherwise) {
   return direction.head<2>().norm() > 1e-3 ? std::atan2(direction.y(), direction.x()) : otherwise;
 }
 
-std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, double dt) {
+std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, double dt, double yaw_rate_max) {
   std::vector<TrajectoryState> states;
   const std::size_t n = c.points.size();
   const double duration = c.t.back();
@@ -130,7 +130,10 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, doubl
     state.position = c.points[i] + f * (c.points[i + 1] - c.points[i]);
     state.velocity = speed * tangent;
     state.acceleration = accel * tangent + speed * speed * kappa;
-    yaw = yaw_of(tangent, yaw);
+    const double wanted = yaw_of(tangent, yaw);
+    const double step = yaw_rate_max * (k == 0 ? 0.0 : time - states.back().t);
+    yaw = std::remainder(yaw + std::clamp(std::remainder(wanted - yaw, 2 * std::numbers::pi), -step, step),
+                         2 * std::numbers::pi);
     state.yaw = yaw;
     states.push_back(state);
   }
@@ -150,6 +153,7 @@ bool TrajectoryOptions::IsValid(std::string* error) const {
   if (!(a_max > 0)) return fail("a_max must be > 0");
   if (!(dt_s > 0)) return fail("dt_s must be > 0");
   if (!(smoothing_spacing_m >= 0)) return fail("smoothing_spacing_m must be >= 0");
+  if (!(yaw_rate_max > 0)) return fail("yaw_rate_max must be > 0");
   return true;
 }
 
@@ -165,12 +169,14 @@ std::vector<TrajectoryState> make_trajectory(
     const auto curve = drop_duplicates(bspline(densify(polyline, options.smoothing_spacing_m), 32));
     bool valid = curve.size() >= 2;
     for (std::size_t i = 1; valid && i < curve.size(); ++i) valid = curve_valid(curve[i - 1], curve[i]);
-    if (valid) return sample(time_curve(curve, start_speed, options), start_yaw, options.dt_s);
+    if (valid)
+      return sample(time_curve(curve, start_speed, options), start_yaw, options.dt_s, options.yaw_rate_max);
   }
   TrajectoryOptions corners = options;
   corners.smoothing_spacing_m = 0;
   // Dense points along the straight pieces, so the timing has room to accelerate.
-  return sample(time_curve(densify(polyline, 0.05), start_speed, corners), start_yaw, options.dt_s);
+  return sample(time_curve(densify(polyline, 0.05), start_speed, corners), start_yaw, options.dt_s,
+                options.yaw_rate_max);
 }
 
 std::vector<TrajectoryState> turn_in_place(const Eigen::Vector3d& position, double from_yaw, double to_yaw,

@@ -5,7 +5,8 @@
 // acceleration each ≤ a_max/√2 (so |a| ≤ a_max), from the start speed to rest at the
 // end, by a forward and a backward pass. States are sampled every `dt_s` with t, p, v,
 // a and yaw along the direction of travel, so the forward camera looks where the
-// drone goes.
+// drone goes — turning from the start yaw at most `yaw_rate_max` (a yaw step would
+// spin the vehicle faster than its linearised controller assumes).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +21,7 @@ struct TrajectoryOptions {
   double a_max = 2.0;                // [m/s²]
   double dt_s = 0.05;                // sample spacing in time
   double smoothing_spacing_m = 0.5;  // 0: no smoothing (the polyline, stopping at corners)
+  double yaw_rate_max = 1.5;         // [rad/s]
   bool IsValid(std::string* error) const;
 };
 
@@ -32,7 +34,7 @@ struct TrajectoryState {
 };
 
 // `path` from the start (≥ 2 distinct points); `start_speed` along the path's initial
-// direction [m/s]; `start_yaw` used until the drone moves. The curve is accepted only
+// direction [m/s]; `start_yaw` the vehicle's yaw now. The curve is accepted only
 // when `curve_valid(a, b)` holds for every piece of it; otherwise the unsmoothed
 // polyline (valid by construction) is timed instead. Throws std::invalid_argument on
 // a path with fewer than two distinct points.
