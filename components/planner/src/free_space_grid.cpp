@@ -86,7 +86,6 @@ FreeSpaceGrid FreeSpaceGrid::from_voxels(const DenseVoxels& dense, double cleara
   FreeSpaceGrid grid;
   grid.resolution_ = dense.resolution_m;
   grid.inverse_resolution_ = 1.0 / dense.resolution_m;
-  grid.clearance_ = clearance_m;
   // Unknown around the box, as wide as a clearance ball plus one voxel, so that a query
   // outside the grid cannot reach an occupied voxel inside it.
   const int pad = static_cast<int>(std::ceil(clearance_m / dense.resolution_m)) + 1;

@@ -42,7 +42,6 @@ class EstimatorStates {
   const Eigen::Isometry3d* pose(std::uint64_t id) const;
   // Anchor candidates: the keyframes and the recent frames.
   std::vector<std::uint64_t> candidates() const;
-  std::size_t size() const { return poses_.size(); }
 
  private:
   std::map<std::uint64_t, Eigen::Isometry3d> poses_;

@@ -62,8 +62,6 @@ class MissionTracker {
   MissionTracker(std::vector<Eigen::Vector3d> goals, const MissionOptions& options);
 
   MissionProgress update(double now_s, const Eigen::Vector3d& position, std::uint32_t collisions);
-  const std::vector<Eigen::Vector3d>& goals() const { return goals_; }
-  const Eigen::Vector3d& current_goal() const { return goals_[std::min(index_, goals_.size() - 1)]; }
 
  private:
   MissionProgress progress(bool changed, std::string message) const;

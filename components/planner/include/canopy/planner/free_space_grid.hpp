@@ -49,8 +49,6 @@ class FreeSpaceGrid {
     if (i == kOutside) return true;
     return i >= 0 && ((unobstructed_[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U) != 0;
   }
-  double resolution_m() const { return resolution_; }
-  double clearance_m() const { return clearance_; }
   Eigen::Vector3d box_min() const;  // of the voxels held, in the submap frame
   Eigen::Vector3d box_max() const;
   std::size_t safe_voxels() const { return safe_count_; }
@@ -70,7 +68,7 @@ class FreeSpaceGrid {
     return index;
   }
 
-  double resolution_ = 0.1, inverse_resolution_ = 10, clearance_ = 0;
+  double resolution_ = 0.1, inverse_resolution_ = 10;
   std::array<int, 3> origin_{0, 0, 0};
   std::array<int, 3> size_{0, 0, 0};
   std::vector<std::uint64_t> safe_, unobstructed_;

@@ -80,7 +80,6 @@ class Replanner {
   CovisibilityGraph& covisibility() { return graph_; }
   void set_current_keyframe(std::uint64_t id) { current_keyframe_ = id; }
   void set_goal(const Eigen::Vector3d& goal_W);
-  void clear_goal() { goal_.reset(); }
 
   // One decision at `now_ns` for the vehicle's estimated state: nullopt when nothing
   // needed planning, else what was tried. The trajectory to fly is trajectory().
