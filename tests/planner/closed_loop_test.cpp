@@ -13,6 +13,9 @@ using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// A flight takes 10–30 s of wall time on a free core; CI runs two tests at once.
+constexpr double kFlightTimeout_s = 240;
+
 std::string mission_graph(const std::string& mission, const std::string& planner_params) {
   return R"(clock: sim
 executor: lockstep
@@ -24,7 +27,11 @@ components:
     params: {duration_s: 90, forest.seed: 3, camera.width: 160, camera.height: 120, camera.focal_px: 95}
     inputs: {command: /control/command}
     outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status}
-  depth: {type: depth.truth, params: {max_depth_m: 6.5}, inputs: {truth: /sim/depth}, outputs: {depth: /depth}}
+  depth:
+    type: depth.truth
+    params: {max_depth_m: 6.5, frame_stride: 3}
+    inputs: {truth: /sim/depth}
+    outputs: {depth: /depth}
   estimator:
     type: estimator.truth
     params: {camera.focal_px: 95, camera.width: 160, camera.height: 120}
@@ -61,7 +68,8 @@ TEST(ClosedLoop, FliesASeededMissionThroughTheForest) {
       {"run",
        dir.write("mission.yaml",
                  mission_graph("type: mission.waypoints\n    params: {waypoints: [15, 4, 1.5, 25, -6, 1.5]}",
-                               "iterations: 1500"))});
+                               "iterations: 1500"))},
+      -1, kFlightTimeout_s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("mission completed: 2 of 2 goals reached"));
   EXPECT_THAT(r.err, Not(HasSubstr("contact with")));
@@ -84,7 +92,7 @@ TEST(ClosedLoop, FliesThroughALoopClosureWithAnchoring) {
       "    inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: "
       "/estimator/odometry}\n"
       "    outputs: {reference: /control/reference}\n";
-  const auto r = test::run_canopy({"run", dir.write("loop.yaml", graph)});
+  const auto r = test::run_canopy({"run", dir.write("loop.yaml", graph)}, -1, kFlightTimeout_s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("mission completed: 4 of 4 goals reached"));
   EXPECT_THAT(r.err, Not(HasSubstr("contact with")));
@@ -102,7 +110,7 @@ TEST(ClosedLoop, SeededFlightsRepeatExactly) {
         mission_graph("type: mission.waypoints\n    params: {waypoints: [15, 4, 1.5]}", "iterations: 800");
     graph.replace(graph.find("duration_s: 90"), 14, "duration_s: 8");
     graph += "  log: {type: test.truth_log, params: {path: " + log + "}, inputs: {in: /sim/truth}}\n";
-    const auto r = test::run_canopy({"run", dir.write("flight.yaml", graph)});
+    const auto r = test::run_canopy({"run", dir.write("flight.yaml", graph)}, -1, kFlightTimeout_s);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     flight = dir.read("truth.txt");
   }
@@ -117,7 +125,8 @@ TEST(ClosedLoop, AMissionThatCannotFinishFailsTheRun) {
       {"run",
        dir.write("mission.yaml", mission_graph("type: mission.waypoints\n    params: {waypoints: [5, 0, -3], "
                                                "goal_timeout_s: 5, on_timeout: fail}",
-                                               "iterations: 500"))});
+                                               "iterations: 500"))},
+      -1, kFlightTimeout_s);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, HasSubstr("mission failed: goal 0 timed out"));
 }

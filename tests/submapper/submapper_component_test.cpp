@@ -15,6 +15,7 @@ std::string graph(bool per_frame_states) {
   return std::string(R"(clock: sim
 executor: lockstep
 realtime_factor: 0
+stop_timeout_s: 30    # the mesh is written at stop
 dds: {export: [/map/cloud, /map/status]}    # subscribers (the DDS bridge), on this test's own domain
 components:
   sim:

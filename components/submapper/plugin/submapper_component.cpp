@@ -56,7 +56,9 @@ class SubmapperComponent final : public Component {
                   Bounds::range(0.01, 60)) *
         1e9);
     export_mesh_ =
-        ctx.param("export_mesh", "", "write the merged mesh of all submaps (PLY) here at stop ('' = don't)");
+        ctx.param("export_mesh", "",
+                  "write the merged mesh of all submaps (PLY) here at stop ('' = don't; allow for it in the "
+                  "graph's stop_timeout_s)");
     const double rate = ctx.param("publish_rate_hz", 2.0, "republish the active submap this often [Hz]",
                                   Bounds::range(0.01, 100));
     submaps_out_ = ctx.publisher<canopy_msgs::msg::Submap>("submaps", "submap snapshots");
