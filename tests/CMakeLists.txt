@@ -173,6 +173,6 @@ canopy_add_test(depth_integration_tests integration SOURCES depth/sgbm_depth_com
 add_dependencies(depth_integration_tests canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper
                  canopy_test_components)
 
-canopy_add_test(eval_unit_tests unit SOURCES eval/trajectory_test.cpp LINK canopy_eval_core)
+canopy_add_test(eval_unit_tests unit SOURCES eval/mesh_test.cpp eval/trajectory_test.cpp LINK canopy_eval_core)
 add_dependencies(eval_unit_tests canopy-eval)
 target_compile_definitions(eval_unit_tests PRIVATE CANOPY_EVAL="$<TARGET_FILE:canopy-eval>")

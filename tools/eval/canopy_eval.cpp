@@ -4,11 +4,15 @@
 // Absolute trajectory (position) error like evo's `evo_ape`: timestamp association
 // (nearest within max-dt, default 0.01 s), Umeyama alignment (default SE(3)); prints
 // rmse, mean, median, max and n (one JSON object with --json).
+//   canopy-eval mesh --ref world.ply --rec map.ply [--json]
+// Reconstruction accuracy (RMSE of its vertices to the reference surface) and
+// completeness (reference surface within 0.2 m and 0.5 m of a reconstructed point).
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "canopy/eval/mesh.hpp"
 #include "canopy/eval/trajectory.hpp"
 
 namespace {
@@ -54,9 +58,43 @@ int ate(const std::vector<std::string>& args) {
   return 0;
 }
 
+int mesh(const std::vector<std::string>& args) {
+  std::string ref, rec;
+  bool json = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    auto next = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--ref")
+      ref = next();
+    else if (args[i] == "--rec")
+      rec = next();
+    else if (args[i] == "--json")
+      json = true;
+    else
+      throw std::invalid_argument("mesh: unknown argument '" + args[i] + "' (see canopy-eval --help)");
+  }
+  if (ref.empty() || rec.empty()) throw std::invalid_argument("mesh needs --ref FILE and --rec FILE");
+  const auto q = canopy::eval::mesh_quality(canopy::eval::read_ply(ref), canopy::eval::read_ply(rec));
+  if (json) {
+    std::printf(
+        "{\"rmse\":%.6g,\"completeness_0.2\":%.6g,\"completeness_0.5\":%.6g,\"reference_samples\":%zu,"
+        "\"reconstruction_points\":%zu}\n",
+        q.accuracy_rmse_m, q.completeness_0_2, q.completeness_0_5, q.reference_samples,
+        q.reconstruction_points);
+  } else {
+    std::printf(
+        "accuracy (RMSE to the reference) %.4f m\ncompleteness within 0.2 m %.4f, within 0.5 m %.4f\n",
+        q.accuracy_rmse_m, q.completeness_0_2, q.completeness_0_5);
+  }
+  return 0;
+}
+
 constexpr const char* kUsage =
     "usage: canopy-eval ate --ref FILE --est FILE --format tum|euroc|kitti [--align se3|sim3|none] "
-    "[--max-dt S] [--json]\n";
+    "[--max-dt S] [--json]\n"
+    "       canopy-eval mesh --ref REFERENCE.ply --rec RECONSTRUCTION.ply [--json]\n";
 
 }  // namespace
 
@@ -68,7 +106,8 @@ int main(int argc, char** argv) {
       return args.empty() ? 2 : 0;
     }
     if (args[0] == "ate") return ate({args.begin() + 1, args.end()});
-    throw std::invalid_argument("unknown command '" + args[0] + "' (available: ate)");
+    if (args[0] == "mesh") return mesh({args.begin() + 1, args.end()});
+    throw std::invalid_argument("unknown command '" + args[0] + "' (available: ate, mesh)");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "canopy-eval: %s\n", e.what());
     return 2;

@@ -1,0 +1,38 @@
+// Reconstruction quality as the paper measures it (Section IV, Table II): accuracy is
+// the RMSE of the reconstruction's vertices to the reference surface, completeness the
+// fraction of the reference surface (sampled densely) with a reconstructed point
+// within 0.2 m and 0.5 m. Nearest neighbours by a PCL k-d tree, inside the
+// implementation only.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace canopy::eval {
+
+struct Mesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+// ASCII PLY with x, y, z vertex properties first and triangle faces; throws
+// std::invalid_argument naming the file and what is wrong.
+Mesh read_ply(const std::string& path);
+
+// Points on every triangle, no two neighbours farther apart than `spacing` (and the vertices).
+std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing);
+
+struct MeshQuality {
+  double accuracy_rmse_m = 0;   // reconstruction vertices → reference surface samples
+  double completeness_0_2 = 0;  // reference samples with a reconstruction point within 0.2 m
+  double completeness_0_5 = 0;  // … within 0.5 m
+  std::size_t reference_samples = 0, reconstruction_points = 0;
+};
+
+// `reference_spacing`: sampling of the reference surface (its error bounds the
+// accuracy's resolution). Throws std::invalid_argument for an empty mesh.
+MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing = 0.02);
+
+}  // namespace canopy::eval

@@ -1,0 +1,130 @@
+#include "canopy/eval/mesh.hpp"
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace canopy::eval {
+
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr cloud_of(const std::vector<Eigen::Vector3d>& points) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->reserve(points.size());
+  for (const auto& p : points)
+    cloud->push_back(
+        pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  return cloud;
+}
+
+// Squared distance from each query to its nearest point of `cloud`.
+std::vector<float> nearest_sq(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
+                              const std::vector<Eigen::Vector3d>& queries) {
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  std::vector<int> index(1);
+  std::vector<float> distance(1);
+  std::vector<float> out;
+  out.reserve(queries.size());
+  for (const auto& q : queries) {
+    const pcl::PointXYZ p(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
+    tree.nearestKSearch(p, 1, index, distance);
+    out.push_back(distance[0]);
+  }
+  return out;
+}
+
+}  // namespace
+
+Mesh read_ply(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read mesh '" + path + "'");
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("ply", 0) != 0) throw std::invalid_argument(path + ": not a PLY file");
+  std::size_t vertices = 0, faces = 0, line_number = 1;
+  bool ascii = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    std::istringstream words(line);
+    std::string word, kind;
+    words >> word;
+    if (word == "format") {
+      words >> kind;
+      ascii = kind == "ascii";
+    } else if (word == "element") {
+      words >> kind;
+      if (kind == "vertex") words >> vertices;
+      if (kind == "face") words >> faces;
+    } else if (word == "end_header") {
+      break;
+    }
+  }
+  if (!ascii) throw std::invalid_argument(path + ": only ASCII PLY is read");
+  Mesh mesh;
+  for (std::size_t i = 0; i < vertices; ++i) {
+    ++line_number;
+    if (!std::getline(in, line))
+      throw std::invalid_argument(path + ": ends before vertex " + std::to_string(i));
+    std::istringstream v(line);
+    Eigen::Vector3d p;
+    if (!(v >> p.x() >> p.y() >> p.z()))
+      throw std::invalid_argument(path + ":" + std::to_string(line_number) + ": a vertex needs x y z");
+    mesh.vertices.push_back(p);
+  }
+  for (std::size_t i = 0; i < faces; ++i) {
+    ++line_number;
+    if (!std::getline(in, line))
+      throw std::invalid_argument(path + ": ends before face " + std::to_string(i));
+    std::istringstream f(line);
+    int count = 0;
+    std::array<int, 3> t{};
+    if (!(f >> count >> t[0] >> t[1] >> t[2]) || count != 3)
+      throw std::invalid_argument(path + ":" + std::to_string(line_number) + ": only triangles are read");
+    for (const int index : t)
+      if (index < 0 || static_cast<std::size_t>(index) >= vertices)
+        throw std::invalid_argument(path + ":" + std::to_string(line_number) + ": vertex index out of range");
+    mesh.triangles.push_back(t);
+  }
+  return mesh;
+}
+
+std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing) {
+  std::vector<Eigen::Vector3d> samples = mesh.vertices;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j)
+        samples.push_back(a + (b - a) * (static_cast<double>(i) / n) +
+                          (c - a) * (static_cast<double>(j) / n));
+  }
+  return samples;
+}
+
+MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing) {
+  if (reference.vertices.empty() || reconstruction.vertices.empty())
+    throw std::invalid_argument("mesh_quality: the reference and the reconstruction need vertices");
+  const std::vector<Eigen::Vector3d> surface = sample_surface(reference, reference_spacing);
+  MeshQuality q;
+  q.reference_samples = surface.size();
+  q.reconstruction_points = reconstruction.vertices.size();
+  double sum_sq = 0;
+  for (const float d : nearest_sq(cloud_of(surface), reconstruction.vertices)) sum_sq += d;
+  q.accuracy_rmse_m = std::sqrt(sum_sq / static_cast<double>(reconstruction.vertices.size()));
+  std::size_t within_02 = 0, within_05 = 0;
+  for (const float d : nearest_sq(cloud_of(reconstruction.vertices), surface)) {
+    within_02 += d <= 0.2F * 0.2F;
+    within_05 += d <= 0.5F * 0.5F;
+  }
+  q.completeness_0_2 = static_cast<double>(within_02) / surface.size();
+  q.completeness_0_5 = static_cast<double>(within_05) / surface.size();
+  return q;
+}
+
+}  // namespace canopy::eval
