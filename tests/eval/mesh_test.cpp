@@ -58,7 +58,8 @@ TEST(MeshQuality, ASphereAgainstItselfIsExactAndComplete) {
 // A concentric sphere 0.1 m larger: every reconstructed point is 0.1 m off (up to the
 // reference sampling), and the whole reference is within 0.2 m.
 TEST(MeshQuality, AnOffsetSphereHasThatAccuracy) {
-  const auto q = mesh_quality(sphere(2.0, Eigen::Vector3d::Zero()), sphere(2.1, Eigen::Vector3d::Zero()));
+  const auto q =
+      mesh_quality(sphere(2.0, Eigen::Vector3d::Zero()), sphere(2.1, Eigen::Vector3d::Zero()), 0.02);
   EXPECT_NEAR(q.accuracy_rmse_m, 0.1, 0.003);
   EXPECT_DOUBLE_EQ(q.completeness_0_2, 1.0);
   // 0.3 m larger: nothing within 0.2 m, everything within 0.5 m.

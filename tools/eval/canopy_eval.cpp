@@ -4,7 +4,7 @@
 // Absolute trajectory (position) error like evo's `evo_ape`: timestamp association
 // (nearest within max-dt, default 0.01 s), Umeyama alignment (default SE(3)); prints
 // rmse, mean, median, max and n (one JSON object with --json).
-//   canopy-eval mesh --ref world.ply --rec map.ply [--json]
+//   canopy-eval mesh --ref world.ply --rec map.ply [--spacing M] [--json]
 // Reconstruction accuracy (RMSE of its vertices to the reference surface) and
 // completeness (reference surface within 0.2 m and 0.5 m of a reconstructed point).
 #include <cstdio>
@@ -60,6 +60,7 @@ int ate(const std::vector<std::string>& args) {
 
 int mesh(const std::vector<std::string>& args) {
   std::string ref, rec;
+  double spacing = 0.05;
   bool json = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string {
@@ -76,7 +77,9 @@ int mesh(const std::vector<std::string>& args) {
       throw std::invalid_argument("mesh: unknown argument '" + args[i] + "' (see canopy-eval --help)");
   }
   if (ref.empty() || rec.empty()) throw std::invalid_argument("mesh needs --ref FILE and --rec FILE");
-  const auto q = canopy::eval::mesh_quality(canopy::eval::read_ply(ref), canopy::eval::read_ply(rec));
+  if (!(spacing > 0)) throw std::invalid_argument("--spacing must be > 0");
+  const auto q =
+      canopy::eval::mesh_quality(canopy::eval::read_ply(ref), canopy::eval::read_ply(rec), spacing);
   if (json) {
     std::printf(
         "{\"rmse\":%.6g,\"completeness_0.2\":%.6g,\"completeness_0.5\":%.6g,\"reference_samples\":%zu,"
@@ -94,7 +97,7 @@ int mesh(const std::vector<std::string>& args) {
 constexpr const char* kUsage =
     "usage: canopy-eval ate --ref FILE --est FILE --format tum|euroc|kitti [--align se3|sim3|none] "
     "[--max-dt S] [--json]\n"
-    "       canopy-eval mesh --ref REFERENCE.ply --rec RECONSTRUCTION.ply [--json]\n";
+    "       canopy-eval mesh --ref REFERENCE.ply --rec RECONSTRUCTION.ply [--spacing M] [--json]\n";
 
 }  // namespace
 

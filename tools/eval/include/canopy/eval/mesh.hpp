@@ -31,8 +31,9 @@ struct MeshQuality {
   std::size_t reference_samples = 0, reconstruction_points = 0;
 };
 
-// `reference_spacing`: sampling of the reference surface (its error bounds the
-// accuracy's resolution). Throws std::invalid_argument for an empty mesh.
-MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing = 0.02);
+// `reference_spacing`: sampling of the reference surface (the accuracy is resolved to
+// about spacing/2; a 128 m ground square at 0.05 m is 6.6 M samples). Throws
+// std::invalid_argument for an empty mesh.
+MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing = 0.05);
 
 }  // namespace canopy::eval
