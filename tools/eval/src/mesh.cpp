@@ -96,13 +96,24 @@ Mesh read_ply(const std::string& path) {
 std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing) {
   std::vector<Eigen::Vector3d> samples = mesh.vertices;
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-    for (int i = 0; i <= n; ++i)
-      for (int j = 0; i + j <= n; ++j)
-        samples.push_back(a + (b - a) * (static_cast<double>(i) / n) +
-                          (c - a) * (static_cast<double>(j) / n));
+    // Rows parallel to the longest edge, `spacing` apart, each sampled every `spacing`:
+    // as many samples as the area needs, also for long thin triangles (trunk sides).
+    std::array<Eigen::Vector3d, 3> p{mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+    int longest = 0;
+    for (int e = 1; e < 3; ++e)
+      if ((p[(e + 1) % 3] - p[e]).norm() > (p[(longest + 1) % 3] - p[longest]).norm()) longest = e;
+    const Eigen::Vector3d a = p[longest], b = p[(longest + 1) % 3], apex = p[(longest + 2) % 3];
+    const double base = (b - a).norm();
+    if (!(base > 0)) continue;
+    const double height = (b - a).cross(apex - a).norm() / base;
+    const int rows = std::max(1, static_cast<int>(std::ceil(height / spacing)));
+    for (int r = 0; r <= rows; ++r) {
+      const double f = static_cast<double>(r) / rows;
+      const Eigen::Vector3d from = a + f * (apex - a), to = b + f * (apex - b);
+      const int steps = std::max(1, static_cast<int>(std::ceil((1 - f) * base / spacing)));
+      for (int k = 0; k <= steps; ++k)
+        samples.push_back(from + (to - from) * (static_cast<double>(k) / steps));
+    }
   }
   return samples;
 }
