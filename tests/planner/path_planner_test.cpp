@@ -22,6 +22,7 @@ SubmapSpace walled_space(bool closed) {
 }
 
 PathPlannerOptions fast(const std::string& planner) {
+  seed_planning(1);  // OMPL's sampling, seeded as the component does: the same plans every run
   PathPlannerOptions o;
   o.planner = planner;
   o.time_limit_s = 0.3;

@@ -12,6 +12,7 @@ using Eigen::Vector3d;
 constexpr std::int64_t kSecond = 1'000'000'000;
 
 ReplannerOptions fast_options() {
+  seed_planning(1);  // OMPL's sampling, seeded as the component does: the same plans every run
   ReplannerOptions o;
   o.path.planner = "RRTConnect";
   o.path.time_limit_s = 0.2;

@@ -169,8 +169,15 @@ std::vector<TrajectoryState> make_trajectory(
     const auto curve = drop_duplicates(bspline(densify(polyline, options.smoothing_spacing_m), 32));
     bool valid = curve.size() >= 2;
     for (std::size_t i = 1; valid && i < curve.size(); ++i) valid = curve_valid(curve[i - 1], curve[i]);
-    if (valid)
-      return sample(time_curve(curve, start_speed, options), start_yaw, options.dt_s, options.yaw_rate_max);
+    if (valid) {
+      // What the controller follows is the states, linearly interpolated: check those chords too.
+      auto states =
+          sample(time_curve(curve, start_speed, options), start_yaw, options.dt_s, options.yaw_rate_max);
+      bool chords_valid = true;
+      for (std::size_t i = 1; chords_valid && i < states.size(); ++i)
+        chords_valid = curve_valid(states[i - 1].position, states[i].position);
+      if (chords_valid) return states;
+    }
   }
   TrajectoryOptions corners = options;
   corners.smoothing_spacing_m = 0;
