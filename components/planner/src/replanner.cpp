@@ -147,12 +147,10 @@ std::vector<Eigen::Vector3d> Replanner::reachable(const Eigen::Vector3d& start) 
   return points;
 }
 
-// The goal when it is known free; then reachable points closest to it that bring the
-// vehicle at least min_progress_m closer, at least 1 m apart (used when the goal is
-// unknown, or the plan to it fails).
-std::vector<Eigen::Vector3d> Replanner::targets(const Eigen::Vector3d& start) const {
-  std::vector<Eigen::Vector3d> chosen;
-  if (space_.point_valid(*goal_)) chosen.push_back(*goal_);
+// Appends to `targets` the reachable points closest to the goal that bring the vehicle
+// at least min_progress_m closer, at least 1 m apart from each other and from what
+// `targets` holds — used when the goal is unknown, or the plan to it fails.
+void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Eigen::Vector3d>& targets) const {
   std::vector<Eigen::Vector3d> candidates;
   const double start_distance = (start - *goal_).norm();
   for (const Eigen::Vector3d& p : reachable(start)) {
@@ -161,14 +159,13 @@ std::vector<Eigen::Vector3d> Replanner::targets(const Eigen::Vector3d& start) co
   std::sort(candidates.begin(), candidates.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - *goal_).squaredNorm() < (b - *goal_).squaredNorm();
   });
-  const std::size_t wanted = chosen.size() + static_cast<std::size_t>(options_.subgoal_attempts);
+  const std::size_t wanted = targets.size() + static_cast<std::size_t>(options_.subgoal_attempts);
   for (const Eigen::Vector3d& c : candidates) {
-    if (chosen.size() == wanted) break;
+    if (targets.size() == wanted) break;
     const bool apart =
-        std::all_of(chosen.begin(), chosen.end(), [&](const auto& d) { return (c - d).norm() >= 1.0; });
-    if (apart) chosen.push_back(c);
+        std::all_of(targets.begin(), targets.end(), [&](const auto& d) { return (c - d).norm() >= 1.0; });
+    if (apart) targets.push_back(c);
   }
-  return chosen;
 }
 
 bool Replanner::accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const {
@@ -224,8 +221,18 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     const Eigen::Vector3d ahead = start + std::max(0.3, braking) * start_velocity / speed;
     if (space_.segment_valid(start, ahead)) lead = ahead;
   }
-  const std::vector<Eigen::Vector3d> candidates = targets(lead.value_or(start));
-  for (const Eigen::Vector3d& target : candidates) {
+  // The goal when it is known free; sub-goals only when it is not, or its plan fails
+  // (the reachability flood is the expensive part).
+  std::vector<Eigen::Vector3d> candidates;
+  if (space_.point_valid(*goal_)) candidates.push_back(*goal_);
+  bool subgoals_added = false;
+  for (std::size_t k = 0;; ++k) {
+    if (k == candidates.size() && !subgoals_added) {
+      add_subgoals(lead.value_or(start), candidates);
+      subgoals_added = true;
+    }
+    if (k == candidates.size()) break;
+    const Eigen::Vector3d target = candidates[k];
     ++report.attempts;
     PathResult path = plan_path(space_, lead.value_or(start), target, options_.path);
     report.planning_ms += path.total_ms;

@@ -92,7 +92,7 @@ class Replanner {
  private:
   void select_subset();
   ReplanReason reason(std::int64_t now_ns) const;
-  std::vector<Eigen::Vector3d> targets(const Eigen::Vector3d& start) const;
+  void add_subgoals(const Eigen::Vector3d& start, std::vector<Eigen::Vector3d>& targets) const;
   std::vector<Eigen::Vector3d> reachable(const Eigen::Vector3d& start) const;
   bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
   PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);
