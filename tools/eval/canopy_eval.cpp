@@ -8,6 +8,8 @@
 // Reconstruction accuracy (RMSE of its vertices to the reference surface) and
 // completeness (reference surface within 0.2 m and 0.5 m of a reconstructed point).
 #include <cstdio>
+#include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,30 +19,40 @@
 
 namespace {
 
-int ate(const std::vector<std::string>& args) {
-  std::string ref, est, format = "tum", align = "se3";
-  double max_dt = 0.01;
-  bool json = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--ref")
-      ref = next();
-    else if (args[i] == "--est")
-      est = next();
-    else if (args[i] == "--format")
-      format = next();
-    else if (args[i] == "--align")
-      align = next();
-    else if (args[i] == "--max-dt")
-      max_dt = std::stod(next());
-    else if (args[i] == "--json")
-      json = true;
-    else
-      throw std::invalid_argument("ate: unknown argument '" + args[i] + "' (see canopy-eval --help)");
+// A subcommand's flags: `--name VALUE` for the names in `valued`, bare `--name` for `switches`.
+struct Flags {
+  std::map<std::string, std::string> values;
+  std::set<std::string> switches;
+  std::string get(const std::string& name, const std::string& otherwise) const {
+    const auto it = values.find(name);
+    return it == values.end() ? otherwise : it->second;
   }
+};
+
+Flags parse_flags(const std::string& command, const std::vector<std::string>& args,
+                  const std::set<std::string>& valued, const std::set<std::string>& switches) {
+  Flags flags;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (valued.contains(args[i])) {
+      if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
+      flags.values[args[i]] = args[i + 1];
+      ++i;
+    } else if (switches.contains(args[i])) {
+      flags.switches.insert(args[i]);
+    } else {
+      throw std::invalid_argument(command + ": unknown argument '" + args[i] + "' (see canopy-eval --help)");
+    }
+  }
+  return flags;
+}
+
+int ate(const std::vector<std::string>& args) {
+  const Flags flags =
+      parse_flags("ate", args, {"--ref", "--est", "--format", "--align", "--max-dt"}, {"--json"});
+  const std::string ref = flags.get("--ref", ""), est = flags.get("--est", ""),
+                    format = flags.get("--format", "tum"), align = flags.get("--align", "se3");
+  const double max_dt = std::stod(flags.get("--max-dt", "0.01"));
+  const bool json = flags.switches.contains("--json");
   if (ref.empty() || est.empty()) throw std::invalid_argument("ate needs --ref FILE and --est FILE");
   const auto f = canopy::eval::parse_format(format);
   const auto s = canopy::eval::absolute_position_error(canopy::eval::read_trajectory(ref, f),
@@ -59,23 +71,10 @@ int ate(const std::vector<std::string>& args) {
 }
 
 int mesh(const std::vector<std::string>& args) {
-  std::string ref, rec;
-  double spacing = 0.05;
-  bool json = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--ref")
-      ref = next();
-    else if (args[i] == "--rec")
-      rec = next();
-    else if (args[i] == "--json")
-      json = true;
-    else
-      throw std::invalid_argument("mesh: unknown argument '" + args[i] + "' (see canopy-eval --help)");
-  }
+  const Flags flags = parse_flags("mesh", args, {"--ref", "--rec", "--spacing"}, {"--json"});
+  const std::string ref = flags.get("--ref", ""), rec = flags.get("--rec", "");
+  const double spacing = std::stod(flags.get("--spacing", "0.05"));
+  const bool json = flags.switches.contains("--json");
   if (ref.empty() || rec.empty()) throw std::invalid_argument("mesh needs --ref FILE and --rec FILE");
   if (!(spacing > 0)) throw std::invalid_argument("--spacing must be > 0");
   const auto q =
