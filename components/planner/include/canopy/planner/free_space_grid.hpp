@@ -41,13 +41,13 @@ class FreeSpaceGrid {
   // The ball of the clearance radius around p (in the submap frame) is observed free.
   bool safe(const Eigen::Vector3d& p) const {
     const std::int64_t i = index_of(p);
-    return i >= 0 && ((safe_[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U) != 0;
+    return i >= 0 && bit(safe_, i);
   }
   // No observed occupied voxel reaches the ball around p; true outside the grid.
   bool unobstructed(const Eigen::Vector3d& p) const {
     const std::int64_t i = index_of(p);
     if (i == kOutside) return true;
-    return i >= 0 && ((unobstructed_[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U) != 0;
+    return i >= 0 && bit(unobstructed_, i);
   }
   Eigen::Vector3d box_min() const;  // of the voxels held, in the submap frame
   Eigen::Vector3d box_max() const;
@@ -56,6 +56,9 @@ class FreeSpaceGrid {
 
  private:
   static constexpr std::int64_t kOutside = -1, kNotANumber = -2;
+  static bool bit(const std::vector<std::uint64_t>& words, std::int64_t i) {
+    return ((words[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U) != 0;
+  }
   std::int64_t index_of(const Eigen::Vector3d& p) const {
     std::int64_t index = 0, scale = 1;
     for (int a = 0; a < 3; ++a) {
