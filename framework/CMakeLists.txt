@@ -1,5 +1,6 @@
 # The host library every component links, and the `canopy` executable.
 add_library(canopy_framework SHARED
+  src/callback_times.cpp
   src/component_runtime.cpp
   src/context.cpp
   src/dds/bridge.cpp

@@ -27,6 +27,7 @@ target_compile_definitions(canopy_test_support PUBLIC
   CANOPY_README_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib/canopy-readme")
 
 canopy_add_test(framework_unit_tests unit SOURCES
+  framework/callback_times_test.cpp
   framework/diagnostics_test.cpp
   framework/params_test.cpp
   framework/yaml_values_test.cpp

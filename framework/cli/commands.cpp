@@ -32,12 +32,15 @@ ExitCode run_command(const std::vector<std::string>& raw) {
       kSet,
       {"--duration", true, false, "stop after this many seconds of graph time"},
       {"--process", true, false, "run only this process's components"},
+      {"--stats-json", true, false, "write the run's statistics (times, memory, callbacks, topics) to FILE"},
       kPluginPath,
       kHelp};
   static detail::StopControl stop;  // outlives any thread the run leaves behind
   return guarded(raw.empty() ? "run" : raw.front(), [&] {
     const auto args = parse_args(raw, options);
-    if (wants_help(args, "canopy run GRAPH [--set INSTANCE.PARAM=VALUE]... [--duration S] [--process NAME]",
+    if (wants_help(args,
+                   "canopy run GRAPH [--set INSTANCE.PARAM=VALUE]... [--duration S] [--process NAME] "
+                   "[--stats-json FILE]",
                    options)) {
       return ExitCode::ok;
     }
@@ -54,6 +57,7 @@ ExitCode run_command(const std::vector<std::string>& raw) {
     const auto registry = load_registry(args);
     auto graph = load_and_build(args, registry, detail::BuildOptions{args.value("--process")});
     const auto summary = detail::run_graph(*graph, stop, limits);
+    if (const auto path = args.value("--stats-json")) detail::write_run_stats_json(*path, *graph, summary);
     ExitCode code = ExitCode::ok;
     if (summary.ending == detail::Ending::failed || !summary.stuck.empty()) code = ExitCode::runtime_failure;
     if (summary.ending == detail::Ending::signalled) code = static_cast<ExitCode>(128 + received_signal());

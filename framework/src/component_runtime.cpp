@@ -74,7 +74,13 @@ bool ComponentRuntime::stop() {
 Time ComponentRuntime::now() const { return hooks_->now(); }
 
 void ComponentRuntime::submit_job(std::string name, ErasedJob job) {
-  hooks_->submit_job(*this, generation_, std::move(name), std::move(job));
+  auto timed = [times = times_, label = "background job '" + name + "' (worker)", job = std::move(job)] {
+    const auto began = WallClock::now();
+    auto continuation = job();
+    times->record(label, std::chrono::duration<double>(WallClock::now() - began).count());
+    return continuation;
+  };
+  hooks_->submit_job(*this, generation_, std::move(name), std::move(timed));
 }
 
 void ComponentRuntime::request_stop(std::string reason, bool failed) {
@@ -185,7 +191,9 @@ bool ComponentRuntime::run_guarded(const std::string& where, const std::optional
                                    const std::function<void()>& body) {
   std::string what;
   try {
+    const auto began = WallClock::now();
     body();
+    times_->record(where, std::chrono::duration<double>(WallClock::now() - began).count());
     return true;
   } catch (const std::exception& e) {
     what = e.what();

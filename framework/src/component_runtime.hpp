@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "callback_times.hpp"
 #include "canopy/component.hpp"
 #include "context_state.hpp"
 #include "graph_spec.hpp"
@@ -83,6 +84,8 @@ class ComponentRuntime : private ContextServices {
   std::uint64_t generation() const { return generation_; }
   std::vector<InputQueueInfo> input_queues() const;
   std::uint64_t failures() const { return failures_; }
+  // Wall-clock durations of this instance's callbacks and background jobs.
+  std::vector<CallbackTimeRow> callback_times() const { return times_->rows(); }
 
  private:
   struct Task {
@@ -119,6 +122,7 @@ class ComponentRuntime : private ContextServices {
   std::uint64_t generation_ = 0;
   std::uint64_t failures_ = 0;
   Duration last_clock_step_{std::chrono::milliseconds(1)};
+  std::shared_ptr<CallbackTimes> times_ = std::make_shared<CallbackTimes>();  // jobs may outlive a restart
 
   mutable std::mutex mutex_;  // guards tasks_ and waiting
   std::condition_variable work_;

@@ -1,9 +1,14 @@
 #include "host.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <future>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "dds/bridge.hpp"
@@ -52,10 +57,13 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
     bridge = std::make_unique<DdsBridge>(graph, graph.process);
     bridge->set_clock([&executor] { return executor->now(); });
   }
+  const auto began = std::chrono::steady_clock::now();
   ExecutionReport report = executor->run(graph, stop, limits);
+  summary.ended_at = executor->now();
   summary.stuck = std::move(report.stuck);
   if (summary.stuck.empty()) stop_components(graph, summary);
   if (bridge) summary.dds = bridge->stats();
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   summary.ending = stop.ending();
   summary.reason = stop.reason();
   for (const auto& s : summary.stuck) {
@@ -73,7 +81,8 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
     }
     write_log_line(LogLevel::info, "host", std::nullopt,
                    "graph '" + graph.spec.name + "' (process " + graph.process +
-                       ") ended: " + summary.reason + "\n" + format_topic_stats(topic_stats(graph)) + dds);
+                       ") ended: " + summary.reason + "\n" + format_topic_stats(topic_stats(graph)) + dds +
+                       "\n" + format_callback_times(callback_times(graph)));
   }
   return summary;
 }
@@ -120,6 +129,96 @@ std::string format_topic_stats(const std::vector<TopicStatsRow>& rows) {
     }
   }
   return out.str();
+}
+
+std::vector<InstanceCallbackTimes> callback_times(const BuiltGraph& graph) {
+  std::vector<InstanceCallbackTimes> rows;
+  for (const auto& runtime : graph.components) {
+    rows.push_back({runtime->spec().name, runtime->spec().type, runtime->callback_times()});
+  }
+  return rows;
+}
+
+std::string format_callback_times(const std::vector<InstanceCallbackTimes>& rows) {
+  std::ostringstream out;
+  out << std::left << std::setw(16) << "instance" << std::setw(40) << "callback" << std::right
+      << std::setw(10) << "count" << std::setw(11) << "mean_ms" << std::setw(11) << "p50_ms" << std::setw(11)
+      << "max_ms" << '\n';
+  out << std::fixed << std::setprecision(3);
+  for (const auto& instance : rows) {
+    for (const auto& c : instance.callbacks) {
+      out << std::left << std::setw(16) << instance.instance << std::setw(40) << c.callback << std::right
+          << std::setw(10) << c.count << std::setw(11) << c.mean_ms << std::setw(11) << c.p50_ms
+          << std::setw(11) << c.max_ms << '\n';
+    }
+  }
+  return out.str();
+}
+
+namespace {
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::uint64_t peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+}  // namespace
+
+void write_run_stats_json(const std::string& path, const BuiltGraph& graph, const RunSummary& summary) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "{\"graph\":" << json_string(graph.spec.name) << ",\"process\":" << json_string(graph.process)
+      << ",\"reason\":" << json_string(summary.reason)
+      << ",\"failed\":" << (summary.ending == Ending::failed ? "true" : "false")
+      << ",\"graph_time_s\":" << summary.ended_at.seconds() << ",\"wall_s\":" << summary.wall_s
+      << ",\"peak_rss_bytes\":" << peak_rss_bytes() << ",\"callbacks\":[";
+  bool first = true;
+  for (const auto& instance : callback_times(graph)) {
+    for (const auto& c : instance.callbacks) {
+      out << (first ? "" : ",") << "{\"instance\":" << json_string(instance.instance)
+          << ",\"type\":" << json_string(instance.type) << ",\"callback\":" << json_string(c.callback)
+          << ",\"count\":" << c.count << ",\"mean_ms\":" << c.mean_ms << ",\"p50_ms\":" << c.p50_ms
+          << ",\"max_ms\":" << c.max_ms << ",\"total_ms\":" << c.total_ms << "}";
+      first = false;
+    }
+  }
+  out << "],\"topics\":[";
+  first = true;
+  for (const auto& topic : topic_stats(graph)) {
+    out << (first ? "" : ",") << "{\"topic\":" << json_string(topic.topic)
+        << ",\"type\":" << json_string(topic.type) << ",\"published\":" << topic.published
+        << ",\"rate_hz\":" << topic.rate_hz << ",\"subscribers\":[";
+    for (std::size_t i = 0; i < topic.subscribers.size(); ++i) {
+      const auto& s = topic.subscribers[i];
+      out << (i ? "," : "") << "{\"subscriber\":" << json_string(s.subscriber)
+          << ",\"delivered\":" << s.queue.delivered << ",\"dropped\":" << s.queue.dropped << "}";
+    }
+    out << "]}";
+    first = false;
+  }
+  out << "]}\n";
+  std::ofstream file(path);
+  file << out.str();
+  if (!file.good())
+    throw std::runtime_error("cannot write the run statistics to '" + path + "' (--stats-json)");
 }
 
 }  // namespace canopy::detail

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "callback_times.hpp"
 #include "dds/bridge.hpp"
 #include "executor.hpp"
 #include "graph_builder.hpp"
@@ -18,6 +19,8 @@ struct RunSummary {
   std::string reason;
   std::vector<std::string> stuck;  // not finished within stop_timeout: the process must not wait
   std::vector<BridgeStats> dds;    // per bridged topic
+  Time ended_at{};                 // graph time when the executor returned
+  double wall_s = 0;               // wall-clock duration of the run
 };
 
 // `log_stats`: log the per-topic statistics table at the end (info level).
@@ -37,5 +40,18 @@ struct TopicStatsRow {
 };
 std::vector<TopicStatsRow> topic_stats(const BuiltGraph& graph);
 std::string format_topic_stats(const std::vector<TopicStatsRow>& rows);
+
+struct InstanceCallbackTimes {
+  std::string instance;
+  std::string type;
+  std::vector<CallbackTimeRow> callbacks;
+};
+std::vector<InstanceCallbackTimes> callback_times(const BuiltGraph& graph);
+std::string format_callback_times(const std::vector<InstanceCallbackTimes>& rows);
+
+// One JSON object: graph, process, reason, failed, graph time at the end, wall time,
+// peak resident memory of this process, per-instance callback times and per-topic
+// statistics — what evaluation scripts read after a run (`canopy run --stats-json`).
+void write_run_stats_json(const std::string& path, const BuiltGraph& graph, const RunSummary& summary);
 
 }  // namespace canopy::detail

@@ -97,6 +97,36 @@ components:
   EXPECT_EQ(a.out, b.out);
 }
 
+// --stats-json: what ran, for how long, and how long each kind of callback took.
+TEST(Cli, RunWritesStatisticsJson) {
+  test::TempDir dir;
+  const auto graph = dir.write("g.yaml", R"(graph: timed
+clock: sim
+executor: lockstep
+realtime_factor: 0
+components:
+  src: {type: example.signal, owns_clock: true, params: {duration_s: 2}, outputs: {out: /raw}}
+  work: {type: test.worker, params: {background: true}, inputs: {in: /raw}, outputs: {out: /r}}
+  rec: {type: example.recorder, inputs: {in: /r}}
+)");
+  const auto stats = (dir.path() / "stats.json").string();
+  const auto r = test::run_canopy({"run", graph, "--stats-json", stats});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = dir.read("stats.json");
+  EXPECT_THAT(json, HasSubstr("{\"graph\":\"timed\",\"process\":"));
+  EXPECT_THAT(json, ContainsRegex("\"graph_time_s\":2(\\.0+)?,"));
+  EXPECT_THAT(json, ContainsRegex("\"peak_rss_bytes\":[1-9][0-9]{5,}"));
+  EXPECT_THAT(json, HasSubstr("\"instance\":\"work\",\"type\":\"test.worker\",\"callback\":\"input 'in'\","
+                              "\"count\":200,"));
+  EXPECT_THAT(json, HasSubstr("(worker)"));
+  EXPECT_THAT(json, HasSubstr("{\"topic\":\"/raw\",\"type\":"));
+  EXPECT_THAT(r.err, ContainsRegex("work +input 'in' +200"));  // and the table at the end
+  const auto bad =
+      test::run_canopy({"run", graph, "--stats-json", (dir.path() / "no/such/dir.json").string()});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("cannot write the run statistics"));
+}
+
 // Ctrl-C stops a running graph cleanly within a second, with exit code 130.
 TEST(Cli, SigintStopsWithinOneSecond) {
   test::TempDir dir;

@@ -1,0 +1,48 @@
+// How long each kind of callback of one component takes (input port, timer, clock
+// step, background job): count, mean, median and maximum of the wall-clock durations.
+// Thread-safe, because background jobs finish on worker threads. The median comes
+// from a log-spaced histogram (10 bins per decade: within ±12 % of the true value), clamped to the
+// smallest and largest durations seen.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace canopy::detail {
+
+struct CallbackTimeRow {
+  std::string callback;  // "input 'depth'", "timer 'plan'", "background job 'plan' (worker)", ...
+  std::uint64_t count = 0;
+  double mean_ms = 0;
+  double p50_ms = 0;
+  double max_ms = 0;
+  double total_ms = 0;
+};
+
+class CallbackTimes {
+ public:
+  void record(const std::string& callback, double seconds);
+  // In the order the callbacks first ran.
+  std::vector<CallbackTimeRow> rows() const;
+
+ private:
+  static constexpr int kBinsPerDecade = 10;
+  static constexpr int kBins = 9 * kBinsPerDecade;  // 1e-7 s .. 1e2 s
+  struct Entry {
+    std::string callback;
+    std::uint64_t count = 0;
+    double total_s = 0;
+    double min_s = 0;
+    double max_s = 0;
+    std::array<std::uint64_t, kBins> histogram{};
+  };
+  static double median_s(const Entry& entry);
+
+  mutable std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace canopy::detail
