@@ -135,6 +135,15 @@ canopy_add_test(planner_unit_tests unit SOURCES
   LINK canopy_planner_test_maps)
 
 canopy_add_test(mission_unit_tests unit SOURCES mission/mission_test.cpp LINK canopy_mission_core)
+canopy_add_test(recorder_unit_tests unit SOURCES
+  recorder/tum_trajectory_test.cpp
+  recorder/reference_sampler_test.cpp
+  recorder/flight_statistics_test.cpp
+  LINK canopy_recorder_core)
+
+canopy_add_test(forest_mission_tests e2e SOURCES e2e/forest_mission_test.cpp)
+add_dependencies(forest_mission_tests canopy canopy-eval canopy_sim canopy_depth canopy_estimator_reference
+                 canopy_submapper canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_recorder)
 
 canopy_add_test(closed_loop_tests e2e SOURCES planner/closed_loop_test.cpp)
 add_dependencies(closed_loop_tests canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper

@@ -87,6 +87,10 @@ void ComponentRuntime::request_stop(std::string reason, bool failed) {
   hooks_->request_stop(std::move(reason), failed);
 }
 
+void ComponentRuntime::record_stage_time(const std::string& stage, double seconds) {
+  times_->record("stage '" + stage + "'", seconds);
+}
+
 void ComponentRuntime::post(std::string label, std::function<void()> task) {
   {
     const std::lock_guard lock(mutex_);

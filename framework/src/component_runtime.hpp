@@ -102,6 +102,7 @@ class ComponentRuntime : private ContextServices {
   Time now() const override;
   void submit_job(std::string name, ErasedJob job) override;
   void request_stop(std::string reason, bool failed) override;
+  void record_stage_time(const std::string& stage, double seconds) override;
 
   void create_instance();
   void rebind_outputs();

@@ -167,6 +167,18 @@ void Context::drive_clock(std::function<Time(Time)> step) {
   s.clock_step = std::move(step);
 }
 
+StageTimer::StageTimer(Context& context, std::string_view stage)
+    : context_(context), stage_(stage), began_(std::chrono::steady_clock::now()) {}
+
+StageTimer::~StageTimer() {
+  context_.record_stage_time(
+      stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - began_).count());
+}
+
+void Context::record_stage_time(const std::string& stage, double seconds) {
+  if (state_->services != nullptr) state_->services->record_stage_time(stage, seconds);
+}
+
 Time Context::now() const { return state_->services != nullptr ? state_->services->now() : Time{}; }
 
 const Logger& Context::log() const { return state_->logger; }

@@ -76,6 +76,7 @@ class ContextServices {
   virtual Time now() const = 0;
   virtual void submit_job(std::string name, ErasedJob job) = 0;
   virtual void request_stop(std::string reason, bool failed) = 0;
+  virtual void record_stage_time(const std::string& stage, double seconds) = 0;
 };
 
 class ContextState : public LogSink {

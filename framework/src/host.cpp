@@ -174,6 +174,37 @@ std::string json_string(const std::string& text) {
   return out + "\"";
 }
 
+std::string json_value(const ParamValue& value) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  auto one = [&](const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<V, std::string>) {
+      out << json_string(v);
+    } else if constexpr (std::is_same_v<V, bool>) {
+      out << (v ? "true" : "false");
+    } else {
+      out << v;
+    }
+  };
+  std::visit(
+      [&](const auto& v) {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (requires { v.begin(); } && !std::is_same_v<V, std::string>) {
+          out << '[';
+          for (std::size_t i = 0; i < v.size(); ++i) {
+            if (i) out << ',';
+            one(v[i]);
+          }
+          out << ']';
+        } else {
+          one(v);
+        }
+      },
+      value);
+  return out.str();
+}
+
 std::uint64_t peak_rss_bytes() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -189,8 +220,20 @@ void write_run_stats_json(const std::string& path, const BuiltGraph& graph, cons
       << ",\"reason\":" << json_string(summary.reason)
       << ",\"failed\":" << (summary.ending == Ending::failed ? "true" : "false")
       << ",\"graph_time_s\":" << summary.ended_at.seconds() << ",\"wall_s\":" << summary.wall_s
-      << ",\"peak_rss_bytes\":" << peak_rss_bytes() << ",\"callbacks\":[";
+      << ",\"peak_rss_bytes\":" << peak_rss_bytes() << ",\"instances\":[";
   bool first = true;
+  for (const auto& runtime : graph.components) {
+    out << (first ? "" : ",") << "{\"instance\":" << json_string(runtime->spec().name)
+        << ",\"type\":" << json_string(runtime->spec().type) << ",\"params\":{";
+    const auto& params = runtime->declared().params;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      out << (i ? "," : "") << json_string(params[i].spec.name) << ":" << json_value(params[i].value);
+    }
+    out << "}}";
+    first = false;
+  }
+  out << "],\"callbacks\":[";
+  first = true;
   for (const auto& instance : callback_times(graph)) {
     for (const auto& c : instance.callbacks) {
       out << (first ? "" : ",") << "{\"instance\":" << json_string(instance.instance)

@@ -50,7 +50,8 @@ std::vector<InstanceCallbackTimes> callback_times(const BuiltGraph& graph);
 std::string format_callback_times(const std::vector<InstanceCallbackTimes>& rows);
 
 // One JSON object: graph, process, reason, failed, graph time at the end, wall time,
-// peak resident memory of this process, per-instance callback times and per-topic
+// peak resident memory of this process, every instance's parameter values (defaults
+// included), per-instance callback times and per-topic
 // statistics — what evaluation scripts read after a run (`canopy run --stats-json`).
 void write_run_stats_json(const std::string& path, const BuiltGraph& graph, const RunSummary& summary);
 

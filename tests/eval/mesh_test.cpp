@@ -78,6 +78,34 @@ TEST(MeshQuality, AHalfReconstructionIsHalfComplete) {
   EXPECT_LT(q.accuracy_rmse_m, 0.01);
 }
 
+// Only the region counts: the upper half of a sphere against its upper half is complete
+// when the region is the upper half space, and the lower hemisphere cannot spoil accuracy.
+TEST(MeshQuality, TheRegionLimitsBothMeshes) {
+  Box upper;
+  upper.min = {-10, -10, 0.0};
+  upper.max = {10, 10, 10};
+  const Mesh whole = sphere(2.0, Eigen::Vector3d::Zero());
+  const Mesh half = sphere(2.0, Eigen::Vector3d::Zero(), 32, 64, true);
+  const auto q = mesh_quality(whole, half, 0.05, upper);
+  EXPECT_DOUBLE_EQ(q.completeness_0_2, 1.0);
+  EXPECT_LT(q.accuracy_rmse_m, 0.01);
+  Box nowhere;
+  nowhere.min = {50, 50, 50};
+  nowhere.max = {51, 51, 51};
+  EXPECT_THROW(mesh_quality(whole, half, 0.05, nowhere), std::invalid_argument);
+}
+
+// A mesh written face by face repeats its corners: each counts once.
+TEST(DistinctVertices, WeldsRepeatedCorners) {
+  Mesh soup;
+  soup.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  soup.triangles = {{0, 1, 2}, {3, 5, 4}};
+  EXPECT_EQ(distinct_vertices(soup).size(), 4u);
+  Box left;
+  left.max = {0.5, 10, 10};
+  EXPECT_EQ(distinct_vertices(soup, left).size(), 2u);
+}
+
 TEST(ReadPly, ReadsWhatItWritesAndNamesErrors) {
   test::TempDir dir;
   const Mesh s = sphere(1.0, {1, 2, 3}, 8, 16);
@@ -107,6 +135,20 @@ TEST(CanopyEval, MeshPrintsOneJsonObject) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"rmse\":0.09999", 0), 0u) << r.out;
   EXPECT_NE(r.out.find("\"completeness_0.2\":1,"), std::string::npos) << r.out;
+}
+
+TEST(CanopyEval, MeshRegionIsCheckedAndUsed) {
+  test::TempDir dir;
+  const auto ref = dir.write("a.ply", ply(sphere(2.0, Eigen::Vector3d::Zero())));
+  const auto rec = dir.write("b.ply", ply(sphere(2.0, Eigen::Vector3d::Zero(), 32, 64, true)));
+  const auto r = test::run_program(
+      CANOPY_EVAL, {"mesh", "--ref", ref, "--rec", rec, "--region", "-9,-9,0,9,9,9", "--json"}, {});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"completeness_0.2\":1,"), std::string::npos) << r.out;
+  const auto bad =
+      test::run_program(CANOPY_EVAL, {"mesh", "--ref", ref, "--rec", rec, "--region", "1,2,3"}, {});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--region expects xmin,ymin,zmin,xmax,ymax,zmax"), std::string::npos) << bad.err;
 }
 
 }  // namespace

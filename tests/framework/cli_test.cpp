@@ -119,6 +119,8 @@ components:
   EXPECT_THAT(json, HasSubstr("\"instance\":\"work\",\"type\":\"test.worker\",\"callback\":\"input 'in'\","
                               "\"count\":200,"));
   EXPECT_THAT(json, HasSubstr("(worker)"));
+  EXPECT_THAT(json, HasSubstr("{\"instance\":\"src\",\"type\":\"example.signal\",\"params\":{"));
+  EXPECT_THAT(json, HasSubstr("\"duration_s\":2}"));
   EXPECT_THAT(json, HasSubstr("{\"topic\":\"/raw\",\"type\":"));
   EXPECT_THAT(r.err, ContainsRegex("work +input 'in' +200"));  // and the table at the end
   const auto bad =

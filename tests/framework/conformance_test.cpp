@@ -29,8 +29,12 @@ struct Configured {
 };
 
 // Types that cannot run without a file the user brings get one made for the suite:
-// depth.onnx a tiny model from tests/depth/make_onnx_model.py (Debian's python3-onnx).
+// depth.onnx a tiny model from tests/depth/make_onnx_model.py (Debian's python3-onnx);
+// recorder.flight a folder to write to.
 std::map<std::string, ProvidedParam> required_params(const std::string& type) {
+  if (type == "recorder.flight") {
+    return {{"directory", {YAML::Node(::testing::TempDir() + "/conformance_flight"), {"conformance", 0, 0}}}};
+  }
   if (type != "depth.onnx") return {};
   static const std::string model = [] {
     const std::string path = ::testing::TempDir() + "/conformance_stereo.onnx";

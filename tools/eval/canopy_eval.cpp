@@ -4,9 +4,11 @@
 // Absolute trajectory (position) error like evo's `evo_ape`: timestamp association
 // (nearest within max-dt, default 0.01 s), Umeyama alignment (default SE(3)); prints
 // rmse, mean, median, max and n (one JSON object with --json).
-//   canopy-eval mesh --ref world.ply --rec map.ply [--spacing M] [--json]
+//   canopy-eval mesh --ref world.ply --rec map.ply [--spacing M] [--region XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX]
+//   [--json]
 // Reconstruction accuracy (RMSE of its vertices to the reference surface) and
 // completeness (reference surface within 0.2 m and 0.5 m of a reconstructed point).
+#include <array>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -70,15 +72,33 @@ int ate(const std::vector<std::string>& args) {
   return 0;
 }
 
+// "xmin,ymin,zmin,xmax,ymax,zmax" [m]; empty: everywhere.
+canopy::eval::Box parse_region(const std::string& text) {
+  canopy::eval::Box box;
+  if (text.empty()) return box;
+  std::array<double, 6> v{};
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
+                  &tail) != 6 ||
+      !(v[0] < v[3] && v[1] < v[4] && v[2] < v[5])) {
+    throw std::invalid_argument("--region expects xmin,ymin,zmin,xmax,ymax,zmax with each min < max, got '" +
+                                text + "'");
+  }
+  box.min = {v[0], v[1], v[2]};
+  box.max = {v[3], v[4], v[5]};
+  return box;
+}
+
 int mesh(const std::vector<std::string>& args) {
-  const Flags flags = parse_flags("mesh", args, {"--ref", "--rec", "--spacing"}, {"--json"});
+  const Flags flags = parse_flags("mesh", args, {"--ref", "--rec", "--spacing", "--region"}, {"--json"});
   const std::string ref = flags.get("--ref", ""), rec = flags.get("--rec", "");
   const double spacing = std::stod(flags.get("--spacing", "0.05"));
   const bool json = flags.switches.contains("--json");
   if (ref.empty() || rec.empty()) throw std::invalid_argument("mesh needs --ref FILE and --rec FILE");
   if (!(spacing > 0)) throw std::invalid_argument("--spacing must be > 0");
+  const canopy::eval::Box region = parse_region(flags.get("--region", ""));
   const auto q =
-      canopy::eval::mesh_quality(canopy::eval::read_ply(ref), canopy::eval::read_ply(rec), spacing);
+      canopy::eval::mesh_quality(canopy::eval::read_ply(ref), canopy::eval::read_ply(rec), spacing, region);
   if (json) {
     std::printf(
         "{\"rmse\":%.6g,\"completeness_0.2\":%.6g,\"completeness_0.5\":%.6g,\"reference_samples\":%zu,"
@@ -96,7 +116,8 @@ int mesh(const std::vector<std::string>& args) {
 constexpr const char* kUsage =
     "usage: canopy-eval ate --ref FILE --est FILE --format tum|euroc|kitti [--align se3|sim3|none] "
     "[--max-dt S] [--json]\n"
-    "       canopy-eval mesh --ref REFERENCE.ply --rec RECONSTRUCTION.ply [--spacing M] [--json]\n";
+    "       canopy-eval mesh --ref REFERENCE.ply --rec RECONSTRUCTION.ply [--spacing M]\n"
+    "                        [--region XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX] [--json]\n";
 
 }  // namespace
 

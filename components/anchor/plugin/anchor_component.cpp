@@ -73,7 +73,10 @@ class AnchorComponent final : public Component {
     }
     header_ = trajectory.header();
     plan_id_ = trajectory.plan_id();
-    anchor_->set_trajectory(std::move(states), states_);
+    {
+      auto timer = ctx_->time_stage("anchoring");
+      anchor_->set_trajectory(std::move(states), states_);
+    }
     ++trajectories_;
     rebuild_message();
   }
@@ -89,7 +92,12 @@ class AnchorComponent final : public Component {
     }
     states_.update(changed);
     const auto began = std::chrono::steady_clock::now();
-    if (anchor_->update(states_, ids)) {
+    bool deformed = false;
+    {
+      auto timer = ctx_->time_stage("trajectory update");
+      deformed = anchor_->update(states_, ids);
+    }
+    if (deformed) {
       ++deformations_;
       if (update.loop_closure())
         ctx_->log().debug(

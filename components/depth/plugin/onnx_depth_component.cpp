@@ -16,6 +16,7 @@ namespace canopy::depth {
 class OnnxDepthComponent final : public Component {
  public:
   void configure(Context& ctx) override {
+    ctx_ = &ctx;
     LearnedStereoOptions o;
     o.model_path =
         ctx.param("model_path", "", "the ONNX model (input 1×2×H×W grey left/right, output 1×1×H×W)");
@@ -32,6 +33,9 @@ class OnnxDepthComponent final : public Component {
     network_.emplace(o);  // throws with the reason: at configure time, not at the first frame
     out_ = ctx.publisher<sensor_msgs::msg::Image>("depth",
                                                   "depth in metres (32FC1), NaN invalid, +Inf beyond range");
+    stride_ = FrameStride(ctx.param<int>("frame_stride", 1,
+                                         "match every n-th frame (a depth stage slower than the camera)",
+                                         Bounds::range(1, 1000)));
     ctx.subscribe<canopy_msgs::msg::StereoFrame>(
         "stereo", [this](const canopy_msgs::msg::StereoFrame& f) { on_frame(f); },
         SubscribeOptions{.queue_depth = 2, .description = "rectified stereo pair with calibration"});
@@ -39,6 +43,8 @@ class OnnxDepthComponent final : public Component {
 
  private:
   void on_frame(const canopy_msgs::msg::StereoFrame& frame) {
+    if (!stride_.take()) return;
+    auto timer = ctx_->time_stage("depth");
     const StereoCalibration calibration = calibration_of(frame);
     std::vector<float> map = network_->infer(view_of(frame.left(), "left"), view_of(frame.right(), "right"));
     if (network_->options().output == "disparity") {
@@ -50,8 +56,10 @@ class OnnxDepthComponent final : public Component {
     out_.publish(depth_image(map, frame));
   }
 
+  Context* ctx_ = nullptr;
   double max_depth_m_ = 6.5;
   std::optional<LearnedStereo> network_;
+  FrameStride stride_;
   Publisher<sensor_msgs::msg::Image> out_;
 };
 

@@ -46,6 +46,9 @@ class SgbmDepthComponent final : public Component {
     if (!o.IsValid(&error)) throw std::invalid_argument(error);
     out_ = ctx.publisher<sensor_msgs::msg::Image>("depth",
                                                   "depth in metres (32FC1), NaN invalid, +Inf beyond range");
+    stride_ = FrameStride(ctx.param<int>("frame_stride", 1,
+                                         "match every n-th frame (a depth stage slower than the camera)",
+                                         Bounds::range(1, 1000)));
     ctx.subscribe<canopy_msgs::msg::StereoFrame>(
         "stereo", [this](const canopy_msgs::msg::StereoFrame& f) { on_frame(f); },
         SubscribeOptions{.queue_depth = 2, .description = "rectified stereo pair with calibration"});
@@ -55,6 +58,8 @@ class SgbmDepthComponent final : public Component {
 
  private:
   void on_frame(const canopy_msgs::msg::StereoFrame& frame) {
+    if (!stride_.take()) return;
+    auto timer = ctx_->time_stage("depth");
     const StereoCalibration calibration = calibration_of(frame);
     const std::vector<float> disparity =
         matcher_->disparity(view_of(frame.left(), "left"), view_of(frame.right(), "right"));
@@ -66,6 +71,7 @@ class SgbmDepthComponent final : public Component {
   SgbmOptions options_;
   double max_depth_m_ = 6.5;
   std::optional<StereoMatcher> matcher_;
+  FrameStride stride_;
   Publisher<sensor_msgs::msg::Image> out_;
 };
 

@@ -9,6 +9,7 @@
 //   outputs: odometry (nav_msgs/msg/Odometry) at the truth rate: the current estimate
 //            update (canopy_msgs/msg/EstimatorUpdate) per frame, or at update_rate_hz without
 //            frames: latest and changed states, new covisibility edges, loop-closure flag
+#include <algorithm>
 #include <cmath>
 
 #include <deque>
@@ -105,22 +106,32 @@ class ReferenceEstimatorComponent : public Component {
     emit_frame_updates();
   }
 
-  // Frames whose time the truth has passed: the update at exactly their stamp.
+  // Frames whose time the truth has passed: the update at exactly their stamp,
+  // interpolated in the recent truth (frames arrive after the truth of their time when
+  // rendering or the network delays them).
   void emit_frame_updates() {
-    while (!pending_frames_.empty() && last_ && previous_ && pending_frames_.front() <= last_->stamp) {
+    while (!pending_frames_.empty() && !truth_.empty() && pending_frames_.front() <= truth_.back().stamp) {
       const std::int64_t stamp = pending_frames_.front();
       pending_frames_.pop_front();
-      if (stamp < previous_->stamp) continue;  // older than what we keep: cannot be interpolated
-      const double w = last_->stamp == previous_->stamp
+      const auto after = std::lower_bound(truth_.begin(), truth_.end(), stamp,
+                                          [](const TruthSample& s, std::int64_t t) { return s.stamp < t; });
+      if (after == truth_.begin() && after->stamp != stamp) {
+        if (++frames_too_old_ <= 3 || frames_too_old_ % 100 == 0)
+          ctx_->log().warn("frame of ", to_string(Time{stamp}), " is older than the truth kept (",
+                           frames_too_old_, " such frames so far): no update for it");
+        continue;
+      }
+      const TruthSample& b = *after;
+      const TruthSample& a = after == truth_.begin() ? b : *(after - 1);
+      const double w = b.stamp == a.stamp
                            ? 1.0
-                           : static_cast<double>(stamp - previous_->stamp) /
-                                 static_cast<double>(last_->stamp - previous_->stamp);
+                           : static_cast<double>(stamp - a.stamp) / static_cast<double>(b.stamp - a.stamp);
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.linear() = Eigen::Quaterniond(previous_->T_WS.linear())
-                       .slerp(w, Eigen::Quaterniond(last_->T_WS.linear()))
+      T.linear() = Eigen::Quaterniond(a.T_WS.linear())
+                       .slerp(w, Eigen::Quaterniond(b.T_WS.linear()))
                        .toRotationMatrix();
-      T.translation() = (1 - w) * previous_->T_WS.translation() + w * last_->T_WS.translation();
-      const Eigen::Vector3d v = (1 - w) * previous_->v_W + w * last_->v_W;
+      T.translation() = (1 - w) * a.T_WS.translation() + w * b.T_WS.translation();
+      const Eigen::Vector3d v = (1 - w) * a.v_W + w * b.v_W;
       std_msgs::msg::Header header;
       header.stamp(msgs::to_msg(Time{stamp}));
       header.frame_id("W");
@@ -132,8 +143,14 @@ class ReferenceEstimatorComponent : public Component {
     const Eigen::Isometry3d T_WS = msgs::to_eigen(truth.pose().pose());
     const Eigen::Vector3d v_W = T_WS.linear() * msgs::to_eigen(truth.twist().twist().linear());
     const std::int64_t stamp = msgs::from_msg(truth.header().stamp()).ns;
-    previous_ = last_;
-    last_ = TruthSample{stamp, T_WS, v_W};
+    if (!truth_.empty() && stamp <= truth_.back().stamp) {  // the history stays sorted
+      if (++truth_out_of_order_ <= 3 || truth_out_of_order_ % 100 == 0)
+        ctx_->log().warn("ignored a truth sample of ", to_string(Time{stamp}),
+                         ", not after the previous one (", truth_out_of_order_, " so far)");
+      return;
+    }
+    truth_.push_back(TruthSample{stamp, T_WS, v_W});
+    while (truth_.front().stamp < stamp - kTruthKept_ns) truth_.pop_front();
     if (frames_bound_) {
       emit_frame_updates();
     } else if (stamp >= next_update_ns_) {
@@ -174,7 +191,9 @@ class ReferenceEstimatorComponent : public Component {
   std::int64_t next_update_ns_ = 0;
   bool frames_bound_ = false;
   std::deque<std::int64_t> pending_frames_;
-  std::optional<TruthSample> previous_, last_;
+  static constexpr std::int64_t kTruthKept_ns = 2'000'000'000;  // frames later than this get no update
+  std::deque<TruthSample> truth_;
+  std::uint64_t frames_too_old_ = 0, truth_out_of_order_ = 0;
   Publisher<nav_msgs::msg::Odometry> odometry_;
   Publisher<canopy_msgs::msg::EstimatorUpdate> update_;
 };

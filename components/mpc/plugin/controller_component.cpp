@@ -187,6 +187,7 @@ class ControllerComponent : public Component {
     }
     const ReferenceTrajectory& reference = trajectory_ ? *trajectory_ : *hold_;
     AttitudeCommand c;
+    auto timer = ctx_->time_stage("control");
     if (use_mpc_) {
       MpcReport report;
       c = mpc_->solve(*state_, reference.window(now, mpc_options_.horizon, mpc_options_.step_s), &report);

@@ -133,6 +133,8 @@ class ForestSimComponent final : public Component {
     simulator_ = std::make_unique<Simulator>(options_);
     if (!export_dir_.empty()) export_world();
     started_at_ = ctx_->now();
+    // Following the graph's clock, the simulation's time 0 is the start: stamps are graph time.
+    stamp_offset_ns_ = ctx_->owns_clock() ? 0 : started_at_.ns;
   }
 
  private:
@@ -162,7 +164,7 @@ class ForestSimComponent final : public Component {
   }
 
   void publish(const SimulatorEvents& e) {
-    const Time stamp{e.time_ns};
+    const Time stamp{stamp_offset_ns_ + e.time_ns};
     if (!trees_sent_) {
       trees_.publish(tree_markers(simulator_->world().forest(), stamp));
       trees_sent_ = true;
@@ -207,6 +209,7 @@ class ForestSimComponent final : public Component {
   bool stop_on_collision_ = false;
   bool trees_sent_ = false;
   std::string export_dir_;
+  std::int64_t stamp_offset_ns_ = 0;
   Time started_at_;
   Publisher<canopy_msgs::msg::StereoFrame> stereo_;
   Publisher<sensor_msgs::msg::Imu> imu_;

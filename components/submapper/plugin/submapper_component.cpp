@@ -107,7 +107,12 @@ class SubmapperComponent final : public Component {
         }
       }
     }
-    if (!map_->update_poses(changed).empty()) publish_poses(update.header().stamp());
+    bool moved = false;
+    {
+      auto timer = ctx_->time_stage("submap pose update");
+      moved = !map_->update_poses(changed).empty();
+    }
+    if (moved) publish_poses(update.header().stamp());
     while (states_.size() > 500) states_.erase(states_.begin());  // recent states suffice for matching
     integrate_pending();
   }
@@ -124,6 +129,7 @@ class SubmapperComponent final : public Component {
             static_cast<int>(view.width()), static_cast<int>(view.height()), focal_px_,         focal_px_,
             (view.width() - 1) / 2.0,       (view.height() - 1) / 2.0,       view.row(0).data()};
         if (depth->step() == depth->width() * 4) {
+          auto timer = ctx_->time_stage("integration");
           map_->integrate(image, state->second, T_SC_);
           ++integrated_;
         } else {
@@ -158,6 +164,7 @@ class SubmapperComponent final : public Component {
   }
 
   void publish_submap(std::size_t i, const builtin_interfaces::msg::Time& stamp) {
+    auto timer = ctx_->time_stage("submap serialisation");
     submaps_out_.publish(submap_message(i, stamp));
     published_version_[i] = map_->version(i);
   }

@@ -5,6 +5,7 @@
 // request_stop(). The framework owns the Context; it outlives the component.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -26,6 +27,25 @@ using ErasedStamp = std::optional<Time> (*)(const void*);
 // A background job returns the continuation to run on the component's own thread.
 using ErasedJob = std::function<std::function<void()>()>;
 }  // namespace detail
+
+class Context;
+
+// Measures one stage of a component's work (wall time from construction to
+// destruction); it appears as "stage 'NAME'" beside the callbacks in the run's timing
+// table and `canopy run --stats-json`. Make it with Context::time_stage.
+class StageTimer {
+ public:
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+  ~StageTimer();
+
+ private:
+  friend class Context;
+  StageTimer(Context& context, std::string_view stage);
+  Context& context_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point began_;
+};
 
 class Context {
  public:
@@ -117,9 +137,14 @@ class Context {
   // exit status a runtime failure.
   void request_stop(std::string_view reason, bool failed = false);
 
+  // Times the enclosing scope as stage `stage`: `auto timer = ctx.time_stage("integration");`.
+  [[nodiscard]] StageTimer time_stage(std::string_view stage) { return StageTimer(*this, stage); }
+
   detail::ContextState& state() { return *state_; }
 
  private:
+  friend class StageTimer;
+  void record_stage_time(const std::string& stage, double seconds);
   ParamValue declare_param(ParamSpec spec);
   detail::OutputPort* declare_output(std::string_view port, std::string type, std::string_view description);
   void declare_input(std::string_view port, std::string type, SubscribeOptions options,

@@ -3,10 +3,12 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace canopy::eval {
 
@@ -93,8 +95,11 @@ Mesh read_ply(const std::string& path) {
   return mesh;
 }
 
-std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing) {
-  std::vector<Eigen::Vector3d> samples = mesh.vertices;
+std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing, const Box& region) {
+  std::vector<Eigen::Vector3d> samples = distinct_vertices(mesh, region);
+  auto keep = [&](const Eigen::Vector3d& p) {
+    if (region.contains(p)) samples.push_back(p);
+  };
   for (const auto& t : mesh.triangles) {
     // Rows parallel to the longest edge, `spacing` apart, each sampled every `spacing`:
     // as many samples as the area needs, also for long thin triangles (trunk sides).
@@ -111,25 +116,39 @@ std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing) {
       const double f = static_cast<double>(r) / rows;
       const Eigen::Vector3d from = a + f * (apex - a), to = b + f * (apex - b);
       const int steps = std::max(1, static_cast<int>(std::ceil((1 - f) * base / spacing)));
-      for (int k = 0; k <= steps; ++k)
-        samples.push_back(from + (to - from) * (static_cast<double>(k) / steps));
+      for (int k = 0; k <= steps; ++k) keep(from + (to - from) * (static_cast<double>(k) / steps));
     }
   }
   return samples;
 }
 
-MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing) {
-  if (reference.vertices.empty() || reconstruction.vertices.empty())
-    throw std::invalid_argument("mesh_quality: the reference and the reconstruction need vertices");
-  const std::vector<Eigen::Vector3d> surface = sample_surface(reference, reference_spacing);
+std::vector<Eigen::Vector3d> distinct_vertices(const Mesh& mesh, const Box& region) {
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& v : mesh.vertices)
+    if (region.contains(v)) points.push_back(v);
+  auto lexicographic = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
+  };
+  std::sort(points.begin(), points.end(), lexicographic);
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  return points;
+}
+
+MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing,
+                         const Box& region) {
+  const std::vector<Eigen::Vector3d> surface = sample_surface(reference, reference_spacing, region);
+  const std::vector<Eigen::Vector3d> points = distinct_vertices(reconstruction, region);
+  if (surface.empty() || points.empty())
+    throw std::invalid_argument(
+        "mesh_quality: the reference and the reconstruction need vertices in the region");
   MeshQuality q;
   q.reference_samples = surface.size();
-  q.reconstruction_points = reconstruction.vertices.size();
+  q.reconstruction_points = points.size();
   double sum_sq = 0;
-  for (const float d : nearest_sq(cloud_of(surface), reconstruction.vertices)) sum_sq += d;
-  q.accuracy_rmse_m = std::sqrt(sum_sq / static_cast<double>(reconstruction.vertices.size()));
+  for (const float d : nearest_sq(cloud_of(surface), points)) sum_sq += d;
+  q.accuracy_rmse_m = std::sqrt(sum_sq / static_cast<double>(points.size()));
   std::size_t within_02 = 0, within_05 = 0;
-  for (const float d : nearest_sq(cloud_of(reconstruction.vertices), surface)) {
+  for (const float d : nearest_sq(cloud_of(points), surface)) {
     within_02 += d <= 0.2F * 0.2F;
     within_05 += d <= 0.5F * 0.5F;
   }

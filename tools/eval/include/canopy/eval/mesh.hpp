@@ -21,19 +21,34 @@ struct Mesh {
 // std::invalid_argument naming the file and what is wrong.
 Mesh read_ply(const std::string& path);
 
-// Points on every triangle, no two neighbours farther apart than `spacing` (and the vertices).
-std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing);
+// An axis-aligned region of W: evaluation can be limited to where the vehicle could see.
+struct Box {
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(-1e300), max = Eigen::Vector3d::Constant(1e300);
+  bool contains(const Eigen::Vector3d& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+};
+
+// Points on every triangle, no two neighbours farther apart than `spacing` (and the
+// vertices), keeping those inside `region`.
+std::vector<Eigen::Vector3d> sample_surface(const Mesh& mesh, double spacing, const Box& region = {});
+
+// The distinct vertices inside `region` (a mesh exported as separate faces repeats each
+// corner up to 24 times).
+std::vector<Eigen::Vector3d> distinct_vertices(const Mesh& mesh, const Box& region = {});
 
 struct MeshQuality {
   double accuracy_rmse_m = 0;   // reconstruction vertices → reference surface samples
   double completeness_0_2 = 0;  // reference samples with a reconstruction point within 0.2 m
   double completeness_0_5 = 0;  // … within 0.5 m
-  std::size_t reference_samples = 0, reconstruction_points = 0;
+  std::size_t reference_samples = 0, reconstruction_points = 0;  // inside the region
 };
 
 // `reference_spacing`: sampling of the reference surface (the accuracy is resolved to
-// about spacing/2; a 128 m ground square at 0.05 m is 6.6 M samples). Throws
-// std::invalid_argument for an empty mesh.
-MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing = 0.05);
+// about spacing/2; a 128 m ground square at 0.05 m is 6.6 M samples). Both meshes are
+// evaluated inside `region` only, and the reconstruction's points are its distinct
+// vertices. Throws std::invalid_argument when either has nothing in the region.
+MeshQuality mesh_quality(const Mesh& reference, const Mesh& reconstruction, double reference_spacing = 0.05,
+                         const Box& region = {});
 
 }  // namespace canopy::eval

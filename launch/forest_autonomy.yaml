@@ -1,0 +1,58 @@
+# The autonomy stack of the forest missions, included by forest_*.yaml (which add the
+# simulator and a mission): stereo depth, the drifting stand-in estimator, keyframe-
+# anchored submaps, Informed RRT* over them, elastic trajectory anchoring, linear MPC,
+# and the flight recorder that writes what evaluation reads. Camera parameters match
+# the simulator's in the including graphs (320×240, f = 190 px, 15 Hz).
+# Swap a stage by changing one `type:` line (e.g. estimator.truth, depth.truth with
+# `inputs: {truth: /sim/depth}`, anchor.rigid, anchor.none, control.geometric).
+components:
+  depth:
+    type: depth.sgbm
+    process: autonomy
+    # WLS fills the textureless sky and far background: plain SGBM leaves them NaN, so the
+    # free space above the ground is never observed and the planner finds no way out.
+    params: {num_disparities: 32, block_size: 5, wls: true, max_depth_m: 6.5, frame_stride: 3}   # 5 Hz, like the paper's network
+    inputs: {stereo: /cam/stereo}
+    outputs: {depth: /depth}
+
+  estimator:
+    type: estimator.drift      # the honest stand-in until estimator.vislam: truth + seeded drift + loop closures
+    process: autonomy
+    params: {camera.focal_px: 190, camera.width: 320, camera.height: 240, drift_fraction: 0.01, seed: 1}
+    inputs: {truth: /sim/truth, frames: /cam/stereo}
+    outputs: {odometry: /estimator/odometry, update: /estimator/update}
+
+  submapper:
+    type: submapper.octomap
+    process: autonomy
+    params: {camera.focal_px: 190, pixel_stride: 3, publish_rate_hz: 1, export_mesh: results/latest/map.ply}
+    inputs: {depth: /depth, update: /estimator/update}
+    outputs: {submaps: /map/submaps, poses: /map/submap_poses, status: /map/status}
+
+  planner:
+    type: planner.ompl
+    process: autonomy
+    params: {iterations: 2000, seed: 1}
+    inputs: {goal: /mission/goal, odometry: /estimator/odometry, update: /estimator/update,
+             submaps: /map/submaps, submap_poses: /map/submap_poses}
+    outputs: {trajectory: /planner/trajectory, path: /planner/path, status: /planner/status}
+
+  anchor:
+    type: anchor.elastic       # anchor.rigid | anchor.none: the strategies of the paper's Table I
+    process: autonomy
+    inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: /estimator/odometry}
+    outputs: {reference: /control/reference, path: /anchor/path}
+
+  controller:
+    type: mpc.linear
+    process: autonomy
+    inputs: {reference: /control/reference}
+    outputs: {command: /control/command}
+
+  recorder:
+    type: recorder.flight
+    process: autonomy
+    params: {directory: results/latest}
+    inputs: {truth: /sim/truth, estimate: /estimator/odometry, reference: /control/reference,
+             mission: /mission/status, sim_status: /sim/status, map_status: /map/status,
+             planner_status: /planner/status}

@@ -1,0 +1,104 @@
+// The forest missions as a user flies them: tools/fly on launch/forest_mission.yaml (the
+// graph tools/demo flies, with a shorter lawnmower) writes its results folder with
+// metrics.json, trajectories, world, map, plots and report; the same seeded run twice
+// gives the same bytes; and the two-process graph flies over DDS in real time.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace canopy {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr double kFlightTimeout_s = 600;  // a few minutes on a busy 2-core machine
+
+// Three goals, 28 m: long enough to build submaps and plan, short enough for CI.
+const std::vector<std::string> kShortLawnmower = {
+    "--set", "mission.length_m=12", "--set", "mission.width_m=4", "--set", "mission.lane_spacing_m=4"};
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+test::ProcessResult fly(const fs::path& out, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {CANOPY_SOURCE_DIR "/launch/forest_mission.yaml", "--out", out.string()};
+  args.insert(args.end(), kShortLawnmower.begin(), kShortLawnmower.end());
+  args.insert(args.end(), extra.begin(), extra.end());
+  return test::run_program(CANOPY_SOURCE_DIR "/tools/fly", args, {}, kFlightTimeout_s);
+}
+
+// metrics.json without what depends on the machine's speed and load.
+std::string without_wall_clock_fields(std::string json) {
+  for (const char* key : {"wall_s", "real_time_factor", "peak_rss_bytes"}) {
+    json = std::regex_replace(json, std::regex("\"" + std::string(key) + "\": [0-9.e+-]+"), "");
+  }
+  return std::regex_replace(json, std::regex("\"timing_ms\": \\{[^{}]*(\\{[^{}]*\\}[^{}]*)*\\}"), "");
+}
+
+TEST(ForestMission, FliesAndWritesTheResultsFolderTheSameWayTwice) {
+  test::TempDir dir;
+  const auto first = fly(dir.path() / "a");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_THAT(first.err, HasSubstr("recorder: flown"));  // the progress line
+  const fs::path a = dir.path() / "a";
+  for (const char* file : {"metrics.json", "stats.json", "flight.json", "truth.tum", "estimate.tum",
+                           "reference.tum", "trees.csv", "world.ply", "map.ply", "overhead.png", "speed.png",
+                           "error.png", "report.html", "run.log"}) {
+    EXPECT_TRUE(fs::exists(a / file)) << file;
+  }
+  const std::string metrics = read(a / "metrics.json");
+  EXPECT_THAT(metrics, HasSubstr("\"completed\": true"));
+  EXPECT_THAT(metrics, HasSubstr("\"collisions\": 0,"));
+  EXPECT_THAT(metrics, HasSubstr("\"goals_reached\": 3,"));
+  EXPECT_THAT(metrics, HasSubstr("\"goals_total\": 3,"));
+  EXPECT_THAT(metrics, HasSubstr("\"graph\": \"forest_mission\""));
+  EXPECT_THAT(metrics, HasSubstr("\"sim.forest.seed\": 1"));
+  for (const char* key :
+       {"\"distance_m\"", "\"duration_sim_s\"", "\"real_time_factor\"", "\"q25\"", "\"q75\"", "\"rmse_m\"",
+        "\"completeness_0.2\"", "\"completeness_0.5\"", "\"memory_bytes\"", "\"submaps\"", "\"integration\"",
+        "\"depth\"", "\"anchoring\"", "\"planning\"", "\"submap_pose_update\"", "\"peak_rss_bytes\""}) {
+    EXPECT_THAT(metrics, HasSubstr(key));
+  }
+  EXPECT_THAT(read(a / "truth.tum"), HasSubstr("# timestamp tx ty tz qx qy qz qw\n"));
+
+  const auto second = fly(dir.path() / "b");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  const fs::path b = dir.path() / "b";
+  for (const char* file : {"truth.tum", "estimate.tum", "reference.tum", "map.ply"}) {
+    EXPECT_EQ(read(a / file), read(b / file)) << file << " differs between two runs of the same seed";
+  }
+  EXPECT_EQ(without_wall_clock_fields(metrics), without_wall_clock_fields(read(b / "metrics.json")));
+}
+
+TEST(ForestMission, TheTwoProcessGraphFliesOverDds) {
+  test::TempDir dir;
+  const fs::path out = dir.path() / "run";
+  std::vector<std::string> args = {"launch", CANOPY_SOURCE_DIR "/launch/forest_two_process.yaml",
+                                   "--set",  "recorder.directory=" + out.string(),
+                                   "--set",  "sim.export_dir=" + out.string(),
+                                   "--set",  "submapper.export_mesh=''"};
+  args.insert(args.end(), kShortLawnmower.begin(), kShortLawnmower.end());
+  const auto r = test::run_canopy(args, -1, kFlightTimeout_s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("started process 'sim'"));
+  EXPECT_THAT(r.err, HasSubstr("started process 'autonomy'"));
+  EXPECT_THAT(r.err, HasSubstr("mission completed: 3 of 3 goals reached"));
+  const std::string flight = read(out / "flight.json");
+  EXPECT_THAT(flight, HasSubstr("\"collisions\":0,"));
+  EXPECT_GT(std::count(std::istreambuf_iterator<char>(std::ifstream(out / "truth.tum").rdbuf()), {}, '\n'),
+            100);
+}
+
+}  // namespace
+}  // namespace canopy

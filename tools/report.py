@@ -1,0 +1,286 @@
+#!/usr/bin/python3
+"""Evaluates one flight's folder (written by `tools/fly`): metrics.json, plots, report.html.
+
+    tools/report.py RUN_DIR [--no-mesh] [--no-plots]
+
+Reads what the run left there — flight.json and the TUM trajectories (recorder.flight),
+stats.json (`canopy run --stats-json`), trees.csv and world.ply (sim.forest export_dir),
+map.ply (submapper.octomap export_mesh) — and measures it with build/bin/canopy-eval:
+ATE of the estimate against ground truth (SE(3) alignment, 0.01 s association) and the
+map's accuracy and completeness against the world inside the region the vehicle could
+see (its track's extent grown by the depth range, 0–3 m above the ground).
+"""
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+EVAL = os.path.join(ROOT, "build", "bin", "canopy-eval")
+
+# Per-stage mean times [ms], as the paper's Table III lists them: the stage, the
+# component family (type prefix) and the stage timer or callback that measures it.
+# Planning comes from the planner's own status (only the ticks that planned).
+STAGES = [
+    ("depth", "depth.", "stage 'depth'"),
+    ("integration", "submapper.", "stage 'integration'"),
+    ("submap_pose_update", "submapper.", "stage 'submap pose update'"),
+    ("submap_serialisation", "submapper.", "stage 'submap serialisation'"),
+    ("free_space_grid", "planner.", "input 'submaps'"),
+    ("anchoring", "anchor.", "stage 'anchoring'"),
+    ("trajectory_update", "anchor.", "stage 'trajectory update'"),
+    ("control", "mpc.", "stage 'control'"),
+    ("control", "control.", "stage 'control'"),
+]
+
+
+def fail(message):
+    sys.exit(f"tools/report.py: {message}")
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except FileNotFoundError:
+        fail(f"{path} is missing (is this a run folder written by tools/fly?)")
+    except json.JSONDecodeError as e:
+        fail(f"{path}: not valid JSON ({e})")
+
+
+def read_tum(path):
+    rows = []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#") or not line.strip():
+                continue
+            rows.append([float(v) for v in line.split()[:4]])
+    return rows
+
+
+def canopy_eval(args):
+    result = subprocess.run([EVAL] + args + ["--json"], capture_output=True, text=True)
+    if result.returncode != 0:
+        return {"error": result.stderr.strip()}
+    return json.loads(result.stdout)
+
+
+def region_of(track, margin_m):
+    xs = [p[1] for p in track]
+    ys = [p[2] for p in track]
+    return [min(xs) - margin_m, min(ys) - margin_m, -0.2, max(xs) + margin_m, max(ys) + margin_m, 3.0]
+
+
+def timing(stats, flight):
+    out = {}
+    for stage, prefix, callback in STAGES:
+        for c in stats["callbacks"]:
+            if c["type"].startswith(prefix) and c["callback"] == callback:
+                out[stage] = round(c["mean_ms"], 3)
+    estimator = {c["callback"].replace("input ", "").strip("'"): round(c["mean_ms"], 3)
+                 for c in stats["callbacks"] if c["type"].startswith("estimator.") and c["callback"].startswith("input")}
+    if estimator:
+        out["estimator"] = estimator
+    if flight["planning"]["attempts"]:
+        out["planning"] = flight["planning"]["mean_ms"]
+    return out
+
+
+def mission_outcome(flight, stats):
+    # The run ends when the mission does: the stop reason holds the final word even when
+    # the last MissionStatus was still in flight.
+    m = dict(flight["mission"])
+    reason = stats.get("reason", "")  # "<instance>: mission completed: 5 of 5 goals reached"
+    if "mission completed: " in reason:
+        m["state"], m["completed"] = "completed", True
+    elif "mission failed: " in reason:
+        m["state"], m["completed"] = "failed", False
+    counted = re.search(r"([0-9]+) of ([0-9]+) goals reached", reason)
+    if counted:
+        m["goals_reached"], m["goals_total"] = int(counted.group(1)), int(counted.group(2))
+    m["collisions"] = flight["collisions"]
+    m["ended"] = reason
+    return m
+
+
+def seeds(stats):
+    params = {i["instance"]: i["params"] for i in stats.get("instances", [])}
+    found = {}
+    for instance, p in params.items():
+        for name in ("seed", "forest.seed"):
+            if name in p:
+                found[f"{instance}.{name}"] = p[name]
+    return found
+
+
+def metrics_of(run, with_mesh):
+    flight = load_json(os.path.join(run, "flight.json"))
+    stats = load_json(os.path.join(run, "stats.json"))
+    m = {
+        "graph": stats["graph"],
+        "seed": seeds(stats),
+        "mission": mission_outcome(flight, stats),
+        "distance_m": flight["distance_m"],
+        "duration_sim_s": flight["duration_sim_s"],
+        "wall_s": round(stats["wall_s"], 3),
+        "real_time_factor": round(flight["duration_sim_s"] / stats["wall_s"], 4) if stats["wall_s"] > 0 else 0,
+        "speed": flight["speed"],
+        "peak_rss_bytes": stats["peak_rss_bytes"],
+        "timing_ms": timing(stats, flight),
+    }
+    truth, estimate = (os.path.join(run, n) for n in ("truth.tum", "estimate.tum"))
+    ate = canopy_eval(["ate", "--ref", truth, "--est", estimate, "--format", "tum", "--align", "se3"])
+    unaligned = canopy_eval(["ate", "--ref", truth, "--est", estimate, "--format", "tum", "--align", "none"])
+    m["ate"] = {"rmse_m": ate.get("rmse"), "max_m": ate.get("max"), "n": ate.get("n"), "align": "se3",
+                "rmse_unaligned_m": unaligned.get("rmse")}
+    if "error" in ate:
+        m["ate"]["error"] = ate["error"]
+    m["map"] = {"memory_bytes": flight["map"]["memory_bytes"], "submaps": flight["map"]["submaps"],
+                "frames_integrated": flight["map"]["frames_integrated"]}
+    mesh_path = os.path.join(run, "map.ply")
+    if with_mesh and os.path.exists(mesh_path):
+        depth_range = next((i["params"].get("max_range_m") for i in stats.get("instances", [])
+                            if i["type"].startswith("submapper.")), 6.5)
+        region = region_of(read_tum(truth), depth_range)
+        q = canopy_eval(["mesh", "--ref", os.path.join(run, "world.ply"), "--rec", mesh_path,
+                         "--region", ",".join(f"{v:.2f}" for v in region)])
+        m["map"].update({"rmse_m": q.get("rmse"), "completeness_0.2": q.get("completeness_0.2"),
+                         "completeness_0.5": q.get("completeness_0.5"), "region": region})
+        if "error" in q:
+            m["map"]["error"] = q["error"]
+    return m
+
+
+def plots(run):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    truth = read_tum(os.path.join(run, "truth.tum"))
+    estimate = read_tum(os.path.join(run, "estimate.tum"))
+    reference = read_tum(os.path.join(run, "reference.tum"))
+    trees = []
+    with open(os.path.join(run, "trees.csv")) as f:
+        next(f)
+        for line in f:
+            x, y, r, _ = (float(v) for v in line.split(","))
+            trees.append((x, y, r))
+
+    # Overhead view (paper Fig. 4).
+    fig, ax = plt.subplots(figsize=(8, 6))
+    xs = [p[1] for p in truth] + [p[1] for p in estimate]
+    ys = [p[2] for p in truth] + [p[2] for p in estimate]
+    pad = 5
+    box = (min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad)
+    for x, y, r in trees:
+        if box[0] - 1 < x < box[1] + 1 and box[2] - 1 < y < box[3] + 1:
+            ax.add_patch(plt.Circle((x, y), r, color="saddlebrown", alpha=0.8))
+    ax.plot([p[1] for p in reference], [p[2] for p in reference], "--", color="tab:orange", lw=1, label="reference")
+    ax.plot([p[1] for p in estimate], [p[2] for p in estimate], color="tab:blue", lw=1.2, label="estimate")
+    ax.plot([p[1] for p in truth], [p[2] for p in truth], color="black", lw=1.2, label="ground truth")
+    ax.set_xlim(box[0], box[1])
+    ax.set_ylim(box[2], box[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.legend(loc="best")
+    ax.set_title("overhead view: trunks, reference, estimate, ground truth")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "overhead.png"), dpi=110)
+    plt.close(fig)
+
+    # Speed profile (paper Fig. 7), from the ground-truth track.
+    t0 = truth[0][0]
+    times, speeds = [], []
+    for a, b in zip(truth, truth[1:]):
+        dt = b[0] - a[0]
+        if dt > 0:
+            times.append(b[0] - t0)
+            speeds.append(math.dist(a[1:4], b[1:4]) / dt)
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    ax.plot(times, speeds, lw=0.8)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("speed [m/s]")
+    ax.set_title("speed (ground truth)")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "speed.png"), dpi=110)
+    plt.close(fig)
+
+    # Position error of the estimate over the distance flown (no alignment: both start
+    # at the same pose, so this is the drift the vehicle flew with).
+    by_time = {round(p[0], 3): p for p in estimate}
+    distance, last, dist_axis, errors = 0.0, None, [], []
+    for p in truth:
+        if last is not None:
+            distance += math.dist(last[1:4], p[1:4])
+        last = p
+        e = by_time.get(round(p[0], 3))
+        if e is not None:
+            dist_axis.append(distance)
+            errors.append(math.dist(e[1:4], p[1:4]))
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    ax.plot(dist_axis, errors, lw=0.8, color="tab:red")
+    ax.set_xlabel("distance flown [m]")
+    ax.set_ylabel("position error [m]")
+    ax.set_title("estimate − ground truth (unaligned)")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "error.png"), dpi=110)
+    plt.close(fig)
+
+
+def flatten(prefix, value, rows):
+    if isinstance(value, dict):
+        for k, v in value.items():
+            flatten(f"{prefix}.{k}" if prefix else k, v, rows)
+    else:
+        rows.append((prefix, value))
+
+
+def report_html(run, metrics):
+    rows = []
+    flatten("", metrics, rows)
+    table = "\n".join(f"<tr><td>{k}</td><td>{json.dumps(v)}</td></tr>" for k, v in rows)
+    images = "".join(f'<figure><img src="{n}" alt="{n}"><figcaption>{n}</figcaption></figure>'
+                     for n in ("overhead.png", "speed.png", "error.png") if os.path.exists(os.path.join(run, n)))
+    outcome = "completed" if metrics["mission"]["completed"] else "NOT completed"
+    with open(os.path.join(run, "report.html"), "w") as f:
+        f.write(f"""<!doctype html>
+<html><head><meta charset="utf-8"><title>Canopy run {os.path.basename(run)}</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:1100px}} td{{padding:2px 10px;border-bottom:1px solid #ddd}}
+img{{max-width:100%}} figure{{margin:1em 0}}</style></head><body>
+<h1>{metrics['graph']}: mission {outcome}</h1>
+<p>{metrics['mission']['goals_reached']} of {metrics['mission']['goals_total']} goals,
+{metrics['mission']['collisions']} collisions, {metrics['distance_m']:.1f} m in {metrics['duration_sim_s']:.1f} s
+of simulated time ({metrics['wall_s']:.0f} s wall).</p>
+{images}
+<h2>Metrics</h2><table>{table}</table>
+<p>Files: metrics.json, stats.json, flight.json, truth.tum, estimate.tum, reference.tum, trees.csv, world.ply,
+map.ply, run.log.</p>
+</body></html>
+""")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("run", help="the run's folder")
+    parser.add_argument("--no-mesh", action="store_true", help="skip the map accuracy and completeness")
+    parser.add_argument("--no-plots", action="store_true", help="skip the plots and report.html")
+    args = parser.parse_args()
+    if not os.path.isdir(args.run):
+        fail(f"{args.run} is not a folder")
+    metrics = metrics_of(args.run, not args.no_mesh)
+    with open(os.path.join(args.run, "metrics.json"), "w") as f:
+        json.dump(metrics, f, indent=2)
+        f.write("\n")
+    if not args.no_plots:
+        plots(args.run)
+        report_html(args.run, metrics)
+
+
+if __name__ == "__main__":
+    main()
