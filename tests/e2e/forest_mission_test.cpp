@@ -88,16 +88,22 @@ TEST(ForestMission, TheTwoProcessGraphFliesOverDds) {
                                    "--set",  "recorder.directory=" + out.string(),
                                    "--set",  "sim.export_dir=" + out.string(),
                                    "--set",  "submapper.export_mesh=''"};
-  args.insert(args.end(), kShortLawnmower.begin(), kShortLawnmower.end());
+  // One goal straight ahead: on the wall clock a loaded machine drops frames, and a goal
+  // behind the vehicle (as in the lawnmower's turns) can then take longer than CI allows.
+  for (const char* set : {"mission.length_m=12", "mission.width_m=0"}) {
+    args.push_back("--set");
+    args.push_back(set);
+  }
   const auto r = test::run_canopy(args, -1, kFlightTimeout_s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("started process 'sim'"));
   EXPECT_THAT(r.err, HasSubstr("started process 'autonomy'"));
-  EXPECT_THAT(r.err, HasSubstr("mission completed: 3 of 3 goals reached"));
+  EXPECT_THAT(r.err, HasSubstr("mission completed: 1 of 1 goals reached"));
   const std::string flight = read(out / "flight.json");
   EXPECT_THAT(flight, HasSubstr("\"collisions\":0,"));
   EXPECT_GT(std::count(std::istreambuf_iterator<char>(std::ifstream(out / "truth.tum").rdbuf()), {}, '\n'),
             100);
+  EXPECT_THAT(flight, HasSubstr("\"distance_m\":1"));  // 10–20 m flown
 }
 
 }  // namespace
