@@ -5,18 +5,17 @@
 //            with the stereo frame's stamp
 #include <optional>
 
-#include "canopy/component.hpp"
 #include "canopy/depth/stereo_matcher.hpp"
-#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
-#include "canopy/msgs/sensor_msgs/Image.hpp"
-#include "stereo_frame_view.hpp"
+#include "stereo_depth_component.hpp"
 
 namespace canopy::depth {
 
-class SgbmDepthComponent final : public Component {
+class SgbmDepthComponent final : public StereoDepthComponent {
  public:
-  void configure(Context& ctx) override {
-    ctx_ = &ctx;
+  void start() override { matcher_.emplace(options_); }
+
+ private:
+  void configure_method(Context& ctx) override {
     SgbmOptions& o = options_;
     o.mode = ctx.param("mode", "3way", "SGBM variant", Bounds::one_of({"sgbm", "hh", "3way", "hh4"}));
     o.min_disparity = ctx.param<int>("min_disparity", 0, "smallest disparity [px]", Bounds::range(-256, 256));
@@ -40,39 +39,19 @@ class SgbmDepthComponent final : public Component {
     o.wls_sigma = ctx.param("wls_sigma", 1.5, "WLS edge sensitivity", Bounds::at_least(0));
     o.downscale =
         ctx.param("downscale", 1.0, "match at this fraction of the resolution", Bounds::range(0.25, 1));
-    max_depth_m_ =
-        ctx.param("max_depth_m", 6.5, "farther depth becomes +Inf [m] (0: keep all)", Bounds::at_least(0));
     std::string error;
     if (!o.IsValid(&error)) throw std::invalid_argument(error);
-    out_ = ctx.publisher<sensor_msgs::msg::Image>("depth",
-                                                  "depth in metres (32FC1), NaN invalid, +Inf beyond range");
-    stride_ = FrameStride(ctx.param<int>("frame_stride", 1,
-                                         "match every n-th frame (a depth stage slower than the camera)",
-                                         Bounds::range(1, 1000)));
-    ctx.subscribe<canopy_msgs::msg::StereoFrame>(
-        "stereo", [this](const canopy_msgs::msg::StereoFrame& f) { on_frame(f); },
-        SubscribeOptions{.queue_depth = 2, .description = "rectified stereo pair with calibration"});
   }
 
-  void start() override { matcher_.emplace(options_); }
-
- private:
-  void on_frame(const canopy_msgs::msg::StereoFrame& frame) {
-    if (!stride_.take()) return;
-    auto timer = ctx_->time_stage("depth");
-    const StereoCalibration calibration = calibration_of(frame);
-    const std::vector<float> disparity =
-        matcher_->disparity(view_of(frame.left(), "left"), view_of(frame.right(), "right"));
-    out_.publish(depth_image(
-        depth_from_disparity(disparity, calibration.fx, calibration.baseline_m, max_depth_m_), frame));
+  std::vector<float> depth_of(const canopy_msgs::msg::StereoFrame& frame,
+                              const StereoCalibration& calibration, double max_depth_m) override {
+    return depth_from_disparity(
+        matcher_->disparity(view_of(frame.left(), "left"), view_of(frame.right(), "right")), calibration.fx,
+        calibration.baseline_m, max_depth_m);
   }
 
-  Context* ctx_ = nullptr;
   SgbmOptions options_;
-  double max_depth_m_ = 6.5;
   std::optional<StereoMatcher> matcher_;
-  FrameStride stride_;
-  Publisher<sensor_msgs::msg::Image> out_;
 };
 
 }  // namespace canopy::depth

@@ -20,17 +20,6 @@ struct StereoCalibration {
 // std::invalid_argument when either is missing (≤ 0 or not finite).
 StereoCalibration calibration_of(const canopy_msgs::msg::StereoFrame& frame);
 
-// Every n-th frame: a depth stage slower than the camera (the paper's network runs at 5 Hz).
-class FrameStride {
- public:
-  explicit FrameStride(int stride = 1) : stride_(stride) {}
-  bool take() { return frames_++ % static_cast<unsigned long long>(stride_) == 0; }
-
- private:
-  int stride_;
-  unsigned long long frames_ = 0;
-};
-
 // 32FC1 metres of the left camera, with the frame's header.
 sensor_msgs::msg::Image depth_image(const std::vector<float>& depth,
                                     const canopy_msgs::msg::StereoFrame& frame);
