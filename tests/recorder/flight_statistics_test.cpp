@@ -5,15 +5,15 @@
 namespace canopy::recorder {
 namespace {
 
-TEST(SummariseSpeeds, QuantilesInterpolateOrderStatistics) {
-  const SpeedSummary s = summarise_speeds({4, 1, 3, 2, 5});
+TEST(Summarise, QuantilesInterpolateOrderStatistics) {
+  const Distribution s = summarise({4, 1, 3, 2, 5});
   EXPECT_DOUBLE_EQ(s.max, 5);
   EXPECT_DOUBLE_EQ(s.mean, 3);
   EXPECT_DOUBLE_EQ(s.q25, 2);
   EXPECT_DOUBLE_EQ(s.q50, 3);
   EXPECT_DOUBLE_EQ(s.q75, 4);
-  EXPECT_DOUBLE_EQ(summarise_speeds({1, 2}).q25, 1.25);
-  EXPECT_DOUBLE_EQ(summarise_speeds({}).max, 0);
+  EXPECT_DOUBLE_EQ(summarise({1, 2}).q25, 1.25);
+  EXPECT_DOUBLE_EQ(summarise({}).max, 0);
 }
 
 TEST(FlightStatistics, DistanceDurationAndSpeedsOfATrack) {

@@ -158,8 +158,8 @@ class FlightRecorder final : public Component {
   }
 
   void write_flight_json() const {
-    const SpeedSummary v = flight_.speeds();
-    const SpeedSummary planning = summarise_speeds(planning_ms_);  // the same order statistics
+    const Distribution v = flight_.speeds();
+    const Distribution planning = summarise(planning_ms_);
     const char* state = !mission_                ? "none"
                         : mission_->state() == 1 ? "completed"
                         : mission_->state() == 2 ? "failed"

@@ -15,11 +15,11 @@ double quantile(const std::vector<double>& sorted, double q) {
 }
 }  // namespace
 
-SpeedSummary summarise_speeds(std::vector<double> speeds) {
-  if (speeds.empty()) return {};
-  std::sort(speeds.begin(), speeds.end());
-  const double mean = std::accumulate(speeds.begin(), speeds.end(), 0.0) / static_cast<double>(speeds.size());
-  return {speeds.back(), mean, quantile(speeds, 0.25), quantile(speeds, 0.5), quantile(speeds, 0.75)};
+Distribution summarise(std::vector<double> values) {
+  if (values.empty()) return {};
+  std::sort(values.begin(), values.end());
+  const double mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+  return {values.back(), mean, quantile(values, 0.25), quantile(values, 0.5), quantile(values, 0.75)};
 }
 
 void FlightStatistics::add(double t, const Eigen::Vector3d& position, double speed) {

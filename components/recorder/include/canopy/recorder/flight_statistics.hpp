@@ -8,11 +8,12 @@
 
 namespace canopy::recorder {
 
-struct SpeedSummary {
-  double max = 0, mean = 0, q25 = 0, q50 = 0, q75 = 0;  // [m/s]
+// Maximum, mean and quartiles of a set of values (speeds [m/s], planning times [ms]).
+struct Distribution {
+  double max = 0, mean = 0, q25 = 0, q50 = 0, q75 = 0;
 };
-// All zero for no samples.
-SpeedSummary summarise_speeds(std::vector<double> speeds);
+// All zero for no values.
+Distribution summarise(std::vector<double> values);
 
 class FlightStatistics {
  public:
@@ -21,7 +22,7 @@ class FlightStatistics {
   double distance_m() const { return distance_m_; }
   double duration_s() const { return samples_ ? last_t_ - first_t_ : 0.0; }
   std::size_t samples() const { return samples_; }
-  SpeedSummary speeds() const { return summarise_speeds(speeds_); }
+  Distribution speeds() const { return summarise(speeds_); }
 
  private:
   std::size_t samples_ = 0;
