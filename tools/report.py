@@ -154,6 +154,18 @@ def metrics_of(run, with_mesh):
     return m
 
 
+def line_plot(plt, path, xs, ys, xlabel, ylabel, title, color):
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    ax.plot(xs, ys, lw=0.8, color=color)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plots(run):
     import matplotlib
     matplotlib.use("Agg")
@@ -200,15 +212,8 @@ def plots(run):
         if dt > 0:
             times.append(b[0] - t0)
             speeds.append(math.dist(a[1:4], b[1:4]) / dt)
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    ax.plot(times, speeds, lw=0.8)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("speed [m/s]")
-    ax.set_title("speed (ground truth)")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(run, "speed.png"), dpi=110)
-    plt.close(fig)
+    line_plot(plt, os.path.join(run, "speed.png"), times, speeds, "time [s]", "speed [m/s]",
+              "speed (ground truth)", "tab:blue")
 
     # Position error of the estimate over the distance flown (no alignment: both start
     # at the same pose, so this is the drift the vehicle flew with).
@@ -222,15 +227,8 @@ def plots(run):
         if e is not None:
             dist_axis.append(distance)
             errors.append(math.dist(e[1:4], p[1:4]))
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    ax.plot(dist_axis, errors, lw=0.8, color="tab:red")
-    ax.set_xlabel("distance flown [m]")
-    ax.set_ylabel("position error [m]")
-    ax.set_title("estimate − ground truth (unaligned)")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(os.path.join(run, "error.png"), dpi=110)
-    plt.close(fig)
+    line_plot(plt, os.path.join(run, "error.png"), dist_axis, errors, "distance flown [m]", "position error [m]",
+              "estimate − ground truth (unaligned)", "tab:red")
 
 
 def flatten(prefix, value, rows):
