@@ -8,11 +8,11 @@ add_subdirectory(interop)
 # canopy_add_test(NAME LABEL SOURCES... [LINK ...]): one GoogleTest executable,
 # its tests registered with ctest under LABEL (unit | integration | e2e).
 function(canopy_add_test name label)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main canopy_test_support ${ARG_LINK})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 30)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 30)
 endfunction()
 
 add_library(canopy_test_support STATIC test_support.cpp)
@@ -143,6 +143,10 @@ canopy_add_test(recorder_unit_tests unit SOURCES
 
 canopy_add_test(forest_mission_tests e2e SOURCES e2e/forest_mission_test.cpp)
 add_dependencies(forest_mission_tests canopy canopy-eval canopy_sim canopy_depth canopy_estimator_reference
+                 canopy_submapper canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_recorder)
+# On the wall clock: alone, so that parallel tests do not starve it.
+canopy_add_test(forest_two_process_tests e2e SOURCES e2e/forest_two_process_test.cpp PROPERTIES RUN_SERIAL TRUE)
+add_dependencies(forest_two_process_tests canopy canopy_sim canopy_depth canopy_estimator_reference
                  canopy_submapper canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_recorder)
 
 canopy_add_test(closed_loop_tests e2e SOURCES planner/closed_loop_test.cpp)

@@ -1,7 +1,7 @@
 // The forest missions as a user flies them: tools/fly on launch/forest_mission.yaml (the
 // graph tools/demo flies, with a shorter lawnmower) writes its results folder with
-// metrics.json, trajectories, world, map, plots and report; the same seeded run twice
-// gives the same bytes; and the two-process graph flies over DDS in real time.
+// metrics.json, trajectories, world, map, plots and report; and the same seeded run twice
+// gives the same bytes. (The two-process graph: forest_two_process_test.cpp.)
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -79,31 +79,6 @@ TEST(ForestMission, FliesAndWritesTheResultsFolderTheSameWayTwice) {
     EXPECT_EQ(read(a / file), read(b / file)) << file << " differs between two runs of the same seed";
   }
   EXPECT_EQ(without_wall_clock_fields(metrics), without_wall_clock_fields(read(b / "metrics.json")));
-}
-
-TEST(ForestMission, TheTwoProcessGraphFliesOverDds) {
-  test::TempDir dir;
-  const fs::path out = dir.path() / "run";
-  std::vector<std::string> args = {"launch", CANOPY_SOURCE_DIR "/launch/forest_two_process.yaml",
-                                   "--set",  "recorder.directory=" + out.string(),
-                                   "--set",  "sim.export_dir=" + out.string(),
-                                   "--set",  "submapper.export_mesh=''"};
-  // One goal straight ahead: on the wall clock a loaded machine drops frames, and a goal
-  // behind the vehicle (as in the lawnmower's turns) can then take longer than CI allows.
-  for (const char* set : {"mission.length_m=12", "mission.width_m=0"}) {
-    args.push_back("--set");
-    args.push_back(set);
-  }
-  const auto r = test::run_canopy(args, -1, kFlightTimeout_s);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("started process 'sim'"));
-  EXPECT_THAT(r.err, HasSubstr("started process 'autonomy'"));
-  EXPECT_THAT(r.err, HasSubstr("mission completed: 1 of 1 goals reached"));
-  const std::string flight = read(out / "flight.json");
-  EXPECT_THAT(flight, HasSubstr("\"collisions\":0,"));
-  EXPECT_GT(std::count(std::istreambuf_iterator<char>(std::ifstream(out / "truth.tum").rdbuf()), {}, '\n'),
-            100);
-  EXPECT_THAT(flight, HasSubstr("\"distance_m\":1"));  // 10–20 m flown
 }
 
 }  // namespace
