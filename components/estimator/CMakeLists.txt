@@ -7,3 +7,14 @@ target_link_libraries(canopy_estimator_reference_core PUBLIC Eigen3::Eigen)
 canopy_add_plugin(canopy_estimator_reference
   SOURCES plugin/reference_estimator_component.cpp
   LINK canopy_estimator_reference_core canopy::msgs)
+
+# estimator.vislam: the stereo visual-inertial estimator (OKVIS2-like). Ceres is a static
+# library in Debian: it is linked into this core and, through it, one plugin only.
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
+add_library(canopy_estimator_vio_core STATIC
+  src/vio/so3.cpp
+  src/vio/imu_preintegration.cpp)
+target_include_directories(canopy_estimator_vio_core PUBLIC include PRIVATE src)
+target_link_libraries(canopy_estimator_vio_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ${OpenCV_LIBS})
+set_target_properties(canopy_estimator_vio_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
