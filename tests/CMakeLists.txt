@@ -93,7 +93,8 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/so3_test.cpp
   estimator/imu_preintegration_test.cpp
   estimator/cost_functions_test.cpp
-  LINK canopy_estimator_vio_core)
+  estimator/stereo_frontend_test.cpp
+  LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
 
 canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp depth/learned_stereo_test.cpp

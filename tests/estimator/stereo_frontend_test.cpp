@@ -1,0 +1,139 @@
+// The frontend on the simulator's rendered forest (ground-truth depth and poses) and on
+// small synthetic cases.
+#include "canopy/estimator/vio/stereo_frontend.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "canopy/sim/forest.hpp"
+#include "canopy/sim/stereo_camera.hpp"
+#include "canopy/sim/world.hpp"
+
+namespace canopy::estimator::vio {
+namespace {
+
+StereoCamera camera_of(const sim::StereoRig& rig) {
+  const auto& c = rig.camera;
+  return {c.fx, c.fy, c.cx, c.cy, rig.baseline_m, c.width, c.height};
+}
+
+GrayImage view(const std::vector<std::uint8_t>& pixels, int width, int height) {
+  return {width, height, width, pixels.data()};
+}
+
+const sim::World& forest() {
+  static const sim::World world([] {
+    sim::ForestOptions fo;
+    fo.size_m = 40;
+    fo.trees_per_hectare = 1000;
+    fo.min_spacing_m = 1.5;
+    fo.clear_radius_m = 1.0;
+    return sim::generate_forest(fo);
+  }());
+  return world;
+}
+
+Eigen::Isometry3d body_at(double x, double yaw) {
+  Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+  T_WS.translation() = Eigen::Vector3d(x, 0, 1.5);
+  T_WS.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T_WS;
+}
+
+TEST(StereoFrontend, StereoMatchesTriangulateToTheRenderedDepth) {
+  const sim::StereoRig rig;
+  const StereoCamera camera = camera_of(rig);
+  const StereoFrontend frontend({}, camera);
+  const auto images = sim::render_stereo(forest(), rig, body_at(0, 0.3), {}, 1);
+  const auto features = frontend.detect(view(images.left, camera.width, camera.height),
+                                        view(images.right, camera.width, camera.height));
+  ASSERT_GT(features.keypoints.size(), 300u);
+  ASSERT_GT(features.stereo_matches, 150);
+
+  std::vector<double> relative_errors;
+  for (const auto& k : features.keypoints) {
+    if (!k.has_stereo()) continue;
+    const int u = static_cast<int>(std::lround(k.uv.x())), v = static_cast<int>(std::lround(k.uv.y()));
+    const float truth = images.depth[static_cast<std::size_t>(v) * camera.width + u];
+    if (!std::isfinite(truth) || truth > 15) continue;  // sky, or beyond where a 9.5 cm baseline resolves
+    relative_errors.push_back(std::abs(triangulate(camera, k.uv, k.right_u).z() - truth) / truth);
+  }
+  ASSERT_GT(relative_errors.size(), 100u);
+  std::sort(relative_errors.begin(), relative_errors.end());
+  const double median = relative_errors[relative_errors.size() / 2];
+  const double outliers = static_cast<double>(std::count_if(relative_errors.begin(), relative_errors.end(),
+                                                            [](double e) { return e > 0.2; })) /
+                          relative_errors.size();
+  RecordProperty("median_relative_depth_error", std::to_string(median));
+  EXPECT_LT(median, 0.05);
+  EXPECT_LT(outliers, 0.1);  // keypoints on a trunk's silhouette take the background's depth
+}
+
+// Landmarks triangulated in one frame, projected into the next with the true motion, are
+// found again at their projections.
+TEST(StereoFrontend, MatchesProjectedLandmarksInTheNextFrame) {
+  const sim::StereoRig rig;
+  const StereoCamera camera = camera_of(rig);
+  const StereoFrontend frontend({}, camera);
+  const Eigen::Isometry3d T_WS_a = body_at(0, 0.3), T_WS_b = body_at(0.2, 0.33);
+  const auto a = sim::render_stereo(forest(), rig, T_WS_a, {}, 1);
+  const auto b = sim::render_stereo(forest(), rig, T_WS_b, {}, 2);
+  const auto fa = frontend.detect(view(a.left, camera.width, camera.height), view(a.right, camera.width, camera.height));
+  const auto fb = frontend.detect(view(b.left, camera.width, camera.height), view(b.right, camera.width, camera.height));
+  const Eigen::Isometry3d T_CbCa = (T_WS_b * rig.T_SC1).inverse() * (T_WS_a * rig.T_SC1);
+  std::vector<ProjectedLandmark> projected;
+  for (const auto& k : fa.keypoints) {
+    if (!k.has_stereo()) continue;
+    const Eigen::Vector3d p_b = T_CbCa * triangulate(camera, k.uv, k.right_u);
+    if (p_b.z() < 0.2) continue;
+    const Eigen::Vector2d uv = camera.project(p_b);
+    if (camera.in_image(uv)) projected.push_back({uv, k.descriptor});
+  }
+  const auto match = match_projections(projected, fb.keypoints, 15, 50, 0.9);
+  int matched = 0, close = 0;
+  for (std::size_t l = 0; l < projected.size(); ++l) {
+    if (match[l] < 0) continue;
+    ++matched;
+    if ((fb.keypoints[match[l]].uv - projected[l].uv).norm() < 3) ++close;
+  }
+  RecordProperty("projected", std::to_string(projected.size()));
+  RecordProperty("matched", std::to_string(matched));
+  EXPECT_GT(matched, 100);  // of about 300 projected: enough for RANSAC and the window
+  EXPECT_GT(close, 0.85 * matched);
+}
+
+TEST(Triangulate, InvertsTheStereoProjection) {
+  const StereoCamera camera{400, 400, 320, 240, 0.1, 640, 480};
+  const Eigen::Vector3d p(0.5, -0.3, 4.0);
+  const Eigen::Vector2d uv = camera.project(p);
+  const double u_right = camera.project(p - Eigen::Vector3d(camera.baseline_m, 0, 0)).x();
+  EXPECT_LT((triangulate(camera, uv, u_right) - p).norm(), 1e-12);
+}
+
+TEST(MatchProjections, GivesEachKeypointToOneLandmarkOnly) {
+  Descriptor zero{}, one{};
+  one[0] = 0x01;
+  std::vector<Keypoint> keypoints(1);
+  keypoints[0].uv = Eigen::Vector2d(100, 100);
+  keypoints[0].descriptor = zero;
+  // Both landmarks project near the keypoint; the one with the closer descriptor wins.
+  const std::vector<ProjectedLandmark> landmarks = {{Eigen::Vector2d(101, 100), one},
+                                                    {Eigen::Vector2d(99, 100), zero},
+                                                    {Eigen::Vector2d(200, 200), zero}};
+  const auto match = match_projections(landmarks, keypoints, 5, 50, 0.9);
+  EXPECT_EQ(match, (std::vector<int>{-1, 0, -1}));
+}
+
+TEST(FrontendOptions, RejectsInconsistentDisparities) {
+  FrontendOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error));
+  o.stereo_max_disparity_px = 0.1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("min < max"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace canopy::estimator::vio
