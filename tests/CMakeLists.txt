@@ -97,6 +97,13 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
 
+# Simulated stereo + IMU sequences and their evaluation, for the estimator's tests and bench.
+add_library(canopy_vio_sequences STATIC estimator/simulated_sequence.cpp estimator/vio_evaluation.cpp)
+target_include_directories(canopy_vio_sequences PUBLIC estimator)
+target_link_libraries(canopy_vio_sequences PUBLIC canopy_estimator_vio_core canopy_sim_core canopy_eval_core)
+canopy_add_test(estimator_vio_integration_tests integration SOURCES estimator/visual_inertial_odometry_test.cpp
+  LINK canopy_vio_sequences)
+
 canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp depth/learned_stereo_test.cpp
   depth/stereo_matcher_test.cpp
   LINK canopy_depth_core canopy_sim_core)

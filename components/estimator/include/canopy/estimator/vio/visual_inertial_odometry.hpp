@@ -1,0 +1,127 @@
+// Stereo visual-inertial odometry, OKVIS2-like (Leutenegger 2022): per frame, IMU
+// prediction, keypoint detection and stereo matching, IMU-guided temporal matching of
+// the window's landmarks with RANSAC, then a bounded Ceres optimisation of a sliding
+// window of the last `imu_frames` frames and `keyframes` keyframes, with reprojection
+// and IMU errors. Keyframes are chosen by visual overlap; new landmarks are
+// triangulated from stereo at keyframes.
+//
+// Leaving the window (a documented simplification of OKVIS2's relative-pose edges and
+// marginalisation): a frame that is not a keyframe leaves its IMU samples to a factor
+// re-integrated between its neighbours, so IMU errors chain the whole window; the oldest
+// keyframe leaving takes its observations with it, passes its bias estimate on as a
+// prior to the new oldest state, and that state's pose of that moment becomes the
+// gauge (position and yaw held, roll and pitch loose). What older keyframes knew thus
+// survives as that pose. Loop closure (next issue) adds a pose graph over past keyframes.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "canopy/estimator/vio/imu_initialisation.hpp"
+#include "canopy/estimator/vio/imu_preintegration.hpp"
+#include "canopy/estimator/vio/stereo_frontend.hpp"
+
+namespace canopy::estimator::vio {
+
+struct VioOptions {
+  StereoCamera camera;
+  Eigen::Isometry3d T_SC = Eigen::Isometry3d::Identity();  // camera 1 in S
+  ImuNoiseParameters imu;
+  FrontendOptions frontend;
+  InitialisationOptions initialisation;
+  double gravity_mps2 = 9.81;
+  int keyframes = 5;   // M (OKVIS2 EuRoC default)
+  int imu_frames = 3;  // T
+  double max_imu_factor_s = 5.0;  // longer gaps between window states get no IMU error
+  double keyframe_overlap = 0.6;
+  double match_radius_px = 15;        // around the IMU-predicted projection
+  double lost_match_radius_px = 40;   // after a lost frame
+  int max_hamming = 60;
+  double ransac_threshold_px = 3.0;
+  double max_prediction_disagreement_m = 0.5;     // RANSAC pose vs IMU prediction
+  double max_prediction_disagreement_rad = 0.17;  // 10°
+  double outlier_threshold_px = 5.0;  // observations dropped after the optimisation
+  int min_tracked = 12;               // fewer inliers: lost
+  int good_tracked = 60;              // quality 1 from here
+  double max_landmark_depth_m = 25;
+  double reprojection_sigma_px = 1.0;
+  // The prior passed on to the window's oldest state when the oldest keyframe leaves
+  // (gyroscope: about the static initialisation's uncertainty, noise density / √0.5 s).
+  double gyro_bias_prior_sigma = 2e-4;   // [rad/s]
+  double accel_bias_prior_sigma = 1e-2;  // [m/s²]
+  int max_iterations = 6;
+  double max_optimisation_time_s = 0.04;
+  bool IsValid(std::string* error) const;
+};
+
+enum class TrackingStatus { kInitialising = 0, kTracking = 1, kLost = 2 };
+
+struct VioState {
+  std::uint64_t id = 0;
+  std::int64_t stamp_ns = 0;
+  Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
+  bool keyframe = false;
+};
+
+struct VioCovisibility {
+  std::uint64_t from_id, to_id;
+  std::uint32_t shared_landmarks;
+};
+
+struct FrameTimings {
+  double detect_ms = 0, match_ms = 0, optimise_ms = 0, total_ms = 0;
+};
+
+struct VioUpdate {
+  TrackingStatus status = TrackingStatus::kInitialising;
+  float tracking_quality = 0;
+  VioState latest;
+  std::vector<VioState> changed;  // every state in the window (all re-optimised), incl. latest
+  std::vector<VioCovisibility> covisibility;  // among the window's keyframes
+  FrameTimings timings;
+  int keypoints = 0, stereo_matches = 0, tracked = 0, landmarks = 0;
+};
+
+// Counters of everything rejected or unusual, for logs and statistics.
+struct VioCounters {
+  std::uint64_t frames = 0, keyframes = 0;
+  std::uint64_t imu_samples = 0, imu_non_finite = 0, imu_out_of_order = 0, imu_gaps = 0;
+  std::uint64_t frames_out_of_order = 0, frames_before_initialisation = 0, frames_without_imu = 0;
+  std::uint64_t lost_frames = 0, recoveries = 0, rejected_consensus = 0;
+  bool moving_initialisation = false;
+};
+
+class VisualInertialOdometry {
+ public:
+  explicit VisualInertialOdometry(const VioOptions& options);  // options must be valid
+  ~VisualInertialOdometry();
+  VisualInertialOdometry(const VisualInertialOdometry&) = delete;
+  VisualInertialOdometry& operator=(const VisualInertialOdometry&) = delete;
+
+  // False (and counted) for a non-finite or out-of-order sample.
+  bool add_imu(const ImuMeasurement& sample);
+  // One rectified stereo frame; nothing while initialising (waiting for IMU) or when the
+  // frame is out of order (both counted).
+  std::optional<VioUpdate> add_frame(std::int64_t stamp_ns, const GrayImage& left, const GrayImage& right);
+  // The latest optimised state propagated with the IMU samples since, up to the newest one.
+  std::optional<VioState> propagated() const;
+  // Whether IMU samples reach the given time (a frame can then be processed without holding).
+  bool imu_covers(std::int64_t stamp_ns) const;
+
+  const VioCounters& counters() const { return counters_; }
+  const VioOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  VioOptions options_;
+  VioCounters counters_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace canopy::estimator::vio

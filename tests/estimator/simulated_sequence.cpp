@@ -1,0 +1,110 @@
+#include "simulated_sequence.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "canopy/estimator/vio/so3.hpp"
+#include "canopy/sim/forest.hpp"
+#include "canopy/sim/imu.hpp"
+
+namespace canopy::estimator::vio::test {
+
+namespace {
+constexpr double kA = 14, kB = 18;  // figure-eight half-extents [m]
+constexpr double kRamp_s = 2.0;
+}  // namespace
+
+Eigen::Vector3d SimulatedSequence::position(double u) const {
+  return {kA * std::sin(u), 0.5 * kB * std::sin(2 * u), 1.5 + 0.3 * std::sin(0.7 * u)};
+}
+
+double SimulatedSequence::path_parameter(double t) const {
+  const double s = t - options_.rest_s;
+  if (s <= 0) return 0;
+  const double w = angular_rate_;
+  if (s < kRamp_s) return w * (s / 2 - kRamp_s / (2 * std::numbers::pi) * std::sin(std::numbers::pi * s / kRamp_s));
+  return w * (kRamp_s / 2 + (s - kRamp_s));
+}
+
+Eigen::Isometry3d SimulatedSequence::T_WS(double t) const {
+  const double u = path_parameter(t);
+  const Eigen::Vector3d d = (position(u + 1e-4) - position(u - 1e-4)) / 2e-4;  // heading along the path
+  const double yaw = std::atan2(d.y(), d.x());
+  const double roll = 0.05 * std::sin(1.3 * u), pitch = 0.05 * std::sin(0.9 * u);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = position(u);
+  return T;
+}
+
+double SimulatedSequence::distance_m(double t0, double t1) const {
+  double d = 0;
+  const double step = 0.01;
+  for (double t = t0; t + step <= t1; t += step) d += (T_WS(t + step).translation() - T_WS(t).translation()).norm();
+  return d;
+}
+
+SimulatedSequence::SimulatedSequence(const SequenceOptions& options) : options_(options) {
+  // Speed along the path at u: |dp/du| ω; the mean of |dp/du| over a lap sets ω.
+  double mean_speed_per_rad = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const double u = 2 * std::numbers::pi * k / 1000;
+    mean_speed_per_rad += (position(u + 1e-4) - position(u - 1e-4)).norm() / 2e-4 / 1000;
+  }
+  angular_rate_ = options.speed_mps / mean_speed_per_rad;
+
+  rig_.camera.width = options.width;
+  rig_.camera.height = options.height;
+  rig_.camera.fx = rig_.camera.fy = options.focal_px;
+  rig_.camera.cx = (options.width - 1) / 2.0;
+  rig_.camera.cy = (options.height - 1) / 2.0;
+
+  sim::ForestOptions fo;
+  fo.size_m = 80;
+  fo.trees_per_hectare = options.trees_per_hectare;
+  fo.seed = options.seed;
+  sim::Forest forest = sim::generate_forest(fo);
+  std::erase_if(forest.trees, [&](const sim::Tree& tree) {
+    for (int k = 0; k < 2000; ++k) {
+      const Eigen::Vector3d p = position(2 * std::numbers::pi * k / 2000);
+      if (std::hypot(p.x() - tree.x, p.y() - tree.y) < 1.5 + tree.radius) return true;
+    }
+    return false;
+  });
+  world_ = std::make_shared<sim::World>(std::move(forest));
+
+  sim::ImuModel model(sim::ImuNoise{}, options.imu_rate_hz, options.seed);
+  const double imu_dt = 1.0 / options.imu_rate_hz, h = 1e-3;
+  const Eigen::Vector3d gravity(0, 0, -9.81);
+  for (double t = 0; t <= options.duration_s; t += imu_dt) {
+    const Eigen::Isometry3d T = T_WS(t);
+    const Eigen::Vector3d rate = log_so3(T_WS(t - h).linear().transpose() * T_WS(t + h).linear()) / (2 * h);
+    const Eigen::Vector3d accel =
+        (T_WS(t + h).translation() - 2 * T.translation() + T_WS(t - h).translation()) / (h * h);
+    const sim::ImuSample s = model.measure(rate, T.linear().transpose() * (accel - gravity));
+    imu_.push_back({static_cast<std::int64_t>(std::llround(t * 1e9)), s.angular_velocity, s.linear_acceleration});
+  }
+  for (double t = options.rest_s * 0.9; t <= options.duration_s - 0.1; t += 1.0 / options.camera_rate_hz) {
+    frame_stamps_.push_back(static_cast<std::int64_t>(std::llround(t * 1e9)));
+  }
+}
+
+sim::StereoImages SimulatedSequence::render(std::size_t frame) const {
+  sim::RenderOptions ro;
+  ro.pixel_noise_stddev = 2.0;
+  return sim::render_stereo(*world_, rig_, T_WS(frame_stamps_[frame] * 1e-9), ro, frame + 1);
+}
+
+StereoCamera SimulatedSequence::camera() const {
+  const auto& c = rig_.camera;
+  return {c.fx, c.fy, c.cx, c.cy, rig_.baseline_m, c.width, c.height};
+}
+
+ImuNoiseParameters SimulatedSequence::imu_noise() const {
+  const sim::ImuNoise n;
+  return {n.gyro_noise_density, n.gyro_random_walk, n.accel_noise_density, n.accel_random_walk};
+}
+
+}  // namespace canopy::estimator::vio::test

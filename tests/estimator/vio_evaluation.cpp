@@ -1,0 +1,69 @@
+#include "vio_evaluation.hpp"
+#include <cstdio>
+#include <cstdlib>
+
+#include "canopy/eval/trajectory.hpp"
+
+namespace canopy::estimator::vio::test {
+
+VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
+  VisualInertialOdometry vio(options);
+  const auto& imu = sequence.imu();
+  std::size_t next_imu = 0;
+  VioRun run;
+  eval::Trajectory truth, estimate;
+  std::optional<Eigen::Isometry3d> first_truth, first_estimate;
+  Eigen::Isometry3d last_truth, last_estimate;
+  double first_t = 0, last_t = 0;
+  const int w = options.camera.width, h = options.camera.height;
+  for (std::size_t f = 0; f < sequence.frame_stamps().size(); ++f) {
+    const std::int64_t stamp = sequence.frame_stamps()[f];
+    while (next_imu < imu.size() && imu[next_imu].stamp_ns <= stamp) vio.add_imu(imu[next_imu++]);
+    const auto images = sequence.render(f);
+    const auto update = vio.add_frame(stamp, {w, h, w, images.left.data()}, {w, h, w, images.right.data()});
+    if (!update) continue;
+    ++run.frames;
+    run.lost += update->status == TrackingStatus::kLost;
+    run.mean_detect_ms += update->timings.detect_ms;
+    run.mean_match_ms += update->timings.match_ms;
+    run.mean_optimise_ms += update->timings.optimise_ms;
+    run.mean_total_ms += update->timings.total_ms;
+    const double t = stamp * 1e-9;
+    const Eigen::Isometry3d T_true = sequence.T_WS(t);
+    truth.stamps.push_back(t);
+    truth.positions.push_back(T_true.translation());
+    truth.orientations.emplace_back(T_true.linear());
+    estimate.stamps.push_back(t);
+    estimate.positions.push_back(update->latest.T_WS.translation());
+    estimate.orientations.emplace_back(update->latest.T_WS.linear());
+    if (!first_truth) {
+      first_truth = T_true;
+      first_estimate = update->latest.T_WS;
+      first_t = t;
+    }
+    if (getenv("VIO_DEBUG") && run.frames % 15 == 0) {
+      const Eigen::Isometry3d a = *first_truth * first_estimate->inverse() * update->latest.T_WS;
+      fprintf(stderr, "t %.2f err %.3f rot %.2f deg tracked %d kp %d stereo %d lm %d v_est %.2f v_true? bg %.4f %.4f %.4f ba %.3f %.3f %.3f opt %.1f\n", t,
+              (a.translation() - T_true.translation()).norm(),
+              Eigen::AngleAxisd(a.linear().transpose() * T_true.linear()).angle() * 57.3, update->tracked,
+              update->keypoints, update->stereo_matches, update->landmarks, update->latest.velocity_W.norm(),
+              update->latest.gyro_bias.x(), update->latest.gyro_bias.y(), update->latest.gyro_bias.z(),
+              update->latest.accel_bias.x(), update->latest.accel_bias.y(), update->latest.accel_bias.z(), update->timings.optimise_ms);
+    }
+    last_truth = T_true;
+    last_estimate = update->latest.T_WS;
+    last_t = t;
+  }
+  run.counters = vio.counters();
+  if (run.frames < 3) return run;
+  for (double* m : {&run.mean_detect_ms, &run.mean_match_ms, &run.mean_optimise_ms, &run.mean_total_ms}) {
+    *m /= run.frames;
+  }
+  run.distance_m = sequence.distance_m(first_t, last_t);
+  run.ate_m = eval::absolute_position_error(truth, estimate, eval::Alignment::se3, 1e-3).rmse;
+  const Eigen::Isometry3d aligned_end = *first_truth * first_estimate->inverse() * last_estimate;
+  run.drift_pct = 100 * (aligned_end.translation() - last_truth.translation()).norm() / run.distance_m;
+  return run;
+}
+
+}  // namespace canopy::estimator::vio::test
