@@ -2,6 +2,7 @@
 # framework types), plugin/ the adapter registered with the host.
 add_subdirectory(example)
 add_subdirectory(sim)
+add_subdirectory(dataset)
 add_subdirectory(estimator)
 add_subdirectory(depth)
 add_subdirectory(mpc)

@@ -101,8 +101,11 @@ target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/
 add_library(canopy_vio_sequences STATIC estimator/simulated_sequence.cpp estimator/vio_evaluation.cpp)
 target_include_directories(canopy_vio_sequences PUBLIC estimator)
 target_link_libraries(canopy_vio_sequences PUBLIC canopy_estimator_vio_core canopy_sim_core canopy_eval_core)
-canopy_add_test(estimator_vio_integration_tests integration SOURCES estimator/visual_inertial_odometry_test.cpp
-  LINK canopy_vio_sequences)
+canopy_add_test(estimator_vio_integration_tests integration SOURCES
+  estimator/visual_inertial_odometry_test.cpp
+  estimator/euroc_vio_test.cpp
+  LINK canopy_vio_sequences canopy_dataset_core)
+canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp LINK canopy_vio_sequences)
 
 canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp depth/learned_stereo_test.cpp
   depth/stereo_matcher_test.cpp
@@ -204,3 +207,6 @@ add_dependencies(depth_integration_tests canopy canopy_sim canopy_depth canopy_e
 canopy_add_test(eval_unit_tests unit SOURCES eval/mesh_test.cpp eval/trajectory_test.cpp LINK canopy_eval_core)
 add_dependencies(eval_unit_tests canopy-eval)
 target_compile_definitions(eval_unit_tests PRIVATE CANOPY_EVAL="$<TARGET_FILE:canopy-eval>")
+
+canopy_add_test(dataset_unit_tests unit SOURCES dataset/euroc_test.cpp
+  LINK canopy_dataset_core canopy_estimator_vio_core)

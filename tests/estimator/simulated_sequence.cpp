@@ -22,7 +22,8 @@ double SimulatedSequence::path_parameter(double t) const {
   const double s = t - options_.rest_s;
   if (s <= 0) return 0;
   const double w = angular_rate_;
-  if (s < kRamp_s) return w * (s / 2 - kRamp_s / (2 * std::numbers::pi) * std::sin(std::numbers::pi * s / kRamp_s));
+  if (s < kRamp_s)
+    return w * (s / 2 - kRamp_s / (2 * std::numbers::pi) * std::sin(std::numbers::pi * s / kRamp_s));
   return w * (kRamp_s / 2 + (s - kRamp_s));
 }
 
@@ -32,9 +33,10 @@ Eigen::Isometry3d SimulatedSequence::T_WS(double t) const {
   const double yaw = std::atan2(d.y(), d.x());
   const double roll = 0.05 * std::sin(1.3 * u), pitch = 0.05 * std::sin(0.9 * u);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
+  T.linear() =
+      (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   T.translation() = position(u);
   return T;
 }
@@ -42,7 +44,8 @@ Eigen::Isometry3d SimulatedSequence::T_WS(double t) const {
 double SimulatedSequence::distance_m(double t0, double t1) const {
   double d = 0;
   const double step = 0.01;
-  for (double t = t0; t + step <= t1; t += step) d += (T_WS(t + step).translation() - T_WS(t).translation()).norm();
+  for (double t = t0; t + step <= t1; t += step)
+    d += (T_WS(t + step).translation() - T_WS(t).translation()).norm();
   return d;
 }
 
@@ -84,7 +87,8 @@ SimulatedSequence::SimulatedSequence(const SequenceOptions& options) : options_(
     const Eigen::Vector3d accel =
         (T_WS(t + h).translation() - 2 * T.translation() + T_WS(t - h).translation()) / (h * h);
     const sim::ImuSample s = model.measure(rate, T.linear().transpose() * (accel - gravity));
-    imu_.push_back({static_cast<std::int64_t>(std::llround(t * 1e9)), s.angular_velocity, s.linear_acceleration});
+    imu_.push_back(
+        {static_cast<std::int64_t>(std::llround(t * 1e9)), s.angular_velocity, s.linear_acceleration});
   }
   for (double t = options.rest_s * 0.9; t <= options.duration_s - 0.1; t += 1.0 / options.camera_rate_hz) {
     frame_stamps_.push_back(static_cast<std::int64_t>(std::llround(t * 1e9)));

@@ -18,8 +18,8 @@ namespace canopy::estimator::vio::test {
 
 struct SequenceOptions {
   double duration_s = 20;
-  double rest_s = 1.0;       // at rest first
-  double speed_mps = 2.5;    // cruise, reached after a 2 s ramp
+  double rest_s = 1.0;     // at rest first
+  double speed_mps = 2.5;  // cruise, reached after a 2 s ramp
   double camera_rate_hz = 15;
   double imu_rate_hz = 200;
   int width = 640, height = 480;

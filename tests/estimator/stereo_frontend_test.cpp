@@ -80,8 +80,10 @@ TEST(StereoFrontend, MatchesProjectedLandmarksInTheNextFrame) {
   const Eigen::Isometry3d T_WS_a = body_at(0, 0.3), T_WS_b = body_at(0.2, 0.33);
   const auto a = sim::render_stereo(forest(), rig, T_WS_a, {}, 1);
   const auto b = sim::render_stereo(forest(), rig, T_WS_b, {}, 2);
-  const auto fa = frontend.detect(view(a.left, camera.width, camera.height), view(a.right, camera.width, camera.height));
-  const auto fb = frontend.detect(view(b.left, camera.width, camera.height), view(b.right, camera.width, camera.height));
+  const auto fa =
+      frontend.detect(view(a.left, camera.width, camera.height), view(a.right, camera.width, camera.height));
+  const auto fb =
+      frontend.detect(view(b.left, camera.width, camera.height), view(b.right, camera.width, camera.height));
   const Eigen::Isometry3d T_CbCa = (T_WS_b * rig.T_SC1).inverse() * (T_WS_a * rig.T_SC1);
   std::vector<ProjectedLandmark> projected;
   for (const auto& k : fa.keypoints) {
@@ -119,9 +121,8 @@ TEST(MatchProjections, GivesEachKeypointToOneLandmarkOnly) {
   keypoints[0].uv = Eigen::Vector2d(100, 100);
   keypoints[0].descriptor = zero;
   // Both landmarks project near the keypoint; the one with the closer descriptor wins.
-  const std::vector<ProjectedLandmark> landmarks = {{Eigen::Vector2d(101, 100), one},
-                                                    {Eigen::Vector2d(99, 100), zero},
-                                                    {Eigen::Vector2d(200, 200), zero}};
+  const std::vector<ProjectedLandmark> landmarks = {
+      {Eigen::Vector2d(101, 100), one}, {Eigen::Vector2d(99, 100), zero}, {Eigen::Vector2d(200, 200), zero}};
   const auto match = match_projections(landmarks, keypoints, 5, 50, 0.9);
   EXPECT_EQ(match, (std::vector<int>{-1, 0, -1}));
 }

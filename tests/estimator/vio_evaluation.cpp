@@ -1,6 +1,4 @@
 #include "vio_evaluation.hpp"
-#include <cstdio>
-#include <cstdlib>
 
 #include "canopy/eval/trajectory.hpp"
 
@@ -40,15 +38,6 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
       first_truth = T_true;
       first_estimate = update->latest.T_WS;
       first_t = t;
-    }
-    if (getenv("VIO_DEBUG") && run.frames % 15 == 0) {
-      const Eigen::Isometry3d a = *first_truth * first_estimate->inverse() * update->latest.T_WS;
-      fprintf(stderr, "t %.2f err %.3f rot %.2f deg tracked %d kp %d stereo %d lm %d v_est %.2f v_true? bg %.4f %.4f %.4f ba %.3f %.3f %.3f opt %.1f\n", t,
-              (a.translation() - T_true.translation()).norm(),
-              Eigen::AngleAxisd(a.linear().transpose() * T_true.linear()).angle() * 57.3, update->tracked,
-              update->keypoints, update->stereo_matches, update->landmarks, update->latest.velocity_W.norm(),
-              update->latest.gyro_bias.x(), update->latest.gyro_bias.y(), update->latest.gyro_bias.z(),
-              update->latest.accel_bias.x(), update->latest.accel_bias.y(), update->latest.accel_bias.z(), update->timings.optimise_ms);
     }
     last_truth = T_true;
     last_estimate = update->latest.T_WS;

@@ -90,8 +90,8 @@ WindowOptimisationResult optimise_window(Window& window, const WindowOptimisatio
 
   for (auto& [id, s] : window.states) problem.AddParameterBlock(s.pose, 7, &pose_manifold);
   if (window.gauge) {
-    auto* prior = new GaugePrior{window.gauge->second.translation(), window.gauge->second.linear().transpose(),
-                                 1.0 / o.gauge_roll_pitch_sigma};
+    auto* prior = new GaugePrior{window.gauge->second.translation(),
+                                 window.gauge->second.linear().transpose(), 1.0 / o.gauge_roll_pitch_sigma};
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GaugePrior, 6, 7>(prior), nullptr,
                              window.states.at(window.gauge->first).pose);
   }
@@ -102,11 +102,11 @@ WindowOptimisationResult optimise_window(Window& window, const WindowOptimisatio
     for (const auto& obs : l.observations) {
       auto& s = window.states.at(obs.state_id);
       problem.AddResidualBlock(
-          ReprojectionError::Create(obs.uv, c.fx, c.fy, c.cx, c.cy, o.T_SC, o.reprojection_sigma_px), &loss, s.pose,
-          l.p_W);
+          ReprojectionError::Create(obs.uv, c.fx, c.fy, c.cx, c.cy, o.T_SC, o.reprojection_sigma_px), &loss,
+          s.pose, l.p_W);
       if (obs.right_u >= 0) {
-        problem.AddResidualBlock(ReprojectionError::Create(Eigen::Vector2d(obs.right_u, obs.uv.y()), c.fx, c.fy, c.cx,
-                                                           c.cy, T_SC2, o.reprojection_sigma_px),
+        problem.AddResidualBlock(ReprojectionError::Create(Eigen::Vector2d(obs.right_u, obs.uv.y()), c.fx,
+                                                           c.fy, c.cx, c.cy, T_SC2, o.reprojection_sigma_px),
                                  &loss, s.pose, l.p_W);
       }
     }

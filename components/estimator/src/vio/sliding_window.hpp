@@ -61,7 +61,7 @@ struct WindowOptimisationOptions {
   Eigen::Isometry3d T_SC = Eigen::Isometry3d::Identity();  // camera 1 in S
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0, 0, -9.81);
   double reprojection_sigma_px = 1.0;
-  double robust_loss_px = 2.0;       // Cauchy scale
+  double robust_loss_px = 2.0;           // Cauchy scale
   double gyro_bias_prior_sigma = 2e-4;   // [rad/s]
   double accel_bias_prior_sigma = 1e-2;  // [m/s²]
   double gauge_roll_pitch_sigma = 0.02;  // [rad]

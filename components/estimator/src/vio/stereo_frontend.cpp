@@ -17,7 +17,8 @@ bool StereoCamera::IsValid(std::string* error) const {
   if (!(fx > 0 && fy > 0)) return fail("focal lengths fx, fy must be > 0");
   if (!(baseline_m > 0)) return fail("stereo baseline must be > 0 (camera 2 to the right of camera 1)");
   if (width < 16 || height < 16) return fail("image size must be at least 16×16");
-  if (!(cx >= 0 && cx < width && cy >= 0 && cy < height)) return fail("principal point must lie in the image");
+  if (!(cx >= 0 && cx < width && cy >= 0 && cy < height))
+    return fail("principal point must lie in the image");
   return true;
 }
 
@@ -26,7 +27,8 @@ Eigen::Vector2d StereoCamera::project(const Eigen::Vector3d& p) const {
 }
 
 bool StereoCamera::in_image(const Eigen::Vector2d& uv, double border_px) const {
-  return uv.x() >= border_px && uv.y() >= border_px && uv.x() < width - border_px && uv.y() < height - border_px;
+  return uv.x() >= border_px && uv.y() >= border_px && uv.x() < width - border_px &&
+         uv.y() < height - border_px;
 }
 
 int hamming_distance(const Descriptor& a, const Descriptor& b) {
@@ -83,8 +85,10 @@ std::vector<Keypoint> StereoFrontend::detect_keypoints(const GrayImage& image) c
   const int per_cell = std::max(1, options_.max_keypoints / cells);
   std::vector<std::vector<cv::KeyPoint>> buckets(cells);
   for (const auto& k : candidates) {
-    const int col = std::clamp(static_cast<int>(k.pt.x * options_.grid_cols / image.width), 0, options_.grid_cols - 1);
-    const int row = std::clamp(static_cast<int>(k.pt.y * options_.grid_rows / image.height), 0, options_.grid_rows - 1);
+    const int col =
+        std::clamp(static_cast<int>(k.pt.x * options_.grid_cols / image.width), 0, options_.grid_cols - 1);
+    const int row =
+        std::clamp(static_cast<int>(k.pt.y * options_.grid_rows / image.height), 0, options_.grid_rows - 1);
     buckets[row * options_.grid_cols + col].push_back(k);
   }
   std::vector<cv::KeyPoint> kept;
@@ -126,7 +130,8 @@ int StereoFrontend::match_stereo(std::vector<Keypoint>& left, const std::vector<
          i < rows.size() && rows[i] <= k.uv.y() + options_.stereo_max_row_error_px; ++i) {
       const Keypoint& r = right[order[i]];
       const double disparity = k.uv.x() - r.uv.x();
-      if (disparity < options_.stereo_min_disparity_px || disparity > options_.stereo_max_disparity_px) continue;
+      if (disparity < options_.stereo_min_disparity_px || disparity > options_.stereo_max_disparity_px)
+        continue;
       if (std::abs(r.octave - k.octave) > 1) continue;
       const int d = hamming_distance(k.descriptor, r.descriptor);
       if (d < best) {
@@ -211,14 +216,16 @@ FrameFeatures StereoFrontend::detect(const GrayImage& left, const GrayImage& rig
   features.keypoints = detect_keypoints(left);
   match_stereo(features.keypoints, detect_keypoints(right));
   refine_stereo(left, right, features.keypoints);
-  features.stereo_matches = static_cast<int>(std::count_if(features.keypoints.begin(), features.keypoints.end(),
-                                                           [](const Keypoint& k) { return k.has_stereo(); }));
+  features.stereo_matches =
+      static_cast<int>(std::count_if(features.keypoints.begin(), features.keypoints.end(),
+                                     [](const Keypoint& k) { return k.has_stereo(); }));
   return features;
 }
 
 Eigen::Vector3d triangulate(const StereoCamera& camera, const Eigen::Vector2d& uv_left, double u_right) {
   const double depth = camera.fx * camera.baseline_m / (uv_left.x() - u_right);
-  return {(uv_left.x() - camera.cx) * depth / camera.fx, (uv_left.y() - camera.cy) * depth / camera.fy, depth};
+  return {(uv_left.x() - camera.cx) * depth / camera.fx, (uv_left.y() - camera.cy) * depth / camera.fy,
+          depth};
 }
 
 std::vector<int> match_projections(const std::vector<ProjectedLandmark>& landmarks,
@@ -227,14 +234,16 @@ std::vector<int> match_projections(const std::vector<ProjectedLandmark>& landmar
   // Keypoints hashed into square cells of the search radius: a query visits 3×3 cells.
   const double cell = std::max(radius_px, 1.0);
   auto key = [&](const Eigen::Vector2d& uv) {
-    return std::make_pair(static_cast<int>(std::floor(uv.x() / cell)), static_cast<int>(std::floor(uv.y() / cell)));
+    return std::make_pair(static_cast<int>(std::floor(uv.x() / cell)),
+                          static_cast<int>(std::floor(uv.y() / cell)));
   };
   std::vector<std::pair<std::pair<int, int>, int>> cells(keypoints.size());
   for (std::size_t i = 0; i < keypoints.size(); ++i) cells[i] = {key(keypoints[i].uv), static_cast<int>(i)};
   std::sort(cells.begin(), cells.end());
 
   std::vector<int> match(landmarks.size(), -1);
-  std::vector<int> owner(keypoints.size(), -1), owner_distance(keypoints.size(), std::numeric_limits<int>::max());
+  std::vector<int> owner(keypoints.size(), -1),
+      owner_distance(keypoints.size(), std::numeric_limits<int>::max());
   const double r2 = radius_px * radius_px;
   for (std::size_t l = 0; l < landmarks.size(); ++l) {
     const auto [cx, cy] = key(landmarks[l].uv);

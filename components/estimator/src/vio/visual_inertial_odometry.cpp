@@ -36,8 +36,10 @@ bool VioOptions::IsValid(std::string* error) const {
   if (min_tracked < 6 || good_tracked < min_tracked) return fail("need 6 <= min_tracked <= good_tracked");
   if (!(max_landmark_depth_m > 0.5)) return fail("max_landmark_depth_m must be > 0.5");
   if (!(reprojection_sigma_px > 0)) return fail("reprojection_sigma_px must be > 0");
-  if (!(gyro_bias_prior_sigma > 0 && accel_bias_prior_sigma > 0)) return fail("bias prior sigmas must be > 0");
-  if (max_iterations < 1 || !(max_optimisation_time_s > 0)) return fail("the optimisation needs iterations and time");
+  if (!(gyro_bias_prior_sigma > 0 && accel_bias_prior_sigma > 0))
+    return fail("bias prior sigmas must be > 0");
+  if (max_iterations < 1 || !(max_optimisation_time_s > 0))
+    return fail("the optimisation needs iterations and time");
   if (!(max_imu_factor_s > 0)) return fail("max_imu_factor_s must be > 0");
   if (!(max_prediction_disagreement_m > 0 && max_prediction_disagreement_rad > 0)) {
     return fail("max_prediction_disagreement_m and _rad must be > 0");
@@ -107,8 +109,9 @@ struct VisualInertialOdometry::Impl {
         // Between two samples their mean; past the newest, the newest held.
         const Eigen::Vector3d w = has_next ? 0.5 * (imu[i].angular_velocity + imu[i + 1].angular_velocity)
                                            : imu[i].angular_velocity;
-        const Eigen::Vector3d a = has_next ? 0.5 * (imu[i].linear_acceleration + imu[i + 1].linear_acceleration)
-                                           : imu[i].linear_acceleration;
+        const Eigen::Vector3d a = has_next
+                                      ? 0.5 * (imu[i].linear_acceleration + imu[i + 1].linear_acceleration)
+                                      : imu[i].linear_acceleration;
         pre.integrate(w, a, (end - now) * 1e-9);
       }
       now = end;
@@ -143,8 +146,8 @@ bool VisualInertialOdometry::add_imu(const ImuMeasurement& sample) {
 
   if (impl_->propagation && sample.stamp_ns > impl_->propagation->stamp_ns) {
     VioState& p = *impl_->propagation;
-    const ImuPreintegration step = impl_->preintegrate(p.stamp_ns, sample.stamp_ns, p.gyro_bias, p.accel_bias,
-                                                       options_.imu, counters_);
+    const ImuPreintegration step =
+        impl_->preintegrate(p.stamp_ns, sample.stamp_ns, p.gyro_bias, p.accel_bias, options_.imu, counters_);
     const NavState end = predict({p.T_WS.linear(), p.T_WS.translation(), p.velocity_W}, step,
                                  impl_->window_options.gravity_W, p.gyro_bias, p.accel_bias);
     p.T_WS.linear() = end.R_WS;
@@ -190,11 +193,12 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
     state.speed_bias[5] = init.gyro_bias.z();
   } else {
     const WindowState& previous = m.window.states.rbegin()->second;
-    pre = m.preintegrate(previous.stamp_ns, stamp_ns, previous.gyro_bias(), previous.accel_bias(), options_.imu,
-                         counters_);
+    pre = m.preintegrate(previous.stamp_ns, stamp_ns, previous.gyro_bias(), previous.accel_bias(),
+                         options_.imu, counters_);
     const Eigen::Isometry3d T = previous.T_WS();
-    const NavState predicted = predict({T.linear(), T.translation(), previous.velocity()}, *pre,
-                                       m.window_options.gravity_W, previous.gyro_bias(), previous.accel_bias());
+    const NavState predicted =
+        predict({T.linear(), T.translation(), previous.velocity()}, *pre, m.window_options.gravity_W,
+                previous.gyro_bias(), previous.accel_bias());
     T_WS_predicted.linear() = predicted.R_WS;
     T_WS_predicted.translation() = predicted.p_WS;
     std::copy(previous.speed_bias, previous.speed_bias + 9, state.speed_bias);
@@ -354,8 +358,9 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
       } else {
         const WindowState& before = std::prev(it)->second;
         if (next->second.stamp_ns - before.stamp_ns <= options_.max_imu_factor_s * 1e9) {
-          next->second.from_previous = m.preintegrate(before.stamp_ns, next->second.stamp_ns, before.gyro_bias(),
-                                                      before.accel_bias(), options_.imu, counters_);
+          next->second.from_previous =
+              m.preintegrate(before.stamp_ns, next->second.stamp_ns, before.gyro_bias(), before.accel_bias(),
+                             options_.imu, counters_);
         } else {
           next->second.from_previous.reset();  // hovering without keyframes: too long to linearise
         }
@@ -377,7 +382,8 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
     --keyframes;
   }
   for (auto it = m.window.landmarks.begin(); it != m.window.landmarks.end();) {
-    std::erase_if(it->second.observations, [&](const Observation& o) { return removed.count(o.state_id) > 0; });
+    std::erase_if(it->second.observations,
+                  [&](const Observation& o) { return removed.count(o.state_id) > 0; });
     it = it->second.observations.empty() ? m.window.landmarks.erase(it) : std::next(it);
   }
   m.oldest_stamp_ns = m.window.states.begin()->second.stamp_ns;
@@ -399,7 +405,8 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
   update.landmarks = static_cast<int>(m.window.landmarks.size());
   update.status = tracking ? TrackingStatus::kTracking : TrackingStatus::kLost;
   update.tracking_quality =
-      first ? 1.0f : std::min(1.0f, static_cast<float>(update.tracked) / static_cast<float>(options_.good_tracked));
+      first ? 1.0f
+            : std::min(1.0f, static_cast<float>(update.tracked) / static_cast<float>(options_.good_tracked));
   m.initialised = true;
   m.lost = !tracking;
 
@@ -407,12 +414,12 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
   m.propagation = update.latest;
   for (const auto& s : m.imu) {
     if (s.stamp_ns <= m.propagation->stamp_ns) continue;
-    const ImuPreintegration step = m.preintegrate(m.propagation->stamp_ns, s.stamp_ns, m.propagation->gyro_bias,
-                                                  m.propagation->accel_bias, options_.imu, counters_);
-    const NavState end = predict({m.propagation->T_WS.linear(), m.propagation->T_WS.translation(),
-                                  m.propagation->velocity_W},
-                                 step, m.window_options.gravity_W, m.propagation->gyro_bias,
-                                 m.propagation->accel_bias);
+    const ImuPreintegration step =
+        m.preintegrate(m.propagation->stamp_ns, s.stamp_ns, m.propagation->gyro_bias,
+                       m.propagation->accel_bias, options_.imu, counters_);
+    const NavState end =
+        predict({m.propagation->T_WS.linear(), m.propagation->T_WS.translation(), m.propagation->velocity_W},
+                step, m.window_options.gravity_W, m.propagation->gyro_bias, m.propagation->accel_bias);
     m.propagation->T_WS.linear() = end.R_WS;
     m.propagation->T_WS.translation() = end.p_WS;
     m.propagation->velocity_W = end.v_W;

@@ -13,17 +13,17 @@
 namespace canopy::estimator::vio {
 
 struct InitialisationOptions {
-  double window_s = 0.5;             // IMU samples before the first frame to use
+  double window_s = 0.5;  // IMU samples before the first frame to use
   int min_samples = 10;
-  double static_gyro_std = 0.02;     // [rad/s]: above, the vehicle is moving
-  double static_accel_std = 0.3;     // [m/s²]
+  double static_gyro_std = 0.02;  // [rad/s]: above, the vehicle is moving
+  double static_accel_std = 0.3;  // [m/s²]
   bool IsValid(std::string* error) const;
 };
 
 struct InitialState {
   bool ok = false;
   bool static_start = false;
-  std::string reason;  // why it failed
+  std::string reason;                                  // why it failed
   Eigen::Matrix3d R_WS = Eigen::Matrix3d::Identity();  // yaw arbitrary (unobservable)
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
 };

@@ -42,7 +42,7 @@ struct Keypoint {
 
 struct FrontendOptions {
   int grid_cols = 8, grid_rows = 6;  // detection buckets
-  int max_keypoints = 1000;           // spread evenly over the buckets
+  int max_keypoints = 1000;          // spread evenly over the buckets
   int fast_threshold = 10;
   int pyramid_levels = 3;
   double stereo_max_row_error_px = 2.0;  // epipolar check on rectified rows

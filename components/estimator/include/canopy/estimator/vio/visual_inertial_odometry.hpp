@@ -34,19 +34,19 @@ struct VioOptions {
   FrontendOptions frontend;
   InitialisationOptions initialisation;
   double gravity_mps2 = 9.81;
-  int keyframes = 5;   // M (OKVIS2 EuRoC default)
-  int imu_frames = 3;  // T
+  int keyframes = 5;              // M (OKVIS2 EuRoC default)
+  int imu_frames = 3;             // T
   double max_imu_factor_s = 5.0;  // longer gaps between window states get no IMU error
   double keyframe_overlap = 0.6;
-  double match_radius_px = 15;        // around the IMU-predicted projection
-  double lost_match_radius_px = 40;   // after a lost frame
+  double match_radius_px = 15;       // around the IMU-predicted projection
+  double lost_match_radius_px = 40;  // after a lost frame
   int max_hamming = 60;
   double ransac_threshold_px = 3.0;
   double max_prediction_disagreement_m = 0.5;     // RANSAC pose vs IMU prediction
   double max_prediction_disagreement_rad = 0.17;  // 10°
-  double outlier_threshold_px = 5.0;  // observations dropped after the optimisation
-  int min_tracked = 12;               // fewer inliers: lost
-  int good_tracked = 60;              // quality 1 from here
+  double outlier_threshold_px = 5.0;              // observations dropped after the optimisation
+  int min_tracked = 12;                           // fewer inliers: lost
+  int good_tracked = 60;                          // quality 1 from here
   double max_landmark_depth_m = 25;
   double reprojection_sigma_px = 1.0;
   // The prior passed on to the window's oldest state when the oldest keyframe leaves
@@ -82,7 +82,7 @@ struct VioUpdate {
   TrackingStatus status = TrackingStatus::kInitialising;
   float tracking_quality = 0;
   VioState latest;
-  std::vector<VioState> changed;  // every state in the window (all re-optimised), incl. latest
+  std::vector<VioState> changed;              // every state in the window (all re-optimised), incl. latest
   std::vector<VioCovisibility> covisibility;  // among the window's keyframes
   FrameTimings timings;
   int keypoints = 0, stereo_matches = 0, tracked = 0, landmarks = 0;
