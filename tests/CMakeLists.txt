@@ -45,7 +45,7 @@ canopy_add_test(framework_integration_tests integration SOURCES
   framework/cli_test.cpp
   framework/readme_test.cpp
   framework/dds_test.cpp
-  LINK fastrtps)
+  LINK fastrtps canopy_dataset_core)
 add_dependencies(framework_integration_tests canopy canopy_example canopy_test_components
                  canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
 
@@ -208,5 +208,5 @@ canopy_add_test(eval_unit_tests unit SOURCES eval/mesh_test.cpp eval/trajectory_
 add_dependencies(eval_unit_tests canopy-eval)
 target_compile_definitions(eval_unit_tests PRIVATE CANOPY_EVAL="$<TARGET_FILE:canopy-eval>")
 
-canopy_add_test(dataset_unit_tests unit SOURCES dataset/euroc_test.cpp
+canopy_add_test(dataset_unit_tests unit SOURCES dataset/euroc_test.cpp dataset/euroc_writer_test.cpp
   LINK canopy_dataset_core canopy_estimator_vio_core)

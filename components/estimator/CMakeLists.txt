@@ -22,3 +22,7 @@ add_library(canopy_estimator_vio_core STATIC
 target_include_directories(canopy_estimator_vio_core PUBLIC include PRIVATE src)
 target_link_libraries(canopy_estimator_vio_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ${OpenCV_LIBS})
 set_target_properties(canopy_estimator_vio_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+canopy_add_plugin(canopy_estimator_vislam
+  SOURCES plugin/vislam_component.cpp
+  LINK canopy_estimator_vio_core canopy_dataset_core canopy::msgs)

@@ -11,7 +11,7 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
   VioRun run;
   eval::Trajectory truth, estimate;
   std::optional<Eigen::Isometry3d> first_truth, first_estimate;
-  Eigen::Isometry3d last_truth, last_estimate;
+  Eigen::Isometry3d last_truth = Eigen::Isometry3d::Identity(), last_estimate = Eigen::Isometry3d::Identity();
   double first_t = 0, last_t = 0;
   const int w = options.camera.width, h = options.camera.height;
   for (std::size_t f = 0; f < sequence.frame_stamps().size(); ++f) {

@@ -39,7 +39,9 @@ TEST(VisualInertialOdometry, CountsAndSurvivesBadInput) {
       if (next % 97 == 0) s.angular_velocity.x() = nan;  // a corrupt sample now and then
       if (f >= 60 && f < 63) continue;                   // a 0.2 s IMU gap
       EXPECT_EQ(vio.add_imu(s), s.angular_velocity.allFinite());
-      if (next % 89 == 0) EXPECT_FALSE(vio.add_imu(s));  // the same sample again: out of order
+      if (next % 89 == 0) {
+        EXPECT_FALSE(vio.add_imu(s));  // the same sample again: out of order
+      }
     }
     if (f % 17 == 5) continue;  // dropped frame
     const auto images = sequence.render(f);
@@ -51,7 +53,9 @@ TEST(VisualInertialOdometry, CountsAndSurvivesBadInput) {
       if (!first) first = u;
       last = u;
     }
-    if (f == 30) EXPECT_FALSE(vio.add_frame(stamp, left, right));  // the same frame twice
+    if (f == 30) {
+      EXPECT_FALSE(vio.add_frame(stamp, left, right));  // the same frame twice
+    }
   }
   const VioCounters& c = vio.counters();
   EXPECT_GT(c.imu_non_finite, 0u);

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 
+#include "canopy/dataset/euroc_writer.hpp"
 #include "context_state.hpp"
 #include "host.hpp"
 #include "plugin_loader.hpp"
@@ -28,13 +29,30 @@ struct Configured {
   const ContextState& state() const { return context->state(); }
 };
 
+// A tiny EuRoC recording (a few IMU samples, no frames) for dataset.euroc.
+std::string tiny_euroc_recording() {
+  static const std::string mav0 = [] {
+    dataset::EurocRecording recording;
+    recording.camera = {32, 24, 20, 20, 15.5, 11.5, 0.1, Eigen::Isometry3d::Identity()};
+    recording.imu = {Eigen::Isometry3d::Identity(), 200, 1.7e-4, 1.9e-5, 2e-3, 3e-3};
+    dataset::EurocWriter writer(::testing::TempDir() + "/conformance_euroc", recording);
+    for (int k = 0; k < 5; ++k)
+      writer.write_imu(k * 5'000'000, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 9.81));
+    writer.flush();
+    return writer.mav0();
+  }();
+  return mav0;
+}
+
 // Types that cannot run without a file the user brings get one made for the suite:
 // depth.onnx a tiny model from tests/depth/make_onnx_model.py (Debian's python3-onnx);
-// recorder.flight a folder to write to.
+// the recorders a folder to write to; dataset.euroc a tiny recording.
 std::map<std::string, ProvidedParam> required_params(const std::string& type) {
-  if (type == "recorder.flight") {
-    return {{"directory", {YAML::Node(::testing::TempDir() + "/conformance_flight"), {"conformance", 0, 0}}}};
+  if (type == "recorder.flight" || type == "recorder.euroc") {
+    return {
+        {"directory", {YAML::Node(::testing::TempDir() + "/conformance_" + type), {"conformance", 0, 0}}}};
   }
+  if (type == "dataset.euroc") return {{"path", {YAML::Node(tiny_euroc_recording()), {"conformance", 0, 0}}}};
   if (type != "depth.onnx") return {};
   static const std::string model = [] {
     const std::string path = ::testing::TempDir() + "/conformance_stereo.onnx";

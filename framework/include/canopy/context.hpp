@@ -139,12 +139,13 @@ class Context {
 
   // Times the enclosing scope as stage `stage`: `auto timer = ctx.time_stage("integration");`.
   [[nodiscard]] StageTimer time_stage(std::string_view stage) { return StageTimer(*this, stage); }
+  // Records one duration of stage `stage` that the component measured itself (e.g. the
+  // parts of one call into its core).
+  void record_stage_time(const std::string& stage, double seconds);
 
   detail::ContextState& state() { return *state_; }
 
  private:
-  friend class StageTimer;
-  void record_stage_time(const std::string& stage, double seconds);
   ParamValue declare_param(ParamSpec spec);
   detail::OutputPort* declare_output(std::string_view port, std::string type, std::string_view description);
   void declare_input(std::string_view port, std::string type, SubscribeOptions options,

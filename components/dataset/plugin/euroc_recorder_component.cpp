@@ -1,0 +1,177 @@
+// recorder.euroc — records a run's stereo, IMU and ground truth in EuRoC's ASL layout
+//                  (<directory>/mav0/...), for dataset.euroc and other VIO systems.
+//   inputs:  stereo (canopy_msgs/msg/StereoFrame, rectified mono8; intrinsics and baseline
+//            from its CameraInfo), imu (sensor_msgs/msg/Imu), truth (nav_msgs/msg/Odometry,
+//            optional: pose of S in W, twist in S)
+//   The frames carry no extrinsics: camera.T_SC (the simulator's by default) and the
+//   IMU's noise (imu.*, the simulator's defaults) go into the sensor.yaml files.
+#include <deque>
+#include <memory>
+#include <stdexcept>
+
+#include "canopy/component.hpp"
+#include "canopy/dataset/euroc_writer.hpp"
+#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/image_view.hpp"
+#include "canopy/msgs/nav_msgs/Odometry.hpp"
+#include "canopy/msgs/sensor_msgs/Imu.hpp"
+#include "canopy/msgs/stamp.hpp"
+
+namespace canopy::dataset {
+
+namespace {
+
+const std::vector<double> kSimulatorT_SC = {0, 0, 1, 0.10, -1, 0, 0, 0.0475, 0, -1, 0, 0, 0, 0, 0, 1};
+
+Eigen::Isometry3d rigid_transform(const std::vector<double>& v) {
+  if (v.size() != 16) {
+    throw std::invalid_argument("parameter camera.T_SC needs 16 numbers (a 4×4 matrix, row by row), got " +
+                                std::to_string(v.size()));
+  }
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(4 * r + c)];
+  }
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!m.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+      R.determinant() < 0) {
+    throw std::invalid_argument("parameter camera.T_SC is not a rigid transform");
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = m.topRightCorner<3, 1>();
+  return T;
+}
+
+}  // namespace
+
+class EurocRecorderComponent final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    directory_ = ctx.param("directory", "", "folder to write mav0/ into (created when missing); required");
+    if (directory_.empty())
+      throw std::invalid_argument("parameter directory is required: where to write mav0/");
+    T_SC_ = rigid_transform(ctx.param("camera.T_SC", kSimulatorT_SC, "camera 1 in S, 4×4 row by row"));
+    camera_rate_hz_ =
+        ctx.param("camera.rate_hz", 15.0, "frame rate written to sensor.yaml [Hz]", Bounds::range(0.1, 1000));
+    ImuCalibration& imu = imu_;
+    imu.rate_hz =
+        ctx.param("imu.rate_hz", 200.0, "IMU rate written to sensor.yaml [Hz]", Bounds::range(1, 10000));
+    imu.gyro_noise_density =
+        ctx.param("imu.gyro_noise_density", 1.6968e-4, "[rad/s/√Hz]", Bounds::range(1e-9, 1));
+    imu.gyro_random_walk =
+        ctx.param("imu.gyro_random_walk", 1.9393e-5, "[rad/s²/√Hz]", Bounds::range(1e-12, 1));
+    imu.accel_noise_density =
+        ctx.param("imu.accel_noise_density", 2.0e-3, "[m/s²/√Hz]", Bounds::range(1e-9, 10));
+    imu.accel_random_walk =
+        ctx.param("imu.accel_random_walk", 3.0e-3, "[m/s³/√Hz]", Bounds::range(1e-12, 10));
+    ctx.subscribe<canopy_msgs::msg::StereoFrame>(
+        "stereo", [this](const canopy_msgs::msg::StereoFrame& f) { on_frame(f); },
+        SubscribeOptions{
+            .queue_depth = 8, .policy = QueuePolicy::block, .description = "rectified mono8 stereo"});
+    ctx.subscribe<sensor_msgs::msg::Imu>(
+        "imu", [this](const sensor_msgs::msg::Imu& m) { on_imu(m); },
+        SubscribeOptions{.queue_depth = 400, .policy = QueuePolicy::block, .description = "IMU samples"});
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "truth", [this](const nav_msgs::msg::Odometry& m) { on_truth(m); },
+        SubscribeOptions{.queue_depth = 200,
+                         .policy = QueuePolicy::block,
+                         .required = false,
+                         .description = "ground truth"});
+  }
+
+  void stop() override {
+    if (!writer_) {
+      ctx_->log().warn("no stereo frame arrived: nothing recorded in ", directory_);
+      return;
+    }
+    writer_->flush();
+    ctx_->log().info(
+        "wrote ", writer_->frames(), " stereo frames, ", writer_->imu_samples(), " IMU samples and ",
+        writer_->ground_truth_states(), " ground-truth states to ", writer_->mav0(),
+        early_
+            ? " (" + std::to_string(early_) + " IMU and truth samples long before the first frame left out)"
+            : std::string());
+  }
+
+ private:
+  void on_frame(const canopy_msgs::msg::StereoFrame& f) {
+    try {
+      const msgs::ImageView<std::uint8_t> left(f.left(), "mono8"), right(f.right(), "mono8");
+      if (!writer_) open(f);
+      if (static_cast<int>(left.width()) != camera_.width ||
+          static_cast<int>(left.height()) != camera_.height || right.width() != left.width() ||
+          right.height() != left.height()) {
+        throw std::invalid_argument("frame size differs from the first frame's");
+      }
+      if (f.left().step() != f.right().step())
+        throw std::invalid_argument("left and right rows differ in step");
+      writer_->write_frame(msgs::from_msg(f.header().stamp()).ns, left.row(0).data(), right.row(0).data(),
+                           static_cast<int>(f.left().step()));
+    } catch (const std::invalid_argument& e) {
+      if (++rejected_ <= 3 || rejected_ % 100 == 0)
+        ctx_->log().warn("did not record a stereo frame: ", e.what(), " (", rejected_, " so far)");
+    }
+  }
+
+  void open(const canopy_msgs::msg::StereoFrame& f) {
+    const auto& pl = f.left_info().p();
+    const auto& pr = f.right_info().p();
+    camera_ = {static_cast<int>(f.left().width()),
+               static_cast<int>(f.left().height()),
+               pl[0],
+               pl[5],
+               pl[2],
+               pl[6],
+               pr[0] > 0 ? -pr[3] / pr[0] : 0.0,
+               T_SC_};
+    if (!(camera_.fx > 0 && camera_.fy > 0 && camera_.baseline_m > 0)) {
+      throw std::invalid_argument(
+          "the frame's CameraInfo has no rectified intrinsics and baseline (P matrices)");
+    }
+    writer_ = std::make_unique<EurocWriter>(directory_, EurocRecording{camera_, camera_rate_hz_, imu_});
+    for (const auto& s : pending_imu_)
+      writer_->write_imu(s.stamp_ns, s.angular_velocity, s.linear_acceleration);
+    pending_imu_.clear();
+  }
+
+  // IMU samples before the first frame are written too (static initialisation needs them).
+  void on_imu(const sensor_msgs::msg::Imu& m) {
+    const EurocImuSample s{msgs::from_msg(m.header().stamp()).ns, msgs::to_eigen(m.angular_velocity()),
+                           msgs::to_eigen(m.linear_acceleration())};
+    if (writer_) return writer_->write_imu(s.stamp_ns, s.angular_velocity, s.linear_acceleration);
+    pending_imu_.push_back(s);
+    if (pending_imu_.size() > kPendingImu) {  // a few seconds at 200 Hz are plenty
+      pending_imu_.pop_front();
+      ++early_;
+    }
+  }
+
+  void on_truth(const nav_msgs::msg::Odometry& m) {
+    const Eigen::Isometry3d T_WS = msgs::to_eigen(m.pose().pose());
+    const Eigen::Vector3d v_W = T_WS.linear() * msgs::to_eigen(m.twist().twist().linear());
+    if (!writer_) {
+      ++early_;
+      return;
+    }
+    writer_->write_ground_truth(msgs::from_msg(m.header().stamp()).ns, T_WS, v_W);
+  }
+
+  Context* ctx_ = nullptr;
+  std::string directory_;
+  Eigen::Isometry3d T_SC_ = Eigen::Isometry3d::Identity();
+  double camera_rate_hz_ = 15;
+  ImuCalibration imu_;
+  RectifiedStereo camera_;
+  std::unique_ptr<EurocWriter> writer_;
+  static constexpr std::size_t kPendingImu = 2000;
+  std::deque<EurocImuSample> pending_imu_;
+  std::uint64_t rejected_ = 0, early_ = 0;
+};
+
+}  // namespace canopy::dataset
+
+CANOPY_REGISTER_COMPONENT(canopy::dataset::EurocRecorderComponent, "recorder.euroc",
+                          "Records stereo, IMU and ground truth in EuRoC's ASL layout");

@@ -1,0 +1,302 @@
+// estimator.vislam — stereo visual-inertial odometry (OKVIS2-like sliding window; see
+//                    canopy/estimator/vio/visual_inertial_odometry.hpp). mode: vio.
+//   inputs:  stereo (canopy_msgs/msg/StereoFrame, rectified mono8; intrinsics and baseline
+//            from its CameraInfo P matrices), imu (sensor_msgs/msg/Imu, in S)
+//   outputs: odometry (nav_msgs/msg/Odometry) per IMU sample: the latest optimised state
+//            propagated with the IMU (pose of S in W, twist in S)
+//            update (canopy_msgs/msg/EstimatorUpdate) per frame: latest and changed states,
+//            keyframe flags, covisibility, tracking quality and status
+//   The camera's pose on the body, T_SC, is a parameter (the simulator's by default), or
+//   comes with the IMU noise from an EuRoC calibration folder (calibration.euroc: mav0/),
+//   rectified exactly as dataset.euroc rectifies the images.
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "canopy/component.hpp"
+#include "canopy/dataset/euroc.hpp"
+#include "canopy/estimator/vio/visual_inertial_odometry.hpp"
+#include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
+#include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/image_view.hpp"
+#include "canopy/msgs/nav_msgs/Odometry.hpp"
+#include "canopy/msgs/sensor_msgs/Imu.hpp"
+#include "canopy/msgs/stamp.hpp"
+
+namespace canopy::estimator {
+
+namespace {
+
+using namespace canopy::estimator::vio;
+
+// The simulator's camera 1: looking along body x, 10 cm ahead, 4.75 cm left.
+const std::vector<double> kSimulatorT_SC = {0, 0, 1, 0.10, -1, 0, 0, 0.0475, 0, -1, 0, 0, 0, 0, 0, 1};
+
+Eigen::Isometry3d transform_from_rows(const std::vector<double>& v) {
+  if (v.size() != 16) {
+    throw std::invalid_argument("parameter camera.T_SC needs 16 numbers (a 4×4 matrix, row by row), got " +
+                                std::to_string(v.size()));
+  }
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(4 * r + c)];
+  }
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!m.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+      R.determinant() < 0 || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-12) {
+    throw std::invalid_argument(
+        "parameter camera.T_SC is not a rigid transform (rotation, translation; last row 0 0 0 1)");
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = m.topRightCorner<3, 1>();
+  return T;
+}
+
+canopy_msgs::msg::StateEstimate state_message(const VioState& s) {
+  canopy_msgs::msg::StateEstimate m;
+  m.id(s.id);
+  m.stamp(msgs::to_msg(Time{s.stamp_ns}));
+  m.pose(msgs::to_pose(s.T_WS));
+  m.velocity(msgs::to_vector3(s.velocity_W));
+  m.gyro_bias(msgs::to_vector3(s.gyro_bias));
+  m.accel_bias(msgs::to_vector3(s.accel_bias));
+  m.keyframe(s.keyframe);
+  return m;
+}
+
+}  // namespace
+
+class VislamComponent final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ctx.param("mode", "vio", "vio: odometry without loop closure (the only mode so far)",
+              Bounds::one_of({"vio"}));
+    VioOptions& o = options_;
+    const std::string euroc =
+        ctx.param("calibration.euroc", "",
+                  "EuRoC mav0/ folder: T_SC (rectified) and IMU noise from its sensor.yaml "
+                  "files ('' = use camera.T_SC and imu.*)");
+    const auto T_SC = ctx.param("camera.T_SC", std::vector<double>{},
+                                "camera 1 in S, 4×4 row by row ([] = the simulator's camera)");
+    o.imu.gyro_noise_density =
+        ctx.param("imu.gyro_noise_density", o.imu.gyro_noise_density, "[rad/s/√Hz]", Bounds::range(1e-9, 1));
+    o.imu.gyro_random_walk =
+        ctx.param("imu.gyro_random_walk", o.imu.gyro_random_walk, "[rad/s²/√Hz]", Bounds::range(1e-12, 1));
+    o.imu.accel_noise_density = ctx.param("imu.accel_noise_density", o.imu.accel_noise_density, "[m/s²/√Hz]",
+                                          Bounds::range(1e-9, 10));
+    o.imu.accel_random_walk =
+        ctx.param("imu.accel_random_walk", o.imu.accel_random_walk, "[m/s³/√Hz]", Bounds::range(1e-12, 10));
+    o.keyframes = static_cast<int>(ctx.param<std::int64_t>(
+        "window.keyframes", o.keyframes, "keyframes M in the window", Bounds::range(2, 50)));
+    o.imu_frames = static_cast<int>(ctx.param<std::int64_t>(
+        "window.imu_frames", o.imu_frames, "most recent frames T in the window", Bounds::range(2, 50)));
+    o.keyframe_overlap = ctx.param("keyframe_overlap", o.keyframe_overlap,
+                                   "a new keyframe when matches cover less than this share of the image",
+                                   Bounds::range(0.05, 0.95));
+    o.frontend.max_keypoints =
+        static_cast<int>(ctx.param<std::int64_t>("frontend.max_keypoints", o.frontend.max_keypoints,
+                                                 "ORB keypoints per image", Bounds::range(50, 10000)));
+    o.frontend.fast_threshold =
+        static_cast<int>(ctx.param<std::int64_t>("frontend.fast_threshold", o.frontend.fast_threshold,
+                                                 "FAST corner threshold", Bounds::range(1, 255)));
+    o.max_iterations =
+        static_cast<int>(ctx.param<std::int64_t>("optimisation.max_iterations", o.max_iterations,
+                                                 "Ceres iterations per frame", Bounds::range(1, 100)));
+    o.max_optimisation_time_s = ctx.param("optimisation.max_time_s", o.max_optimisation_time_s,
+                                          "time budget of one optimisation [s]", Bounds::range(0.001, 10));
+    if (!euroc.empty()) {
+      if (!T_SC.empty()) {
+        throw std::invalid_argument("set either calibration.euroc or camera.T_SC, not both");
+      }
+      const dataset::EurocCalibration calibration = dataset::read_euroc_calibration(euroc);
+      o.T_SC = dataset::StereoRectifier(calibration).rectified().T_SC1;
+      o.imu = {calibration.imu.gyro_noise_density, calibration.imu.gyro_random_walk,
+               calibration.imu.accel_noise_density, calibration.imu.accel_random_walk};
+    } else {
+      o.T_SC = transform_from_rows(T_SC.empty() ? kSimulatorT_SC : T_SC);
+    }
+
+    odometry_ =
+        ctx.publisher<nav_msgs::msg::Odometry>("odometry", "latest estimate propagated to each IMU sample");
+    update_ = ctx.publisher<canopy_msgs::msg::EstimatorUpdate>("update",
+                                                               "states changed by each frame's optimisation");
+    ctx.subscribe<sensor_msgs::msg::Imu>(
+        "imu", [this](const sensor_msgs::msg::Imu& m) { on_imu(m); },
+        SubscribeOptions{
+            .queue_depth = 400, .policy = QueuePolicy::block, .description = "IMU samples in S"});
+    ctx.subscribe<canopy_msgs::msg::StereoFrame>(
+        "stereo", [this](const std::shared_ptr<const canopy_msgs::msg::StereoFrame>& f) { on_frame(f); },
+        SubscribeOptions{
+            .queue_depth = 4, .policy = QueuePolicy::block, .description = "rectified mono8 stereo"});
+  }
+
+  void stop() override {
+    if (!vio_) {
+      ctx_->log().warn("no frame was processed: the estimator never started (", frames_rejected_,
+                       " frames rejected)");
+      return;
+    }
+    const VioCounters& c = vio_->counters();
+    ctx_->log().info(
+        c.frames, " frames, ", c.keyframes, " keyframes, ", c.lost_frames, " lost, ", c.recoveries,
+        " recoveries; IMU: ", c.imu_samples, " samples, ", c.imu_non_finite, " non-finite, ",
+        c.imu_out_of_order, " out of order, ", c.imu_gaps, " gaps; frames: ", c.frames_out_of_order,
+        " out of order, ", c.frames_before_initialisation, " before initialisation, ", frames_rejected_,
+        " rejected, ", frames_superseded_, " superseded", c.moving_initialisation ? "; moving start" : "");
+  }
+
+ private:
+  void on_imu(const sensor_msgs::msg::Imu& m) {
+    const ImuMeasurement sample{msgs::from_msg(m.header().stamp()).ns, msgs::to_eigen(m.angular_velocity()),
+                                msgs::to_eigen(m.linear_acceleration())};
+    if (!vio_) {
+      early_imu_.push_back(sample);  // kept for the static initialisation at the first frame
+      while (early_imu_.size() > 2000) early_imu_.pop_front();
+      return;
+    }
+    if (!vio_->add_imu(sample)) {
+      const auto& c = vio_->counters();
+      const auto bad = c.imu_non_finite + c.imu_out_of_order;
+      if (bad <= 3 || bad % 100 == 0)
+        ctx_->log().warn("ignored an IMU sample of ", to_string(Time{sample.stamp_ns}), " (",
+                         c.imu_non_finite, " non-finite, ", c.imu_out_of_order, " out of order so far)");
+      return;
+    }
+    if (pending_ && vio_->imu_covers(msgs::from_msg(pending_->header().stamp()).ns))
+      process(std::move(pending_));
+    if (const auto state = vio_->propagated())
+      publish_odometry(*state, sample.angular_velocity - state->gyro_bias);
+  }
+
+  void on_frame(const std::shared_ptr<const canopy_msgs::msg::StereoFrame>& frame) {
+    if (!vio_ && !create_estimator(*frame)) return;
+    // A frame waits for the IMU samples up to its time; a newer frame takes its turn.
+    if (pending_) {
+      ++frames_superseded_;
+      process(std::move(pending_));
+    }
+    if (vio_->imu_covers(msgs::from_msg(frame->header().stamp()).ns)) {
+      process(frame);
+    } else {
+      pending_ = frame;
+    }
+  }
+
+  bool create_estimator(const canopy_msgs::msg::StereoFrame& frame) {
+    const auto& p_left = frame.left_info().p();
+    const auto& p_right = frame.right_info().p();
+    options_.camera = {p_left[0],
+                       p_left[5],
+                       p_left[2],
+                       p_left[6],
+                       p_right[0] > 0 ? -p_right[3] / p_right[0] : 0.0,
+                       static_cast<int>(frame.left().width()),
+                       static_cast<int>(frame.left().height())};
+    std::string error;
+    if (!options_.IsValid(&error)) {
+      reject("stereo frame's calibration (left_info.p, right_info.p) or parameters: " + error);
+      return false;
+    }
+    vio_ = std::make_unique<VisualInertialOdometry>(options_);
+    for (const auto& s : early_imu_) vio_->add_imu(s);
+    early_imu_.clear();
+    ctx_->log().info("camera ", options_.camera.width, "×", options_.camera.height, ", f ",
+                     options_.camera.fx, " px, baseline ", options_.camera.baseline_m, " m");
+    return true;
+  }
+
+  void process(std::shared_ptr<const canopy_msgs::msg::StereoFrame> frame) {
+    const std::int64_t stamp = msgs::from_msg(frame->header().stamp()).ns;
+    std::optional<msgs::ImageView<std::uint8_t>> left, right;
+    try {
+      left.emplace(frame->left(), "mono8");
+      right.emplace(frame->right(), "mono8");
+    } catch (const std::invalid_argument& e) {
+      reject(std::string("stereo frame: ") + e.what());
+      return;
+    }
+    const auto& cam = options_.camera;
+    if (static_cast<int>(left->width()) != cam.width || static_cast<int>(left->height()) != cam.height ||
+        left->width() != right->width() || left->height() != right->height()) {
+      reject("stereo frame of " + std::to_string(left->width()) + "×" + std::to_string(left->height()) +
+             " / " + std::to_string(right->width()) + "×" + std::to_string(right->height()) +
+             ", the first was " + std::to_string(cam.width) + "×" + std::to_string(cam.height));
+      return;
+    }
+    const auto step = [](const msgs::ImageView<std::uint8_t>& v) {
+      return v.height() > 1 ? static_cast<int>(v.row(1).data() - v.row(0).data())
+                            : static_cast<int>(v.width());
+    };
+    const GrayImage l{cam.width, cam.height, step(*left), left->row(0).data()};
+    const GrayImage r{cam.width, cam.height, step(*right), right->row(0).data()};
+    const auto update = vio_->add_frame(stamp, l, r);
+    if (!update) return;
+    ctx_->record_stage_time("keypoint detection", update->timings.detect_ms * 1e-3);
+    ctx_->record_stage_time("matching", update->timings.match_ms * 1e-3);
+    ctx_->record_stage_time("optimisation", update->timings.optimise_ms * 1e-3);
+    if (update->status == TrackingStatus::kLost && !was_lost_) {
+      ctx_->log().warn("tracking lost at ", to_string(Time{stamp}), ": ", update->tracked, " of ",
+                       update->keypoints, " keypoints matched; propagating with the IMU");
+    } else if (update->status == TrackingStatus::kTracking && was_lost_) {
+      ctx_->log().info("tracking recovered at ", to_string(Time{stamp}), ": ", update->tracked, " matches");
+    }
+    was_lost_ = update->status == TrackingStatus::kLost;
+    publish_update(*update, stamp);
+  }
+
+  void reject(const std::string& why) {
+    if (++frames_rejected_ <= 3 || frames_rejected_ % 100 == 0)
+      ctx_->log().warn("dropped a ", why, " (", frames_rejected_, " frames dropped so far)");
+  }
+
+  void publish_update(const VioUpdate& u, std::int64_t stamp) {
+    canopy_msgs::msg::EstimatorUpdate m;
+    m.header().stamp(msgs::to_msg(Time{stamp}));
+    m.header().frame_id("W");
+    m.latest(state_message(u.latest));
+    for (const auto& s : u.changed) m.changed_states().push_back(state_message(s));
+    for (const auto& e : u.covisibility) {
+      canopy_msgs::msg::CovisibilityEdge edge;
+      edge.from_id(e.from_id);
+      edge.to_id(e.to_id);
+      edge.shared_landmarks(e.shared_landmarks);
+      m.covisibility().push_back(edge);
+    }
+    m.loop_closure(false);
+    m.tracking_quality(u.tracking_quality);
+    m.status(static_cast<std::uint8_t>(u.status));
+    update_.publish(std::move(m));
+  }
+
+  void publish_odometry(const VioState& s, const Eigen::Vector3d& body_rate) {
+    nav_msgs::msg::Odometry m;
+    m.header().stamp(msgs::to_msg(Time{s.stamp_ns}));
+    m.header().frame_id("W");
+    m.child_frame_id("S");
+    m.pose().pose(msgs::to_pose(s.T_WS));
+    m.twist().twist().linear(msgs::to_vector3(s.T_WS.linear().transpose() * s.velocity_W));  // ROS: in S
+    m.twist().twist().angular(msgs::to_vector3(body_rate));
+    odometry_.publish(std::move(m));
+  }
+
+  Context* ctx_ = nullptr;
+  VioOptions options_;
+  std::unique_ptr<VisualInertialOdometry> vio_;
+  std::deque<ImuMeasurement> early_imu_;
+  std::shared_ptr<const canopy_msgs::msg::StereoFrame> pending_;
+  std::uint64_t frames_rejected_ = 0, frames_superseded_ = 0;
+  bool was_lost_ = false;
+  Publisher<nav_msgs::msg::Odometry> odometry_;
+  Publisher<canopy_msgs::msg::EstimatorUpdate> update_;
+};
+
+}  // namespace canopy::estimator
+
+CANOPY_REGISTER_COMPONENT(
+    canopy::estimator::VislamComponent, "estimator.vislam",
+    "Stereo visual-inertial odometry: ORB + stereo, IMU preintegration, Ceres sliding window");
