@@ -107,6 +107,12 @@ canopy_add_test(estimator_vio_integration_tests integration SOURCES
   LINK canopy_vio_sequences canopy_dataset_core)
 canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp LINK canopy_vio_sequences)
 
+add_executable(vio_bench bench/vio_bench.cpp)
+target_link_libraries(vio_bench PRIVATE canopy_vio_sequences canopy_dataset_core)
+set_target_properties(vio_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(vio_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
+target_compile_definitions(vio_bench PRIVATE CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp depth/learned_stereo_test.cpp
   depth/stereo_matcher_test.cpp
   LINK canopy_depth_core canopy_sim_core)

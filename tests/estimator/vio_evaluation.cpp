@@ -26,6 +26,7 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
     run.mean_match_ms += update->timings.match_ms;
     run.mean_optimise_ms += update->timings.optimise_ms;
     run.mean_total_ms += update->timings.total_ms;
+    run.total_ms.push_back(update->timings.total_ms);
     const double t = stamp * 1e-9;
     const Eigen::Isometry3d T_true = sequence.T_WS(t);
     truth.stamps.push_back(t);

@@ -1,0 +1,104 @@
+// Estimator benchmark (JSON lines), beside the paper's Table III (Jetson Orin NX:
+// keypoint detection 13 ms, matching 39 ms, graph optimisation 52 ms):
+//   vio, dataset sim: the 200 m simulated forest flight of the e2e test (640×480 at
+//        15 Hz, 378 trees/ha): per-frame detect, match, optimise and total ms (means;
+//        total p50/p90/max), and the ATE and drift of the same run;
+//   vio, dataset euroc_v1_01_micro: the EuRoC slice through dataset.euroc's reader and
+//        rectification (when ../shared/data is there).
+#include <cstdio>
+#include <filesystem>
+
+#include "bench_statistics.hpp"
+#include "canopy/dataset/euroc.hpp"
+#include "canopy/eval/trajectory.hpp"
+#include "simulated_sequence.hpp"
+#include "vio_evaluation.hpp"
+
+namespace {
+
+using namespace canopy::estimator::vio;
+using canopy::bench::percentile;
+
+void print_simulated() {
+  test::SequenceOptions so;
+  so.duration_s = 85;
+  const test::SimulatedSequence sequence(so);
+  VioOptions o;
+  o.camera = sequence.camera();
+  o.T_SC = sequence.T_SC();
+  o.imu = sequence.imu_noise();
+  const test::VioRun r = test::run_vio(sequence, o);
+  std::printf(
+      "{\"bench\":\"vio\",\"dataset\":\"sim\",\"width\":%d,\"height\":%d,\"rate_hz\":%.0f,\"frames\":%d,"
+      "\"lost\":%d,\"detect_ms\":%.2f,\"match_ms\":%.2f,\"optimise_ms\":%.2f,\"total_ms\":%.2f,"
+      "\"total_ms_p50\":%.2f,\"total_ms_p90\":%.2f,\"total_ms_max\":%.2f,\"distance_m\":%.1f,\"ate_m\":%.4f,"
+      "\"drift_pct\":%.3f}\n",
+      so.width, so.height, so.camera_rate_hz, r.frames, r.lost, r.mean_detect_ms, r.mean_match_ms,
+      r.mean_optimise_ms, r.mean_total_ms, percentile(r.total_ms, 0.5), percentile(r.total_ms, 0.9),
+      percentile(r.total_ms, 1.0), r.distance_m, r.ate_m, r.drift_pct);
+}
+
+void print_euroc_slice() {
+  namespace fs = std::filesystem;
+  const fs::path slice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
+  if (!fs::exists(slice / "mav0")) {
+    std::fprintf(stderr, "vio_bench: %s not found: no EuRoC line\n", slice.c_str());
+    return;
+  }
+  const auto seq = canopy::dataset::read_euroc((slice / "mav0").string(),
+                                               (slice / "gt_V1_01_easy_vicon2gt_openvins.csv").string());
+  const canopy::dataset::StereoRectifier rectifier(seq.calibration);
+  const auto& rect = rectifier.rectified();
+  const auto& imu = seq.calibration.imu;
+  VioOptions o;
+  o.camera = {rect.fx, rect.fy, rect.cx, rect.cy, rect.baseline_m, rect.width, rect.height};
+  o.T_SC = rect.T_SC1;
+  o.imu = {imu.gyro_noise_density, imu.gyro_random_walk, imu.accel_noise_density, imu.accel_random_walk};
+  VisualInertialOdometry vio(o);
+  const int w = rect.width, h = rect.height;
+  std::vector<std::uint8_t> left(static_cast<std::size_t>(w) * h), right(left.size());
+  std::vector<double> detect, match, optimise, total;
+  canopy::eval::Trajectory truth, estimate;
+  std::size_t next = 0;
+  for (const auto& frame : seq.frames) {
+    while (next < seq.imu.size() && seq.imu[next].stamp_ns <= frame.stamp_ns) {
+      const auto& s = seq.imu[next++];
+      vio.add_imu({s.stamp_ns, s.angular_velocity, s.linear_acceleration});
+    }
+    rectifier.rectify(canopy::dataset::load_mono8(frame.left_path, w, h).data(),
+                      canopy::dataset::load_mono8(frame.right_path, w, h).data(), left.data(), right.data());
+    const auto u = vio.add_frame(frame.stamp_ns, {w, h, w, left.data()}, {w, h, w, right.data()});
+    if (!u) continue;
+    detect.push_back(u->timings.detect_ms);
+    match.push_back(u->timings.match_ms);
+    optimise.push_back(u->timings.optimise_ms);
+    total.push_back(u->timings.total_ms);
+    estimate.stamps.push_back(frame.stamp_ns * 1e-9);
+    estimate.positions.push_back(u->latest.T_WS.translation());
+    estimate.orientations.emplace_back(u->latest.T_WS.linear());
+  }
+  for (const auto& g : seq.ground_truth) {
+    truth.stamps.push_back(g.stamp_ns * 1e-9);
+    truth.positions.push_back(g.position);
+    truth.orientations.push_back(g.orientation);
+  }
+  const auto ate = canopy::eval::absolute_position_error(truth, estimate, canopy::eval::Alignment::se3, 0.01);
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (const double x : v) s += x;
+    return v.empty() ? 0.0 : s / v.size();
+  };
+  std::printf(
+      "{\"bench\":\"vio\",\"dataset\":\"euroc_v1_01_micro\",\"width\":%d,\"height\":%d,\"frames\":%zu,"
+      "\"detect_ms\":%.2f,\"match_ms\":%.2f,\"optimise_ms\":%.2f,\"total_ms\":%.2f,\"total_ms_p50\":%.2f,"
+      "\"ate_m\":%.5f,\"ate_pairs\":%zu}\n",
+      w, h, total.size(), mean(detect), mean(match), mean(optimise), mean(total), percentile(total, 0.5),
+      ate.rmse, ate.n);
+}
+
+}  // namespace
+
+int main() {
+  print_euroc_slice();
+  print_simulated();
+}
