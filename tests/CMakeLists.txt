@@ -216,3 +216,5 @@ target_compile_definitions(eval_unit_tests PRIVATE CANOPY_EVAL="$<TARGET_FILE:ca
 
 canopy_add_test(dataset_unit_tests unit SOURCES dataset/euroc_test.cpp dataset/euroc_writer_test.cpp
   LINK canopy_dataset_core canopy_estimator_vio_core)
+canopy_add_test(dataset_integration_tests integration SOURCES dataset/euroc_graph_test.cpp)
+add_dependencies(dataset_integration_tests canopy canopy-eval canopy_dataset canopy_estimator_vislam canopy_recorder)

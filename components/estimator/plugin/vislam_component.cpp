@@ -104,6 +104,9 @@ class VislamComponent final : public Component {
     o.frontend.fast_threshold =
         static_cast<int>(ctx.param<std::int64_t>("frontend.fast_threshold", o.frontend.fast_threshold,
                                                  "FAST corner threshold", Bounds::range(1, 255)));
+    o.frontend.pyramid_levels = static_cast<int>(ctx.param<std::int64_t>(
+        "frontend.pyramid_levels", o.frontend.pyramid_levels,
+        "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
     o.max_iterations =
         static_cast<int>(ctx.param<std::int64_t>("optimisation.max_iterations", o.max_iterations,
                                                  "Ceres iterations per frame", Bounds::range(1, 100)));

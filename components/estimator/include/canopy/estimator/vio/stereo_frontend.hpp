@@ -44,7 +44,11 @@ struct FrontendOptions {
   int grid_cols = 8, grid_rows = 6;  // detection buckets
   int max_keypoints = 1000;          // spread evenly over the buckets
   int fast_threshold = 10;
-  int pyramid_levels = 3;
+  // 0: by image size — 3 from 480 px wide, else 1 (ORB's 31 px patches and 19 px borders
+  // leave too little of a small image's coarse levels; on the 320×240 simulator frames
+  // one level drifts less than half as much as three).
+  int pyramid_levels = 0;
+  int levels_for(int image_width) const { return pyramid_levels > 0 ? pyramid_levels : image_width >= 480 ? 3 : 1; }
   double stereo_max_row_error_px = 2.0;  // epipolar check on rectified rows
   double stereo_min_disparity_px = 0.5;  // farthest point: f·b / d
   double stereo_max_disparity_px = 120;  // nearest point

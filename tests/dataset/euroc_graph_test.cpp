@@ -1,0 +1,48 @@
+// launch/euroc_vio.yaml as a user runs it: the EuRoC slice through dataset.euroc and
+// estimator.vislam, evaluated with canopy-eval; and a wrong dataset path named clearly.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "test_support.hpp"
+
+namespace canopy {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const fs::path kSlice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
+
+TEST(EurocGraph, EstimatesTheSliceToAFewMillimetres) {
+  if (!fs::exists(kSlice / "mav0")) GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
+  test::TempDir dir;
+  const std::string mav0 = (kSlice / "mav0").string();
+  const auto run = test::run_canopy(
+      {"run", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "dataset.path=" + mav0, "--set",
+       "dataset.ground_truth=" + (kSlice / "gt_V1_01_easy_vicon2gt_openvins.csv").string(), "--set",
+       "estimator.calibration.euroc=" + mav0, "--set", "recorder.directory=" + dir.path().string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("dataset played to the end"));
+  EXPECT_THAT(run.err, HasSubstr("94 frames"));  // the first one initialises
+  const auto eval = test::run_program(
+      fs::path(CANOPY_BINARY).parent_path().string() + "/canopy-eval",
+      {"ate", "--ref", (dir.path() / "truth.tum").string(), "--est", (dir.path() / "estimate.tum").string(),
+       "--format", "tum", "--json"},
+      {});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const double rmse = std::stod(eval.out.substr(eval.out.find("\"rmse\":") + 7));
+  RecordProperty("ate_rmse_m", std::to_string(rmse));
+  EXPECT_LT(rmse, 0.01);
+}
+
+TEST(EurocGraph, NamesAMissingDataset) {
+  const auto run = test::run_canopy(
+      {"check", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "dataset.path=/nonexistent/mav0"});
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_THAT(run.err, HasSubstr("/nonexistent/mav0: not a folder"));
+}
+
+}  // namespace
+}  // namespace canopy
