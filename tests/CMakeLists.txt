@@ -92,7 +92,9 @@ canopy_add_test(estimator_unit_tests unit SOURCES estimator/reference_estimator_
 canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/so3_test.cpp
   estimator/imu_preintegration_test.cpp
+  estimator/imu_initialisation_test.cpp
   estimator/cost_functions_test.cpp
+  estimator/sliding_window_test.cpp
   estimator/stereo_frontend_test.cpp
   LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
@@ -167,6 +169,11 @@ canopy_add_test(recorder_unit_tests unit SOURCES
 canopy_add_test(forest_mission_tests e2e SOURCES e2e/forest_mission_test.cpp)
 add_dependencies(forest_mission_tests canopy canopy-eval canopy_sim canopy_depth canopy_estimator_reference
                  canopy_submapper canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_recorder)
+canopy_add_test(euroc_recording_tests e2e SOURCES e2e/euroc_recording_test.cpp)
+add_dependencies(euroc_recording_tests canopy canopy-eval canopy_sim canopy_depth canopy_estimator_reference
+                 canopy_estimator_vislam canopy_dataset canopy_submapper canopy_planner canopy_anchor canopy_mpc
+                 canopy_mission canopy_recorder)
+
 # On the wall clock: alone, so that parallel tests do not starve it.
 canopy_add_test(forest_two_process_tests e2e SOURCES e2e/forest_two_process_test.cpp PROPERTIES RUN_SERIAL TRUE)
 add_dependencies(forest_two_process_tests canopy canopy_sim canopy_depth canopy_estimator_reference

@@ -34,6 +34,9 @@ STAGES = [
     ("trajectory_update", "anchor.", "stage 'trajectory update'"),
     ("control", "mpc.", "stage 'control'"),
     ("control", "control.", "stage 'control'"),
+    ("keypoint_detection", "estimator.", "stage 'keypoint detection'"),
+    ("matching", "estimator.", "stage 'matching'"),
+    ("optimisation", "estimator.", "stage 'optimisation'"),
 ]
 
 

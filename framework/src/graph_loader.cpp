@@ -307,8 +307,57 @@ class GraphLoader {
       return;
     }
     for (const auto& item : items) {
+      if (item.IsMap()) {
+        load_include_except(item, path, graph);
+        continue;
+      }
+      if (!item.IsScalar()) {
+        diagnostics_.error(location_of(item, path),
+                           "an include is a file name or {file: F, except: [instances]}");
+        continue;
+      }
       const fs::path included = fs::path(path).parent_path() / item.Scalar();
       load_file(included.string(), graph, /*top_level=*/false, location_of(item, path));
+    }
+  }
+
+  // {file: F, except: [a, b]}: F's components without the named ones, which the including
+  // graph then defines its own way (e.g. another estimator with other parameters).
+  void load_include_except(const YAML::Node& item, const std::string& path, GraphSpec& graph) {
+    std::string file;
+    std::vector<std::pair<std::string, SourceLocation>> excepted;
+    for_each_entry(
+        item, path, "key", [&](const std::string& key, const YAML::Node& key_node, const YAML::Node& v) {
+          if (key == "file" && v.IsScalar()) {
+            file = v.Scalar();
+          } else if (key == "except" && v.IsSequence()) {
+            for (const auto& name : v) excepted.emplace_back(name.Scalar(), location_of(name, path));
+          } else {
+            diagnostics_.error(location_of(key_node, path), "unknown or malformed include key '" + key + "'",
+                               "an include is a file name or {file: F, except: [instances]}");
+          }
+        });
+    if (file.empty()) {
+      diagnostics_.error(location_of(item, path), "include without 'file'", "{file: F, except: [instances]}");
+      return;
+    }
+    const std::size_t before = graph.components.size();
+    load_file((fs::path(path).parent_path() / file).string(), graph, /*top_level=*/false,
+              location_of(item, path));
+    for (const auto& [name, where] : excepted) {
+      const auto it =
+          std::find_if(graph.components.begin() + static_cast<std::ptrdiff_t>(before), graph.components.end(),
+                       [&](const ComponentSpec& c) { return c.name == name; });
+      if (it == graph.components.end()) {
+        std::vector<std::string> names;
+        for (auto c = graph.components.begin() + static_cast<std::ptrdiff_t>(before);
+             c != graph.components.end(); ++c)
+          names.push_back(c->name);
+        diagnostics_.error(where, "except: " + file + " has no instance '" + name + "'",
+                           "its instances: " + join_candidates(name, names));
+        continue;
+      }
+      graph.components.erase(it);
     }
   }
 

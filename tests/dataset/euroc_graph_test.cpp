@@ -16,7 +16,8 @@ using ::testing::HasSubstr;
 const fs::path kSlice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
 
 TEST(EurocGraph, EstimatesTheSliceToAFewMillimetres) {
-  if (!fs::exists(kSlice / "mav0")) GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
+  if (!fs::exists(kSlice / "mav0"))
+    GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
   test::TempDir dir;
   const std::string mav0 = (kSlice / "mav0").string();
   const auto run = test::run_canopy(
@@ -26,11 +27,10 @@ TEST(EurocGraph, EstimatesTheSliceToAFewMillimetres) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.err, HasSubstr("dataset played to the end"));
   EXPECT_THAT(run.err, HasSubstr("94 frames"));  // the first one initialises
-  const auto eval = test::run_program(
-      fs::path(CANOPY_BINARY).parent_path().string() + "/canopy-eval",
-      {"ate", "--ref", (dir.path() / "truth.tum").string(), "--est", (dir.path() / "estimate.tum").string(),
-       "--format", "tum", "--json"},
-      {});
+  const auto eval = test::run_program(fs::path(CANOPY_BINARY).parent_path().string() + "/canopy-eval",
+                                      {"ate", "--ref", (dir.path() / "truth.tum").string(), "--est",
+                                       (dir.path() / "estimate.tum").string(), "--format", "tum", "--json"},
+                                      {});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   const double rmse = std::stod(eval.out.substr(eval.out.find("\"rmse\":") + 7));
   RecordProperty("ate_rmse_m", std::to_string(rmse));

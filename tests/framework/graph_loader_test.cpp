@@ -114,6 +114,23 @@ TEST(LoadGraph, IncludesMergeComponentsButNotSettings) {
       HasSubstr("settings.yaml:1:1: error: 'clock' is a graph setting, not allowed in an included file"));
 }
 
+TEST(LoadGraph, IncludeExceptLeavesOutNamedInstancesForTheIncluderToDefine) {
+  test::TempDir dir;
+  dir.write("part.yaml", "components:\n  a: {type: x}\n  b: {type: y}\n");
+  const std::string path =
+      dir.write("ok.yaml", "include: [{file: part.yaml, except: [a]}]\ncomponents:\n  a: {type: z}\n");
+  const auto graph = load_graph(path);
+  ASSERT_EQ(graph.components.size(), 2u);
+  EXPECT_EQ(graph.components[0].name, "b");
+  EXPECT_EQ(graph.components[1].type, "z");
+  EXPECT_THAT(
+      load_errors(dir, "include: [{file: part.yaml, except: [c]}]\n"),
+      HasSubstr("graph.yaml:1:38: error: except: part.yaml has no instance 'c'\n    its instances: "));
+  EXPECT_THAT(load_errors(dir, "include: [{except: [a]}]\n"), HasSubstr("error: include without 'file'"));
+  EXPECT_THAT(load_errors(dir, "include: [{file: part.yaml, only: [a]}]\n"),
+              HasSubstr("error: unknown or malformed include key 'only'"));
+}
+
 TEST(LoadGraph, MissingIncludeAndParamsFile) {
   test::TempDir dir;
   const auto errors =

@@ -83,6 +83,15 @@ class VislamComponent final : public Component {
                   "files ('' = use camera.T_SC and imu.*)");
     const auto T_SC = ctx.param("camera.T_SC", std::vector<double>{},
                                 "camera 1 in S, 4×4 row by row ([] = the simulator's camera)");
+    const auto start = ctx.param("initial_position", std::vector<double>{0, 0, 0},
+                                 "the first state's position in W [m] (VIO cannot observe it: e.g. the "
+                                 "simulator's start)");
+    if (start.size() != 3 || !std::isfinite(start[0]) || !std::isfinite(start[1]) ||
+        !std::isfinite(start[2])) {
+      throw std::invalid_argument("parameter initial_position needs 3 finite numbers (x, y, z), got " +
+                                  std::to_string(start.size()));
+    }
+    o.initial_position = Eigen::Vector3d(start[0], start[1], start[2]);
     o.imu.gyro_noise_density =
         ctx.param("imu.gyro_noise_density", o.imu.gyro_noise_density, "[rad/s/√Hz]", Bounds::range(1e-9, 1));
     o.imu.gyro_random_walk =
@@ -104,14 +113,16 @@ class VislamComponent final : public Component {
     o.frontend.fast_threshold =
         static_cast<int>(ctx.param<std::int64_t>("frontend.fast_threshold", o.frontend.fast_threshold,
                                                  "FAST corner threshold", Bounds::range(1, 255)));
-    o.frontend.pyramid_levels = static_cast<int>(ctx.param<std::int64_t>(
-        "frontend.pyramid_levels", o.frontend.pyramid_levels,
-        "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
+    o.frontend.pyramid_levels = static_cast<int>(
+        ctx.param<std::int64_t>("frontend.pyramid_levels", o.frontend.pyramid_levels,
+                                "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
     o.max_iterations =
         static_cast<int>(ctx.param<std::int64_t>("optimisation.max_iterations", o.max_iterations,
                                                  "Ceres iterations per frame", Bounds::range(1, 100)));
-    o.max_optimisation_time_s = ctx.param("optimisation.max_time_s", o.max_optimisation_time_s,
-                                          "time budget of one optimisation [s]", Bounds::range(0.001, 10));
+    o.max_optimisation_time_s =
+        ctx.param("optimisation.max_time_s", o.max_optimisation_time_s,
+                  "wall-clock budget of one optimisation [s] (0: iterations only, repeatable in lockstep)",
+                  Bounds::range(0, 10));
     if (!euroc.empty()) {
       if (!T_SC.empty()) {
         throw std::invalid_argument("set either calibration.euroc or camera.T_SC, not both");
@@ -147,10 +158,11 @@ class VislamComponent final : public Component {
     const VioCounters& c = vio_->counters();
     ctx_->log().info(
         c.frames, " frames, ", c.keyframes, " keyframes, ", c.lost_frames, " lost, ", c.recoveries,
-        " recoveries; IMU: ", c.imu_samples, " samples, ", c.imu_non_finite, " non-finite, ",
-        c.imu_out_of_order, " out of order, ", c.imu_gaps, " gaps; frames: ", c.frames_out_of_order,
-        " out of order, ", c.frames_before_initialisation, " before initialisation, ", frames_rejected_,
-        " rejected, ", frames_superseded_, " superseded", c.moving_initialisation ? "; moving start" : "");
+        " recoveries, ", c.rejected_consensus, " RANSAC poses overruled by the IMU; IMU: ", c.imu_samples,
+        " samples, ", c.imu_non_finite, " non-finite, ", c.imu_out_of_order, " out of order, ", c.imu_gaps,
+        " gaps; frames: ", c.frames_out_of_order, " out of order, ", c.frames_before_initialisation,
+        " before initialisation, ", frames_rejected_, " rejected, ", frames_superseded_, " superseded",
+        c.moving_initialisation ? "; moving start" : "");
   }
 
  private:

@@ -44,8 +44,13 @@ InitialState initialise_from_imu(const std::vector<ImuMeasurement>& samples, std
   }
   state.ok = true;
   state.static_start = gyro_std < options.static_gyro_std && accel_std < options.static_accel_std;
-  // At rest the accelerometer reads +g along W's z, seen in S: rotate it onto z.
-  state.R_WS = Eigen::Quaterniond::FromTwoVectors(accel_mean, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // At rest the accelerometer reads +g along W's z, seen in S: roll and pitch rotate it
+  // onto z; yaw (unobservable) is 0, so W's x is the body's initial heading.
+  const Eigen::Vector3d a = accel_mean.normalized();
+  const double roll = std::atan2(a.y(), a.z()), pitch = std::atan2(-a.x(), std::hypot(a.y(), a.z()));
+  state.R_WS =
+      (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   if (state.static_start) state.gyro_bias = gyro_mean;
   return state;
 }

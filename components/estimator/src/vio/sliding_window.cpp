@@ -139,7 +139,7 @@ WindowOptimisationResult optimise_window(Window& window, const WindowOptimisatio
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_SCHUR;
   options.max_num_iterations = o.max_iterations;
-  options.max_solver_time_in_seconds = o.max_time_s;
+  if (o.max_time_s > 0) options.max_solver_time_in_seconds = o.max_time_s;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;

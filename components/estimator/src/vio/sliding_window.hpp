@@ -66,7 +66,7 @@ struct WindowOptimisationOptions {
   double accel_bias_prior_sigma = 1e-2;  // [m/s²]
   double gauge_roll_pitch_sigma = 0.02;  // [rad]
   int max_iterations = 6;
-  double max_time_s = 0.04;
+  double max_time_s = 0.04;  // 0: iterations only (repeatable)
 };
 
 struct WindowOptimisationResult {

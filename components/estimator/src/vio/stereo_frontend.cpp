@@ -50,7 +50,8 @@ bool FrontendOptions::IsValid(std::string* error) const {
   if (grid_cols < 1 || grid_rows < 1) return fail("grid_cols and grid_rows must be >= 1");
   if (max_keypoints < grid_cols * grid_rows) return fail("max_keypoints must be at least one per grid cell");
   if (fast_threshold < 1 || fast_threshold > 255) return fail("fast_threshold must be in [1, 255]");
-  if (pyramid_levels < 0 || pyramid_levels > 8) return fail("pyramid_levels must be in [0 (by image size), 8]");
+  if (pyramid_levels < 0 || pyramid_levels > 8)
+    return fail("pyramid_levels must be in [0 (by image size), 8]");
   if (!(stereo_max_row_error_px > 0)) return fail("stereo_max_row_error_px must be > 0");
   if (!(stereo_min_disparity_px > 0 && stereo_max_disparity_px > stereo_min_disparity_px)) {
     return fail("stereo disparities must satisfy 0 < min < max");
@@ -67,8 +68,8 @@ struct StereoFrontend::Detector {
 StereoFrontend::StereoFrontend(const FrontendOptions& options, const StereoCamera& camera)
     : options_(options), camera_(camera), detector_(std::make_unique<Detector>()) {
   // More candidates than kept: the buckets then choose the strongest of each cell.
-  detector_->orb = cv::ORB::create(options.max_keypoints * 4, 1.2f, options.levels_for(camera.width), 19, 0, 2,
-                                   cv::ORB::FAST_SCORE, 31, options.fast_threshold);
+  detector_->orb = cv::ORB::create(options.max_keypoints * 4, 1.2f, options.levels_for(camera.width), 19, 0,
+                                   2, cv::ORB::FAST_SCORE, 31, options.fast_threshold);
 }
 
 StereoFrontend::~StereoFrontend() = default;

@@ -25,6 +25,7 @@ bool VioOptions::IsValid(std::string* error) const {
   if (!frontend.IsValid(&why)) return fail("frontend: " + why);
   if (!initialisation.IsValid(&why)) return fail("initialisation: " + why);
   if (!(gravity_mps2 > 0)) return fail("gravity must be > 0");
+  if (!initial_position.allFinite()) return fail("initial_position must be finite");
   if (keyframes < 2) return fail("keyframes must be >= 2");
   if (imu_frames < 2) return fail("imu_frames must be >= 2");
   if (!(keyframe_overlap > 0 && keyframe_overlap < 1)) return fail("keyframe_overlap must be in (0, 1)");
@@ -188,6 +189,7 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
     }
     counters_.moving_initialisation = !init.static_start;
     T_WS_predicted.linear() = init.R_WS;
+    T_WS_predicted.translation() = options_.initial_position;
     state.speed_bias[3] = init.gyro_bias.x();
     state.speed_bias[4] = init.gyro_bias.y();
     state.speed_bias[5] = init.gyro_bias.z();
@@ -257,6 +259,7 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
     cv::Mat rvec = (cv::Mat_<double>(3, 1) << r.x(), r.y(), r.z());
     cv::Mat tvec = (cv::Mat_<double>(3, 1) << t.x(), t.y(), t.z());
     std::vector<int> inlier_indices;
+    cv::theRNG().state = 0x5eed0000 + counters_.frames;  // RANSAC's samples: repeatable runs
     const bool ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, true, 100,
                                        static_cast<float>(options_.ransac_threshold_px), 0.99, inlier_indices,
                                        cv::SOLVEPNP_ITERATIVE);
@@ -267,15 +270,23 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
       T_CW.linear() = exp_so3(rv);
       T_CW.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
       const Eigen::Isometry3d T_WS_pnp = T_CW.inverse() * options_.T_SC.inverse();
-      // Far from where the IMU says the frame is, the consensus is a wrong one
-      // (repeated bark texture): better no visual update than a wrong one.
+      // Far from where the IMU says the frame is, the consensus is a wrong one (repeated
+      // bark texture): the matches the prediction itself explains are kept instead.
       const Eigen::Isometry3d disagreement = T_WS_predicted.inverse() * T_WS_pnp;
       if (disagreement.translation().norm() > options_.max_prediction_disagreement_m ||
           Eigen::AngleAxisd(disagreement.linear()).angle() > options_.max_prediction_disagreement_rad) {
-        inliers.clear();
         ++counters_.rejected_consensus;
+        inliers.clear();
       } else if (static_cast<int>(inliers.size()) >= options_.min_tracked) {
         T_WS_initial = T_WS_pnp;
+      }
+    }
+    if (inliers.empty()) {
+      for (const auto& [lid, k] : pairs) {
+        const Eigen::Vector3d p_C = T_CW_predicted * m.window.landmarks.at(lid).position();
+        if (p_C.z() > 0.1 && (camera.project(p_C) - keypoints[k].uv).norm() < options_.ransac_threshold_px) {
+          inliers.emplace_back(lid, k);
+        }
       }
     }
   }

@@ -24,7 +24,7 @@ struct InitialState {
   bool ok = false;
   bool static_start = false;
   std::string reason;                                  // why it failed
-  Eigen::Matrix3d R_WS = Eigen::Matrix3d::Identity();  // yaw arbitrary (unobservable)
+  Eigen::Matrix3d R_WS = Eigen::Matrix3d::Identity();  // yaw 0: W's x is the initial heading
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
 };
 

@@ -48,7 +48,9 @@ struct FrontendOptions {
   // leave too little of a small image's coarse levels; on the 320×240 simulator frames
   // one level drifts less than half as much as three).
   int pyramid_levels = 0;
-  int levels_for(int image_width) const { return pyramid_levels > 0 ? pyramid_levels : image_width >= 480 ? 3 : 1; }
+  int levels_for(int image_width) const {
+    return pyramid_levels > 0 ? pyramid_levels : image_width >= 480 ? 3 : 1;
+  }
   double stereo_max_row_error_px = 2.0;  // epipolar check on rectified rows
   double stereo_min_disparity_px = 0.5;  // farthest point: f·b / d
   double stereo_max_disparity_px = 120;  // nearest point

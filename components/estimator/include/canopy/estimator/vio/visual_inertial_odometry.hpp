@@ -34,6 +34,8 @@ struct VioOptions {
   FrontendOptions frontend;
   InitialisationOptions initialisation;
   double gravity_mps2 = 9.81;
+  // Where the first state is in W (VIO cannot observe it; e.g. the take-off point's height).
+  Eigen::Vector3d initial_position = Eigen::Vector3d::Zero();
   int keyframes = 5;              // M (OKVIS2 EuRoC default)
   int imu_frames = 3;             // T
   double max_imu_factor_s = 5.0;  // longer gaps between window states get no IMU error
@@ -54,7 +56,7 @@ struct VioOptions {
   double gyro_bias_prior_sigma = 2e-4;   // [rad/s]
   double accel_bias_prior_sigma = 1e-2;  // [m/s²]
   int max_iterations = 6;
-  double max_optimisation_time_s = 0.04;
+  double max_optimisation_time_s = 0.04;  // wall-clock budget; 0: iterations only (repeatable runs)
   bool IsValid(std::string* error) const;
 };
 
