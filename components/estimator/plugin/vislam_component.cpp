@@ -135,6 +135,8 @@ class VislamComponent final : public Component {
       o.T_SC = transform_from_rows(T_SC.empty() ? kSimulatorT_SC : T_SC);
     }
 
+    std::string error;
+    if (!o.SettingsValid(&error)) throw std::invalid_argument("estimator settings: " + error);
     odometry_ =
         ctx.publisher<nav_msgs::msg::Odometry>("odometry", "latest estimate propagated to each IMU sample");
     update_ = ctx.publisher<canopy_msgs::msg::EstimatorUpdate>("update",
@@ -214,7 +216,7 @@ class VislamComponent final : public Component {
                        static_cast<int>(frame.left().height())};
     std::string error;
     if (!options_.IsValid(&error)) {
-      reject("stereo frame's calibration (left_info.p, right_info.p) or parameters: " + error);
+      reject("stereo frame's calibration (left_info.p, right_info.p): " + error);
       return false;
     }
     vio_ = std::make_unique<VisualInertialOdometry>(options_);

@@ -15,12 +15,20 @@
 namespace canopy::estimator::vio {
 
 bool VioOptions::IsValid(std::string* error) const {
+  std::string why;
+  if (!camera.IsValid(&why)) {
+    if (error) *error = "camera: " + why;
+    return false;
+  }
+  return SettingsValid(error);
+}
+
+bool VioOptions::SettingsValid(std::string* error) const {
   auto fail = [&](const std::string& what) {
     if (error) *error = what;
     return false;
   };
   std::string why;
-  if (!camera.IsValid(&why)) return fail("camera: " + why);
   if (!imu.IsValid(&why)) return fail("imu: " + why);
   if (!frontend.IsValid(&why)) return fail("frontend: " + why);
   if (!initialisation.IsValid(&why)) return fail("initialisation: " + why);
@@ -39,8 +47,9 @@ bool VioOptions::IsValid(std::string* error) const {
   if (!(reprojection_sigma_px > 0)) return fail("reprojection_sigma_px must be > 0");
   if (!(gyro_bias_prior_sigma > 0 && accel_bias_prior_sigma > 0))
     return fail("bias prior sigmas must be > 0");
-  if (max_iterations < 1 || !(max_optimisation_time_s > 0))
-    return fail("the optimisation needs iterations and time");
+  if (max_iterations < 1 || !(max_optimisation_time_s >= 0)) {
+    return fail("the optimisation needs max_iterations >= 1 and max_optimisation_time_s >= 0 (0: no time limit)");
+  }
   if (!(max_imu_factor_s > 0)) return fail("max_imu_factor_s must be > 0");
   if (!(max_prediction_disagreement_m > 0 && max_prediction_disagreement_rad > 0)) {
     return fail("max_prediction_disagreement_m and _rad must be > 0");
@@ -94,8 +103,7 @@ struct VisualInertialOdometry::Impl {
   std::optional<VioState> propagation;
 
   ImuPreintegration preintegrate(std::int64_t t0, std::int64_t t1, const Eigen::Vector3d& bg,
-                                 const Eigen::Vector3d& ba, const ImuNoiseParameters& noise,
-                                 VioCounters& counters) const {
+                                 const Eigen::Vector3d& ba, const ImuNoiseParameters& noise) const {
     ImuPreintegration pre(bg, ba, noise);
     if (imu.empty() || t1 <= t0) return pre;
     // The sample in force at t0: the last one at or before it (or the first one).
@@ -106,7 +114,6 @@ struct VisualInertialOdometry::Impl {
       const bool has_next = i + 1 < imu.size();
       const std::int64_t end = has_next ? std::min(t1, imu[i + 1].stamp_ns) : t1;
       if (end > now) {
-        if (end - now > kImuGapNs) ++counters.imu_gaps;
         // Between two samples their mean; past the newest, the newest held.
         const Eigen::Vector3d w = has_next ? 0.5 * (imu[i].angular_velocity + imu[i + 1].angular_velocity)
                                            : imu[i].angular_velocity;
@@ -136,6 +143,7 @@ bool VisualInertialOdometry::add_imu(const ImuMeasurement& sample) {
     ++counters_.imu_out_of_order;
     return false;
   }
+  if (!impl_->imu.empty() && sample.stamp_ns - impl_->imu.back().stamp_ns > kImuGapNs) ++counters_.imu_gaps;
   ++counters_.imu_samples;
   impl_->imu.push_back(sample);
   // Keep what the next frame's preintegration and a late initialisation need.
@@ -148,7 +156,7 @@ bool VisualInertialOdometry::add_imu(const ImuMeasurement& sample) {
   if (impl_->propagation && sample.stamp_ns > impl_->propagation->stamp_ns) {
     VioState& p = *impl_->propagation;
     const ImuPreintegration step =
-        impl_->preintegrate(p.stamp_ns, sample.stamp_ns, p.gyro_bias, p.accel_bias, options_.imu, counters_);
+        impl_->preintegrate(p.stamp_ns, sample.stamp_ns, p.gyro_bias, p.accel_bias, options_.imu);
     const NavState end = predict({p.T_WS.linear(), p.T_WS.translation(), p.velocity_W}, step,
                                  impl_->window_options.gravity_W, p.gyro_bias, p.accel_bias);
     p.T_WS.linear() = end.R_WS;
@@ -196,7 +204,7 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
   } else {
     const WindowState& previous = m.window.states.rbegin()->second;
     pre = m.preintegrate(previous.stamp_ns, stamp_ns, previous.gyro_bias(), previous.accel_bias(),
-                         options_.imu, counters_);
+                         options_.imu);
     const Eigen::Isometry3d T = previous.T_WS();
     const NavState predicted =
         predict({T.linear(), T.translation(), previous.velocity()}, *pre, m.window_options.gravity_W,
@@ -371,7 +379,7 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
         if (next->second.stamp_ns - before.stamp_ns <= options_.max_imu_factor_s * 1e9) {
           next->second.from_previous =
               m.preintegrate(before.stamp_ns, next->second.stamp_ns, before.gyro_bias(), before.accel_bias(),
-                             options_.imu, counters_);
+                             options_.imu);
         } else {
           next->second.from_previous.reset();  // hovering without keyframes: too long to linearise
         }
@@ -427,7 +435,7 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
     if (s.stamp_ns <= m.propagation->stamp_ns) continue;
     const ImuPreintegration step =
         m.preintegrate(m.propagation->stamp_ns, s.stamp_ns, m.propagation->gyro_bias,
-                       m.propagation->accel_bias, options_.imu, counters_);
+                       m.propagation->accel_bias, options_.imu);
     const NavState end =
         predict({m.propagation->T_WS.linear(), m.propagation->T_WS.translation(), m.propagation->velocity_W},
                 step, m.window_options.gravity_W, m.propagation->gyro_bias, m.propagation->accel_bias);

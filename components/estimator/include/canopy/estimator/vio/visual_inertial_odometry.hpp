@@ -58,6 +58,7 @@ struct VioOptions {
   int max_iterations = 6;
   double max_optimisation_time_s = 0.04;  // wall-clock budget; 0: iterations only (repeatable runs)
   bool IsValid(std::string* error) const;
+  bool SettingsValid(std::string* error) const;  // all but the camera (known from the first frame)
 };
 
 enum class TrackingStatus { kInitialising = 0, kTracking = 1, kLost = 2 };
