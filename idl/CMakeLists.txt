@@ -53,6 +53,7 @@ add_library(canopy_msgs SHARED
   ${generated_sources}
   ${gen}/catalog_registry.cpp
   src/image_view.cpp
+  src/stereo_frame.cpp
   src/type_support.cpp)
 add_library(canopy::msgs ALIAS canopy_msgs)
 target_include_directories(canopy_msgs

@@ -17,39 +17,9 @@
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
+#include "canopy/msgs/stereo_frame.hpp"
 
 namespace canopy::dataset {
-
-namespace {
-
-sensor_msgs::msg::CameraInfo camera_info(const RectifiedStereo& r, double tx, Time stamp, const char* frame) {
-  sensor_msgs::msg::CameraInfo info;
-  info.header().stamp(msgs::to_msg(stamp));
-  info.header().frame_id(frame);
-  info.width(static_cast<std::uint32_t>(r.width));
-  info.height(static_cast<std::uint32_t>(r.height));
-  info.distortion_model("plumb_bob");
-  info.d(std::vector<double>(5, 0.0));  // rectified
-  info.k({r.fx, 0, r.cx, 0, r.fy, r.cy, 0, 0, 1});
-  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
-  info.p({r.fx, 0, r.cx, tx, 0, r.fy, r.cy, 0, 0, 0, 1, 0});
-  return info;
-}
-
-sensor_msgs::msg::Image mono8(std::vector<std::uint8_t> pixels, int width, int height, Time stamp,
-                              const char* frame) {
-  sensor_msgs::msg::Image image;
-  image.header().stamp(msgs::to_msg(stamp));
-  image.header().frame_id(frame);
-  image.width(static_cast<std::uint32_t>(width));
-  image.height(static_cast<std::uint32_t>(height));
-  image.encoding("mono8");
-  image.step(static_cast<std::uint32_t>(width));
-  image.data(std::move(pixels));
-  return image;
-}
-
-}  // namespace
 
 class EurocDatasetComponent final : public Component {
  public:
@@ -186,13 +156,8 @@ class EurocDatasetComponent final : public Component {
     }
     std::vector<std::uint8_t> left(raw_left.size()), right(raw_right.size());
     rectifier_->rectify(raw_left.data(), raw_right.data(), left.data(), right.data());
-    canopy_msgs::msg::StereoFrame m;
-    m.header().stamp(msgs::to_msg(stamp));
-    m.header().frame_id("C1");
-    m.left(mono8(std::move(left), r.width, r.height, stamp, "C1"));
-    m.right(mono8(std::move(right), r.width, r.height, stamp, "C2"));
-    m.left_info(camera_info(r, 0.0, stamp, "C1"));
-    m.right_info(camera_info(r, -r.fx * r.baseline_m, stamp, "C2"));
+    auto m = msgs::stereo_frame(std::move(left), std::move(right),
+                                {r.width, r.height, r.fx, r.fy, r.cx, r.cy, r.baseline_m}, stamp);
     stereo_.publish(std::move(m));
   }
 

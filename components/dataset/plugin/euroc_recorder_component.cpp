@@ -11,40 +11,17 @@
 
 #include "canopy/component.hpp"
 #include "canopy/dataset/euroc_writer.hpp"
+#include "canopy/dataset/rigid_transform.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/image_view.hpp"
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
+#include "canopy/msgs/stereo_frame.hpp"
+#include "canopy/sim/stereo_camera.hpp"
 
 namespace canopy::dataset {
-
-namespace {
-
-const std::vector<double> kSimulatorT_SC = {0, 0, 1, 0.10, -1, 0, 0, 0.0475, 0, -1, 0, 0, 0, 0, 0, 1};
-
-Eigen::Isometry3d rigid_transform(const std::vector<double>& v) {
-  if (v.size() != 16) {
-    throw std::invalid_argument("parameter camera.T_SC needs 16 numbers (a 4×4 matrix, row by row), got " +
-                                std::to_string(v.size()));
-  }
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(4 * r + c)];
-  }
-  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-  if (!m.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
-      R.determinant() < 0) {
-    throw std::invalid_argument("parameter camera.T_SC is not a rigid transform");
-  }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = m.topRightCorner<3, 1>();
-  return T;
-}
-
-}  // namespace
 
 class EurocRecorderComponent final : public Component {
  public:
@@ -53,7 +30,9 @@ class EurocRecorderComponent final : public Component {
     directory_ = ctx.param("directory", "", "folder to write mav0/ into (created when missing); required");
     if (directory_.empty())
       throw std::invalid_argument("parameter directory is required: where to write mav0/");
-    T_SC_ = rigid_transform(ctx.param("camera.T_SC", kSimulatorT_SC, "camera 1 in S, 4×4 row by row"));
+    const auto T_SC = ctx.param("camera.T_SC", std::vector<double>{},
+                                "camera 1 in S, 4×4 row by row ([] = the simulator's camera)");
+    T_SC_ = T_SC.empty() ? sim::StereoRig::default_T_SC1() : rigid_transform_from_rows(T_SC, "camera.T_SC");
     camera_rate_hz_ =
         ctx.param("camera.rate_hz", 15.0, "frame rate written to sensor.yaml [Hz]", Bounds::range(0.1, 1000));
     ImuCalibration& imu = imu_;
@@ -117,20 +96,10 @@ class EurocRecorderComponent final : public Component {
   }
 
   void open(const canopy_msgs::msg::StereoFrame& f) {
-    const auto& pl = f.left_info().p();
-    const auto& pr = f.right_info().p();
-    camera_ = {static_cast<int>(f.left().width()),
-               static_cast<int>(f.left().height()),
-               pl[0],
-               pl[5],
-               pl[2],
-               pl[6],
-               pr[0] > 0 ? -pr[3] / pr[0] : 0.0,
-               T_SC_};
-    if (!(camera_.fx > 0 && camera_.fy > 0 && camera_.baseline_m > 0)) {
-      throw std::invalid_argument(
-          "the frame's CameraInfo has no rectified intrinsics and baseline (P matrices)");
-    }
+    std::string error;
+    const msgs::RectifiedPinhole c = msgs::rectified_pinhole(f, &error);
+    if (!error.empty()) throw std::invalid_argument(error);
+    camera_ = {c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.baseline_m, T_SC_};
     writer_ = std::make_unique<EurocWriter>(directory_, EurocRecording{camera_, camera_rate_hz_, imu_});
     for (const auto& s : pending_imu_)
       writer_->write_imu(s.stamp_ns, s.angular_velocity, s.linear_acceleration);

@@ -17,6 +17,7 @@
 
 #include "canopy/component.hpp"
 #include "canopy/dataset/euroc.hpp"
+#include "canopy/dataset/rigid_transform.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
@@ -25,36 +26,14 @@
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
+#include "canopy/msgs/stereo_frame.hpp"
+#include "canopy/sim/stereo_camera.hpp"
 
 namespace canopy::estimator {
 
 namespace {
 
 using namespace canopy::estimator::vio;
-
-// The simulator's camera 1: looking along body x, 10 cm ahead, 4.75 cm left.
-const std::vector<double> kSimulatorT_SC = {0, 0, 1, 0.10, -1, 0, 0, 0.0475, 0, -1, 0, 0, 0, 0, 0, 1};
-
-Eigen::Isometry3d transform_from_rows(const std::vector<double>& v) {
-  if (v.size() != 16) {
-    throw std::invalid_argument("parameter camera.T_SC needs 16 numbers (a 4×4 matrix, row by row), got " +
-                                std::to_string(v.size()));
-  }
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(4 * r + c)];
-  }
-  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-  if (!m.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
-      R.determinant() < 0 || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-12) {
-    throw std::invalid_argument(
-        "parameter camera.T_SC is not a rigid transform (rotation, translation; last row 0 0 0 1)");
-  }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = m.topRightCorner<3, 1>();
-  return T;
-}
 
 canopy_msgs::msg::StateEstimate state_message(const VioState& s) {
   canopy_msgs::msg::StateEstimate m;
@@ -132,7 +111,8 @@ class VislamComponent final : public Component {
       o.imu = {calibration.imu.gyro_noise_density, calibration.imu.gyro_random_walk,
                calibration.imu.accel_noise_density, calibration.imu.accel_random_walk};
     } else {
-      o.T_SC = transform_from_rows(T_SC.empty() ? kSimulatorT_SC : T_SC);
+      o.T_SC = T_SC.empty() ? sim::StereoRig::default_T_SC1()
+                            : dataset::rigid_transform_from_rows(T_SC, "camera.T_SC");
     }
 
     std::string error;
@@ -205,18 +185,12 @@ class VislamComponent final : public Component {
   }
 
   bool create_estimator(const canopy_msgs::msg::StereoFrame& frame) {
-    const auto& p_left = frame.left_info().p();
-    const auto& p_right = frame.right_info().p();
-    options_.camera = {p_left[0],
-                       p_left[5],
-                       p_left[2],
-                       p_left[6],
-                       p_right[0] > 0 ? -p_right[3] / p_right[0] : 0.0,
-                       static_cast<int>(frame.left().width()),
-                       static_cast<int>(frame.left().height())};
     std::string error;
-    if (!options_.IsValid(&error)) {
-      reject("stereo frame's calibration (left_info.p, right_info.p): " + error);
+    const msgs::RectifiedPinhole c = msgs::rectified_pinhole(frame, &error);
+    options_.camera = {c.fx, c.fy, c.cx, c.cy, c.baseline_m, c.width, c.height};
+    if (error.empty() && !options_.IsValid(&error)) error = "stereo frame's camera: " + error;
+    if (!error.empty()) {
+      reject(error);
       return false;
     }
     vio_ = std::make_unique<VisualInertialOdometry>(options_);

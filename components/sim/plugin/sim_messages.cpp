@@ -4,6 +4,7 @@
 
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/stamp.hpp"
+#include "canopy/msgs/stereo_frame.hpp"
 
 namespace canopy::sim {
 
@@ -14,31 +15,6 @@ std_msgs::msg::Header header(Time stamp, const char* frame) {
   h.stamp(msgs::to_msg(stamp));
   h.frame_id(frame);
   return h;
-}
-
-sensor_msgs::msg::Image mono_image(std::vector<std::uint8_t> pixels, const PinholeCamera& camera, Time stamp,
-                                   const char* frame) {
-  sensor_msgs::msg::Image image;
-  image.header(header(stamp, frame));
-  image.width(static_cast<std::uint32_t>(camera.width));
-  image.height(static_cast<std::uint32_t>(camera.height));
-  image.encoding("mono8");
-  image.step(static_cast<std::uint32_t>(camera.width));
-  image.data(std::move(pixels));
-  return image;
-}
-
-sensor_msgs::msg::CameraInfo camera_info(const PinholeCamera& c, double tx, Time stamp, const char* frame) {
-  sensor_msgs::msg::CameraInfo info;
-  info.header(header(stamp, frame));
-  info.width(static_cast<std::uint32_t>(c.width));
-  info.height(static_cast<std::uint32_t>(c.height));
-  info.distortion_model("plumb_bob");
-  info.d(std::vector<double>(5, 0.0));  // rectified
-  info.k({c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1});
-  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
-  info.p({c.fx, 0, c.cx, tx, 0, c.fy, c.cy, 0, 0, 0, 1, 0});
-  return info;
 }
 
 }  // namespace
@@ -128,13 +104,9 @@ sensor_msgs::msg::Image depth_message(const StereoImages& images, const PinholeC
 }
 
 canopy_msgs::msg::StereoFrame stereo_message(StereoImages images, const StereoRig& rig, Time stamp) {
-  canopy_msgs::msg::StereoFrame frame;
-  frame.header(header(stamp, "C1"));
-  frame.left(mono_image(std::move(images.left), rig.camera, stamp, "C1"));
-  frame.right(mono_image(std::move(images.right), rig.camera, stamp, "C2"));
-  frame.left_info(camera_info(rig.camera, 0.0, stamp, "C1"));
-  frame.right_info(camera_info(rig.camera, -rig.camera.fx * rig.baseline_m, stamp, "C2"));
-  return frame;
+  const PinholeCamera& c = rig.camera;
+  return msgs::stereo_frame(std::move(images.left), std::move(images.right),
+                            {c.width, c.height, c.fx, c.fy, c.cx, c.cy, rig.baseline_m}, stamp);
 }
 
 }  // namespace canopy::sim

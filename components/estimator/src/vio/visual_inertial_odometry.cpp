@@ -48,7 +48,8 @@ bool VioOptions::SettingsValid(std::string* error) const {
   if (!(gyro_bias_prior_sigma > 0 && accel_bias_prior_sigma > 0))
     return fail("bias prior sigmas must be > 0");
   if (max_iterations < 1 || !(max_optimisation_time_s >= 0)) {
-    return fail("the optimisation needs max_iterations >= 1 and max_optimisation_time_s >= 0 (0: no time limit)");
+    return fail(
+        "the optimisation needs max_iterations >= 1 and max_optimisation_time_s >= 0 (0: no time limit)");
   }
   if (!(max_imu_factor_s > 0)) return fail("max_imu_factor_s must be > 0");
   if (!(max_prediction_disagreement_m > 0 && max_prediction_disagreement_rad > 0)) {
@@ -377,9 +378,8 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
       } else {
         const WindowState& before = std::prev(it)->second;
         if (next->second.stamp_ns - before.stamp_ns <= options_.max_imu_factor_s * 1e9) {
-          next->second.from_previous =
-              m.preintegrate(before.stamp_ns, next->second.stamp_ns, before.gyro_bias(), before.accel_bias(),
-                             options_.imu);
+          next->second.from_previous = m.preintegrate(before.stamp_ns, next->second.stamp_ns,
+                                                      before.gyro_bias(), before.accel_bias(), options_.imu);
         } else {
           next->second.from_previous.reset();  // hovering without keyframes: too long to linearise
         }
