@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "test_support.hpp"
@@ -35,6 +36,33 @@ TEST(EurocGraph, EstimatesTheSliceToAFewMillimetres) {
   const double rmse = std::stod(eval.out.substr(eval.out.find("\"rmse\":") + 7));
   RecordProperty("ate_rmse_m", std::to_string(rmse));
   EXPECT_LT(rmse, 0.01);
+}
+
+// On the wall clock the slice takes its own 5.7 s, and the estimate is the same.
+TEST(EurocGraph, PlaysInRealTimeOnTheWallClock) {
+  if (!fs::exists(kSlice / "mav0"))
+    GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
+  test::TempDir dir;
+  const std::string mav0 = (kSlice / "mav0").string();
+  const std::string graph = dir.write(
+      "realtime.yaml",
+      "graph: euroc_realtime\nclock: system\nexecutor: threaded\ncomponents:\n"
+      "  dataset:\n    type: dataset.euroc\n    params: {path: " +
+          mav0 +
+          "}\n"
+          "    outputs: {stereo: /cam/stereo, imu: /imu}\n"
+          "  estimator:\n    type: estimator.vislam\n    params: {calibration.euroc: " +
+          mav0 +
+          "}\n"
+          "    inputs: {stereo: /cam/stereo, imu: /imu}\n    outputs: {odometry: /estimator/odometry}\n");
+  const auto start = std::chrono::steady_clock::now();
+  const auto run = test::run_canopy({"run", graph});
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("dataset played to the end"));
+  EXPECT_THAT(run.err, HasSubstr("94 frames, "));
+  EXPECT_THAT(run.err, HasSubstr(" 0 lost"));
+  EXPECT_GT(wall_s, 5.5);  // paced: the slice spans 5.7 s
 }
 
 TEST(EurocGraph, NamesAMissingDataset) {

@@ -1,6 +1,7 @@
 // dataset.euroc — plays an EuRoC ASL folder (mav0/): rectified stereo, IMU and, when the
 //                 folder or a file has it, ground truth. Stamps are graph time: the
-//                 dataset's time minus its first sample's (logged at start).
+//                 dataset's time minus its first sample's (logged at start), plus the
+//                 start time when following the wall clock.
 //   outputs: stereo (canopy_msgs/msg/StereoFrame): rectified mono8 pair, camera 1 = cam0
 //            imu (sensor_msgs/msg/Imu) in S (imu0)
 //            truth (nav_msgs/msg/Odometry): ground truth, pose of S in the ground truth's
@@ -64,6 +65,8 @@ class EurocDatasetComponent final : public Component {
                      origin_ns_, " ns; rectified ", r.width, "×", r.height, ", f ", r.fx, " px, baseline ",
                      r.baseline_m, " m");
     started_at_ = ctx_->now();
+    // Following the graph's clock, playback starts now: stamps are graph time.
+    stamp_offset_ns_ = ctx_->owns_clock() ? 0 : started_at_.ns;
   }
 
  private:
@@ -123,7 +126,7 @@ class EurocDatasetComponent final : public Component {
 
   void publish_imu(const EurocImuSample& s) {
     sensor_msgs::msg::Imu m;
-    m.header().stamp(msgs::to_msg(Time{s.stamp_ns - origin_ns_}));
+    m.header().stamp(msgs::to_msg(Time{s.stamp_ns - origin_ns_ + stamp_offset_ns_}));
     m.header().frame_id("S");
     m.orientation().w(1);
     m.orientation_covariance()[0] = -1;  // ROS: no orientation estimate
@@ -134,7 +137,7 @@ class EurocDatasetComponent final : public Component {
 
   void publish_truth(const EurocGroundTruth& g) {
     nav_msgs::msg::Odometry m;
-    m.header().stamp(msgs::to_msg(Time{g.stamp_ns - origin_ns_}));
+    m.header().stamp(msgs::to_msg(Time{g.stamp_ns - origin_ns_ + stamp_offset_ns_}));
     m.header().frame_id("W_gt");
     m.child_frame_id("S");
     m.pose().pose().position(msgs::to_point(g.position));
@@ -145,7 +148,7 @@ class EurocDatasetComponent final : public Component {
 
   void publish_frame(const EurocFrame& f) {
     const auto& r = rectifier_->rectified();
-    const Time stamp{f.stamp_ns - origin_ns_};
+    const Time stamp{f.stamp_ns - origin_ns_ + stamp_offset_ns_};
     std::vector<std::uint8_t> raw_left, raw_right;
     try {
       raw_left = load_mono8(f.left_path, r.width, r.height);
@@ -165,7 +168,7 @@ class EurocDatasetComponent final : public Component {
   std::string path_, ground_truth_path_;
   EurocSequence sequence_;
   std::unique_ptr<StereoRectifier> rectifier_;
-  std::int64_t origin_ns_ = 0;
+  std::int64_t origin_ns_ = 0, stamp_offset_ns_ = 0;
   Time started_at_{};
   std::size_t next_imu_ = 0, next_frame_ = 0, next_truth_ = 0;
   bool ended_ = false;
