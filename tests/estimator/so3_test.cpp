@@ -20,7 +20,6 @@ TEST(So3, RightJacobianMatchesFiniteDifferences) {
     const Eigen::Vector3d column = log_so3(exp_so3(phi).transpose() * exp_so3(phi + d)) / eps;
     EXPECT_LT((column - right_jacobian(phi).col(axis)).norm(), 1e-6);
   }
-  EXPECT_LT((right_jacobian(phi) * right_jacobian_inverse(phi) - Eigen::Matrix3d::Identity()).norm(), 1e-9);
 }
 
 }  // namespace

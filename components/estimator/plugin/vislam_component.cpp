@@ -143,8 +143,8 @@ class VislamComponent final : public Component {
         " recoveries, ", c.rejected_consensus, " RANSAC poses overruled by the IMU; IMU: ", c.imu_samples,
         " samples, ", c.imu_non_finite, " non-finite, ", c.imu_out_of_order, " out of order, ", c.imu_gaps,
         " gaps; frames: ", c.frames_out_of_order, " out of order, ", c.frames_before_initialisation,
-        " before initialisation, ", frames_rejected_, " rejected, ", frames_superseded_, " superseded",
-        c.moving_initialisation ? "; moving start" : "");
+        " before initialisation, ", c.frames_without_imu, " without IMU, ", frames_rejected_, " rejected, ",
+        frames_superseded_, " superseded", c.moving_initialisation ? "; moving start" : "");
   }
 
  private:

@@ -34,13 +34,4 @@ Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& phi) {
          (angle - std::sin(angle)) / (a2 * angle) * W * W;
 }
 
-Eigen::Matrix3d right_jacobian_inverse(const Eigen::Vector3d& phi) {
-  const double angle = phi.norm();
-  const Eigen::Matrix3d W = hat(phi);
-  if (angle < 1e-5) return Eigen::Matrix3d::Identity() + 0.5 * W;
-  const double a2 = angle * angle;
-  return Eigen::Matrix3d::Identity() + 0.5 * W +
-         (1 / a2 - (1 + std::cos(angle)) / (2 * angle * std::sin(angle))) * W * W;
-}
-
 }  // namespace canopy::estimator::vio

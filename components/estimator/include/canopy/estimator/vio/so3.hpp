@@ -12,6 +12,5 @@ Eigen::Matrix3d exp_so3(const Eigen::Vector3d& phi);
 Eigen::Vector3d log_so3(const Eigen::Matrix3d& R);
 // Jr(φ): Exp(φ + δφ) ≈ Exp(φ) · Exp(Jr(φ) δφ).
 Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& phi);
-Eigen::Matrix3d right_jacobian_inverse(const Eigen::Vector3d& phi);
 
 }  // namespace canopy::estimator::vio
