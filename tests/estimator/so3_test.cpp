@@ -6,7 +6,7 @@ namespace canopy::estimator::vio {
 namespace {
 
 TEST(So3, LogInvertsExp) {
-  for (const Eigen::Vector3d phi :
+  for (const Eigen::Vector3d& phi :
        {Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d(1e-10, 0, 0), Eigen::Vector3d(2.5, 0.5, -1.0)}) {
     EXPECT_LT((log_so3(exp_so3(phi)) - phi).norm(), 1e-9);
   }
