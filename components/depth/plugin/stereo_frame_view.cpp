@@ -1,9 +1,10 @@
 #include "stereo_frame_view.hpp"
 
-#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include "canopy/msgs/stereo_frame.hpp"
 
 namespace canopy::depth {
 
@@ -25,16 +26,10 @@ ImageView8 view_of(const sensor_msgs::msg::Image& image, const char* side) {
 }
 
 StereoCalibration calibration_of(const canopy_msgs::msg::StereoFrame& frame) {
-  StereoCalibration c;
-  c.fx = frame.left_info().p()[0];
-  const double right_fx = frame.right_info().p()[0];
-  c.baseline_m = right_fx > 0 ? -frame.right_info().p()[3] / right_fx : 0.0;
-  if (!(c.fx > 0) || !(c.baseline_m > 0) || !std::isfinite(c.fx) || !std::isfinite(c.baseline_m)) {
-    throw std::invalid_argument(
-        "stereo frame without calibration: left_info.p[0] (fx) = " + std::to_string(c.fx) +
-        ", baseline -right_info.p[3]/p[0] = " + std::to_string(c.baseline_m) + " (both must be > 0)");
-  }
-  return c;
+  std::string error;
+  const msgs::RectifiedPinhole c = msgs::rectified_pinhole(frame, &error);
+  if (!error.empty()) throw std::invalid_argument("stereo frame without calibration: " + error);
+  return {c.fx, c.baseline_m};
 }
 
 sensor_msgs::msg::Image depth_image(const std::vector<float>& depth,

@@ -16,8 +16,8 @@ ImageView8 view_of(const sensor_msgs::msg::Image& image, const char* side);
 struct StereoCalibration {
   double fx = 0, baseline_m = 0;
 };
-// fx from left_info.p[0], baseline from -right_info.p[3] / right_info.p[0]; throws
-// std::invalid_argument when either is missing (≤ 0 or not finite).
+// fx and baseline as msgs::rectified_pinhole reads them; throws std::invalid_argument
+// when the calibration is missing (≤ 0 or not finite).
 StereoCalibration calibration_of(const canopy_msgs::msg::StereoFrame& frame);
 
 // 32FC1 metres of the left camera, with the frame's header.

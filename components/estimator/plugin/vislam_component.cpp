@@ -144,7 +144,7 @@ class VislamComponent final : public Component {
         " samples, ", c.imu_non_finite, " non-finite, ", c.imu_out_of_order, " out of order, ", c.imu_gaps,
         " gaps; frames: ", c.frames_out_of_order, " out of order, ", c.frames_before_initialisation,
         " before initialisation, ", c.frames_without_imu, " without IMU, ", frames_rejected_, " rejected, ",
-        frames_superseded_, " superseded", c.moving_initialisation ? "; moving start" : "");
+        frames_superseded_, " processed before their IMU", c.moving_initialisation ? "; moving start" : "");
   }
 
  private:
