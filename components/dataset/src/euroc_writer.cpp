@@ -64,28 +64,28 @@ std::ofstream open_csv(const std::filesystem::path& path, const char* header) {
 EurocWriter::EurocWriter(const std::string& directory, const EurocRecording& recording)
     : recording_(recording) {
   namespace fs = std::filesystem;
-  const fs::path mav0 = fs::path(directory) / "mav0";
-  mav0_ = mav0.string();
+  const fs::path root = fs::path(directory) / "mav0";
+  mav0_ = root.string();
   std::error_code error;
   for (const char* sub : {"cam0/data", "cam1/data", "imu0", "state_groundtruth_estimate0"}) {
-    fs::create_directories(mav0 / sub, error);
-    if (error) throw std::runtime_error((mav0 / sub).string() + ": cannot create (" + error.message() + ")");
+    fs::create_directories(root / sub, error);
+    if (error) throw std::runtime_error((root / sub).string() + ": cannot create (" + error.message() + ")");
   }
   const RectifiedStereo& c = recording.camera;
-  write_text(mav0 / "cam0/sensor.yaml", camera_yaml(c, c.T_SC1, recording.camera_rate_hz, "camera 1 (left)"));
-  write_text(mav0 / "cam1/sensor.yaml", camera_yaml(c, c.T_SC1 * Eigen::Translation3d(c.baseline_m, 0, 0),
+  write_text(root / "cam0/sensor.yaml", camera_yaml(c, c.T_SC1, recording.camera_rate_hz, "camera 1 (left)"));
+  write_text(root / "cam1/sensor.yaml", camera_yaml(c, c.T_SC1 * Eigen::Translation3d(c.baseline_m, 0, 0),
                                                     recording.camera_rate_hz, "camera 2 (right)"));
-  write_text(mav0 / "imu0/sensor.yaml", imu_yaml(recording.imu));
-  write_text(mav0 / "state_groundtruth_estimate0/sensor.yaml",
+  write_text(root / "imu0/sensor.yaml", imu_yaml(recording.imu));
+  write_text(root / "state_groundtruth_estimate0/sensor.yaml",
              "%YAML:1.0\nsensor_type: visual-inertial\ncomment: the simulator's ground truth of S\n");
-  write_text(mav0 / "body.yaml", "%YAML:1.0\ncomment: recorded by Canopy\n");
-  cam0_csv_ = open_csv(mav0 / "cam0/data.csv", "#timestamp [ns],filename");
-  cam1_csv_ = open_csv(mav0 / "cam1/data.csv", "#timestamp [ns],filename");
-  imu_csv_ = open_csv(mav0 / "imu0/data.csv",
+  write_text(root / "body.yaml", "%YAML:1.0\ncomment: recorded by Canopy\n");
+  cam0_csv_ = open_csv(root / "cam0/data.csv", "#timestamp [ns],filename");
+  cam1_csv_ = open_csv(root / "cam1/data.csv", "#timestamp [ns],filename");
+  imu_csv_ = open_csv(root / "imu0/data.csv",
                       "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
                       "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]");
   truth_csv_ =
-      open_csv(mav0 / "state_groundtruth_estimate0/data.csv",
+      open_csv(root / "state_groundtruth_estimate0/data.csv",
                "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
                "q_RS_z [], v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], "
                "b_w_RS_S_y [rad s^-1], b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], "

@@ -189,14 +189,15 @@ void StereoFrontend::refine_stereo(const GrayImage& left, const GrayImage& right
     const int u = static_cast<int>(std::lround(k.uv.x())), v = static_cast<int>(std::lround(k.uv.y()));
     const int u_right = static_cast<int>(std::lround(k.right_u));
     std::array<int, 2 * kSearch + 1> cost{};
-    int best = -1;
-    for (int s = -kSearch; s <= kSearch; ++s) {
-      cost[s + kSearch] = patch_sad(left, u, v, right, u_right + s, v, kRadius);
-      if (cost[s + kSearch] < 0) break;
-      if (best < 0 || cost[s + kSearch] < cost[best]) best = s + kSearch;
+    int best = 0;
+    bool inside = true;
+    for (int i = 0; i < static_cast<int>(cost.size()) && inside; ++i) {
+      cost[i] = patch_sad(left, u, v, right, u_right + i - kSearch, v, kRadius);
+      inside = cost[i] >= 0;
+      if (cost[i] < cost[best]) best = i;
     }
-    if (best <= 0 || best >= 2 * kSearch || cost[0] < 0 || cost[2 * kSearch] < 0) {
-      k.right_u = -1;  // at the search's edge or the image's: no reliable disparity
+    if (!inside || best == 0 || best == 2 * kSearch) {
+      k.right_u = -1;  // at the image's edge or the search's: no reliable disparity
       continue;
     }
     const double c0 = cost[best - 1], c1 = cost[best], c2 = cost[best + 1];
