@@ -128,6 +128,19 @@ struct VisualInertialOdometry::Impl {
     }
     return pre;
   }
+
+  // Moves the odometry state on to time t (a sample's stamp) with the IMU, if it is behind.
+  void propagate_to(std::int64_t t, const ImuNoiseParameters& noise) {
+    if (!propagation || t <= propagation->stamp_ns) return;
+    VioState& p = *propagation;
+    const ImuPreintegration step = preintegrate(p.stamp_ns, t, p.gyro_bias, p.accel_bias, noise);
+    const NavState end = predict({p.T_WS.linear(), p.T_WS.translation(), p.velocity_W}, step,
+                                 window_options.gravity_W, p.gyro_bias, p.accel_bias);
+    p.T_WS.linear() = end.R_WS;
+    p.T_WS.translation() = end.p_WS;
+    p.velocity_W = end.v_W;
+    p.stamp_ns = t;
+  }
 };
 
 VisualInertialOdometry::VisualInertialOdometry(const VioOptions& options)
@@ -154,17 +167,7 @@ bool VisualInertialOdometry::add_imu(const ImuMeasurement& sample) {
           : sample.stamp_ns - static_cast<std::int64_t>((options_.initialisation.window_s + 1.0) * 1e9);
   while (impl_->imu.size() > 2 && impl_->imu[1].stamp_ns <= keep_from) impl_->imu.pop_front();
 
-  if (impl_->propagation && sample.stamp_ns > impl_->propagation->stamp_ns) {
-    VioState& p = *impl_->propagation;
-    const ImuPreintegration step =
-        impl_->preintegrate(p.stamp_ns, sample.stamp_ns, p.gyro_bias, p.accel_bias, options_.imu);
-    const NavState end = predict({p.T_WS.linear(), p.T_WS.translation(), p.velocity_W}, step,
-                                 impl_->window_options.gravity_W, p.gyro_bias, p.accel_bias);
-    p.T_WS.linear() = end.R_WS;
-    p.T_WS.translation() = end.p_WS;
-    p.velocity_W = end.v_W;
-    p.stamp_ns = sample.stamp_ns;
-  }
+  impl_->propagate_to(sample.stamp_ns, options_.imu);
   return true;
 }
 
@@ -431,19 +434,7 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
 
   // Odometry continues from the new estimate with the samples already past the frame.
   m.propagation = update.latest;
-  for (const auto& s : m.imu) {
-    if (s.stamp_ns <= m.propagation->stamp_ns) continue;
-    const ImuPreintegration step =
-        m.preintegrate(m.propagation->stamp_ns, s.stamp_ns, m.propagation->gyro_bias,
-                       m.propagation->accel_bias, options_.imu);
-    const NavState end =
-        predict({m.propagation->T_WS.linear(), m.propagation->T_WS.translation(), m.propagation->velocity_W},
-                step, m.window_options.gravity_W, m.propagation->gyro_bias, m.propagation->accel_bias);
-    m.propagation->T_WS.linear() = end.R_WS;
-    m.propagation->T_WS.translation() = end.p_WS;
-    m.propagation->velocity_W = end.v_W;
-    m.propagation->stamp_ns = s.stamp_ns;
-  }
+  for (const auto& s : m.imu) m.propagate_to(s.stamp_ns, options_.imu);
   update.timings.total_ms = ms_since(start);
   return update;
 }
