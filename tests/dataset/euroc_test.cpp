@@ -78,6 +78,10 @@ TEST(StereoRectifier, PutsStereoMatchesOnTheSameRow) {
   const StereoRectifier rectifier(seq.calibration);
   const RectifiedStereo& r = rectifier.rectified();
   EXPECT_NEAR(r.baseline_m, 0.110, 0.002);
+  const RectifiedStereo without_maps = rectified_stereo(seq.calibration);
+  EXPECT_EQ(without_maps.fx, r.fx);
+  EXPECT_EQ(without_maps.baseline_m, r.baseline_m);
+  EXPECT_TRUE(without_maps.T_SC1.isApprox(r.T_SC1, 0));
   // The rectified camera 1 still looks where cam0 does (a rotation of a degree or so).
   const Eigen::Matrix3d R_cam0 = seq.calibration.cam0.T_BS.linear();
   EXPECT_LT(Eigen::AngleAxisd(R_cam0.transpose() * r.T_SC1.linear()).angle(), 0.05);

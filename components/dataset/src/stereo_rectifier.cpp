@@ -15,7 +15,15 @@ cv::Matx33d camera_matrix(const CameraCalibration& c) { return {c.fx, 0, c.cx, 0
 
 }  // namespace
 
-StereoRectifier::StereoRectifier(const EurocCalibration& calibration) : maps_(std::make_unique<Maps>()) {
+namespace {
+
+// stereoRectify's rotations and projections, and the rectified pair they make.
+struct Rectification {
+  cv::Mat R1, R2, P1, P2;
+  RectifiedStereo stereo;
+};
+
+Rectification rectification(const EurocCalibration& calibration) {
   const CameraCalibration &c0 = calibration.cam0, &c1 = calibration.cam1;
   const cv::Size size(c0.width, c0.height);
   // cam0 → cam1 coordinates, through the body frame.
@@ -27,28 +35,46 @@ StereoRectifier::StereoRectifier(const EurocCalibration& calibration) : maps_(st
     for (int c = 0; c < 3; ++c) R(r, c) = T_C1C0.linear()(r, c);
   }
   const cv::Vec4d d0(c0.distortion.data()), d1(c1.distortion.data());
-  cv::Mat R1, R2, P1, P2, Q;
+  Rectification out;
+  cv::Mat Q;
   // alpha 0: only valid pixels in the rectified images; the principal points coincide.
-  cv::stereoRectify(camera_matrix(c0), d0, camera_matrix(c1), d1, size, R, t, R1, R2, P1, P2, Q,
-                    cv::CALIB_ZERO_DISPARITY, 0, size);
-  cv::initUndistortRectifyMap(camera_matrix(c0), d0, R1, P1, size, CV_16SC2, maps_->left_x, maps_->left_y);
-  cv::initUndistortRectifyMap(camera_matrix(c1), d1, R2, P2, size, CV_16SC2, maps_->right_x, maps_->right_y);
-
-  rectified_.width = c0.width;
-  rectified_.height = c0.height;
-  rectified_.fx = P1.at<double>(0, 0);
-  rectified_.fy = P1.at<double>(1, 1);
-  rectified_.cx = P1.at<double>(0, 2);
-  rectified_.cy = P1.at<double>(1, 2);
-  rectified_.baseline_m = -P2.at<double>(0, 3) / P2.at<double>(0, 0);
+  cv::stereoRectify(camera_matrix(c0), d0, camera_matrix(c1), d1, size, R, t, out.R1, out.R2, out.P1, out.P2,
+                    Q, cv::CALIB_ZERO_DISPARITY, 0, size);
+  RectifiedStereo& r = out.stereo;
+  r.width = c0.width;
+  r.height = c0.height;
+  r.fx = out.P1.at<double>(0, 0);
+  r.fy = out.P1.at<double>(1, 1);
+  r.cx = out.P1.at<double>(0, 2);
+  r.cy = out.P1.at<double>(1, 2);
+  r.baseline_m = -out.P2.at<double>(0, 3) / out.P2.at<double>(0, 0);
   // R1 takes cam0 coordinates into the rectified camera 1's: T_S,C1 = T_S,cam0 · R1ᵀ.
   Eigen::Matrix3d rect;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) rect(r, c) = R1.at<double>(r, c);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) rect(i, j) = out.R1.at<double>(i, j);
   }
   Eigen::Isometry3d T_cam0_rect = Eigen::Isometry3d::Identity();
   T_cam0_rect.linear() = rect.transpose();
-  rectified_.T_SC1 = calibration.imu.T_BS.inverse() * c0.T_BS * T_cam0_rect;
+  r.T_SC1 = calibration.imu.T_BS.inverse() * c0.T_BS * T_cam0_rect;
+  return out;
+}
+
+}  // namespace
+
+RectifiedStereo rectified_stereo(const EurocCalibration& calibration) {
+  return rectification(calibration).stereo;
+}
+
+StereoRectifier::StereoRectifier(const EurocCalibration& calibration) : maps_(std::make_unique<Maps>()) {
+  const Rectification r = rectification(calibration);
+  const CameraCalibration &c0 = calibration.cam0, &c1 = calibration.cam1;
+  const cv::Size size(c0.width, c0.height);
+  const cv::Vec4d d0(c0.distortion.data()), d1(c1.distortion.data());
+  cv::initUndistortRectifyMap(camera_matrix(c0), d0, r.R1, r.P1, size, CV_16SC2, maps_->left_x,
+                              maps_->left_y);
+  cv::initUndistortRectifyMap(camera_matrix(c1), d1, r.R2, r.P2, size, CV_16SC2, maps_->right_x,
+                              maps_->right_y);
+  rectified_ = r.stereo;
 }
 
 StereoRectifier::~StereoRectifier() = default;

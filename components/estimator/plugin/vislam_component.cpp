@@ -107,7 +107,7 @@ class VislamComponent final : public Component {
         throw std::invalid_argument("set either calibration.euroc or camera.T_SC, not both");
       }
       const dataset::EurocCalibration calibration = dataset::read_euroc_calibration(euroc);
-      o.T_SC = dataset::StereoRectifier(calibration).rectified().T_SC1;
+      o.T_SC = dataset::rectified_stereo(calibration).T_SC1;
       o.imu = {calibration.imu.gyro_noise_density, calibration.imu.gyro_random_walk,
                calibration.imu.accel_noise_density, calibration.imu.accel_random_walk};
     } else {

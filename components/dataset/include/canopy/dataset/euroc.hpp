@@ -44,6 +44,9 @@ struct RectifiedStereo {
   Eigen::Isometry3d T_SC1 = Eigen::Isometry3d::Identity();
 };
 
+// The rectified pair of a calibration, without building the image maps.
+RectifiedStereo rectified_stereo(const EurocCalibration& calibration);
+
 class StereoRectifier {
  public:
   explicit StereoRectifier(const EurocCalibration& calibration);
