@@ -102,7 +102,7 @@ target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/
 # Simulated stereo + IMU sequences and their evaluation, for the estimator's tests and bench.
 add_library(canopy_vio_sequences STATIC estimator/simulated_sequence.cpp estimator/vio_evaluation.cpp)
 target_include_directories(canopy_vio_sequences PUBLIC estimator)
-target_link_libraries(canopy_vio_sequences PUBLIC canopy_estimator_vio_core canopy_sim_core canopy_eval_core)
+target_link_libraries(canopy_vio_sequences PUBLIC canopy_estimator_vio_core canopy_sim_core canopy_eval_core canopy_dataset_core)
 canopy_add_test(estimator_vio_integration_tests integration SOURCES
   estimator/visual_inertial_odometry_test.cpp
   estimator/euroc_vio_test.cpp

@@ -45,38 +45,22 @@ void print_euroc_slice() {
     std::fprintf(stderr, "vio_bench: %s not found: no EuRoC line\n", slice.c_str());
     return;
   }
-  const auto seq = canopy::dataset::read_euroc((slice / "mav0").string(),
-                                               (slice / "gt_V1_01_easy_vicon2gt_openvins.csv").string());
-  const canopy::dataset::StereoRectifier rectifier(seq.calibration);
-  const auto& rect = rectifier.rectified();
-  const auto& imu = seq.calibration.imu;
-  VioOptions o;
-  o.camera = {rect.fx, rect.fy, rect.cx, rect.cy, rect.baseline_m, rect.width, rect.height};
-  o.T_SC = rect.T_SC1;
-  o.imu = {imu.gyro_noise_density, imu.gyro_random_walk, imu.accel_noise_density, imu.accel_random_walk};
-  VisualInertialOdometry vio(o);
-  const int w = rect.width, h = rect.height;
-  std::vector<std::uint8_t> left(static_cast<std::size_t>(w) * h), right(left.size());
+  const test::EurocRun run =
+      test::run_euroc((slice / "mav0").string(), (slice / "gt_V1_01_easy_vicon2gt_openvins.csv").string());
   std::vector<double> detect, match, optimise, total;
   canopy::eval::Trajectory truth, estimate;
-  std::size_t next = 0;
-  for (const auto& frame : seq.frames) {
-    while (next < seq.imu.size() && seq.imu[next].stamp_ns <= frame.stamp_ns) {
-      const auto& s = seq.imu[next++];
-      vio.add_imu({s.stamp_ns, s.angular_velocity, s.linear_acceleration});
-    }
-    rectifier.rectify(canopy::dataset::load_mono8(frame.left_path, w, h).data(),
-                      canopy::dataset::load_mono8(frame.right_path, w, h).data(), left.data(), right.data());
-    const auto u = vio.add_frame(frame.stamp_ns, {w, h, w, left.data()}, {w, h, w, right.data()});
-    if (!u) continue;
-    detect.push_back(u->timings.detect_ms);
-    match.push_back(u->timings.match_ms);
-    optimise.push_back(u->timings.optimise_ms);
-    total.push_back(u->timings.total_ms);
-    estimate.stamps.push_back(frame.stamp_ns * 1e-9);
-    estimate.positions.push_back(u->latest.T_WS.translation());
-    estimate.orientations.emplace_back(u->latest.T_WS.linear());
+  for (std::size_t i = 0; i < run.updates.size(); ++i) {
+    const VioUpdate& u = run.updates[i];
+    detect.push_back(u.timings.detect_ms);
+    match.push_back(u.timings.match_ms);
+    optimise.push_back(u.timings.optimise_ms);
+    total.push_back(u.timings.total_ms);
+    estimate.stamps.push_back(run.stamps[i] * 1e-9);
+    estimate.positions.push_back(u.latest.T_WS.translation());
+    estimate.orientations.emplace_back(u.latest.T_WS.linear());
   }
+  const auto& seq = run.sequence;
+  const int w = seq.calibration.cam0.width, h = seq.calibration.cam0.height;
   for (const auto& g : seq.ground_truth) {
     truth.stamps.push_back(g.stamp_ns * 1e-9);
     truth.positions.push_back(g.position);

@@ -7,51 +7,13 @@
 
 #include "canopy/dataset/euroc.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
+#include "vio_evaluation.hpp"
 
 namespace canopy::estimator::vio {
 namespace {
 
 namespace fs = std::filesystem;
 const fs::path kSlice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
-
-struct SliceRun {
-  std::vector<VioUpdate> updates;
-  std::vector<std::int64_t> stamps;
-  dataset::EurocSequence sequence;
-  VioCounters counters;
-};
-
-SliceRun run_slice() {
-  SliceRun run;
-  run.sequence = dataset::read_euroc((kSlice / "mav0").string(),
-                                     (kSlice / "gt_V1_01_easy_vicon2gt_openvins.csv").string());
-  const dataset::StereoRectifier rectifier(run.sequence.calibration);
-  const auto& r = rectifier.rectified();
-  const auto& imu = run.sequence.calibration.imu;
-  VioOptions o;
-  o.camera = {r.fx, r.fy, r.cx, r.cy, r.baseline_m, r.width, r.height};
-  o.T_SC = r.T_SC1;
-  o.imu = {imu.gyro_noise_density, imu.gyro_random_walk, imu.accel_noise_density, imu.accel_random_walk};
-  VisualInertialOdometry vio(o);
-  std::size_t next = 0;
-  const int w = r.width, h = r.height;
-  std::vector<std::uint8_t> left(static_cast<std::size_t>(w) * h), right(left.size());
-  for (const auto& frame : run.sequence.frames) {
-    while (next < run.sequence.imu.size() && run.sequence.imu[next].stamp_ns <= frame.stamp_ns) {
-      const auto& s = run.sequence.imu[next++];
-      vio.add_imu({s.stamp_ns, s.angular_velocity, s.linear_acceleration});
-    }
-    const auto raw_left = dataset::load_mono8(frame.left_path, w, h);
-    const auto raw_right = dataset::load_mono8(frame.right_path, w, h);
-    rectifier.rectify(raw_left.data(), raw_right.data(), left.data(), right.data());
-    if (auto u = vio.add_frame(frame.stamp_ns, {w, h, w, left.data()}, {w, h, w, right.data()})) {
-      run.updates.push_back(*u);
-      run.stamps.push_back(frame.stamp_ns);
-    }
-  }
-  run.counters = vio.counters();
-  return run;
-}
 
 const dataset::EurocGroundTruth& nearest(const std::vector<dataset::EurocGroundTruth>& gt, std::int64_t t) {
   return *std::min_element(gt.begin(), gt.end(), [&](const auto& a, const auto& b) {
@@ -62,7 +24,8 @@ const dataset::EurocGroundTruth& nearest(const std::vector<dataset::EurocGroundT
 TEST(EurocVio, InitialisesTracksAndHoldsStillOnTheSlice) {
   if (!fs::exists(kSlice / "mav0"))
     GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
-  const SliceRun run = run_slice();
+  const test::EurocRun run =
+      test::run_euroc((kSlice / "mav0").string(), (kSlice / "gt_V1_01_easy_vicon2gt_openvins.csv").string());
   ASSERT_GT(run.updates.size(), 90u) << "frames before initialisation: "
                                      << run.counters.frames_before_initialisation;
   EXPECT_FALSE(run.counters.moving_initialisation);

@@ -56,4 +56,35 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
   return run;
 }
 
+EurocRun run_euroc(const std::string& mav0, const std::string& ground_truth_csv) {
+  EurocRun run;
+  run.sequence = dataset::read_euroc(mav0, ground_truth_csv);
+  const dataset::StereoRectifier rectifier(run.sequence.calibration);
+  const auto& r = rectifier.rectified();
+  const auto& imu = run.sequence.calibration.imu;
+  VioOptions o;
+  o.camera = {r.fx, r.fy, r.cx, r.cy, r.baseline_m, r.width, r.height};
+  o.T_SC = r.T_SC1;
+  o.imu = {imu.gyro_noise_density, imu.gyro_random_walk, imu.accel_noise_density, imu.accel_random_walk};
+  VisualInertialOdometry vio(o);
+  std::size_t next = 0;
+  const int w = r.width, h = r.height;
+  std::vector<std::uint8_t> left(static_cast<std::size_t>(w) * h), right(left.size());
+  for (const auto& frame : run.sequence.frames) {
+    while (next < run.sequence.imu.size() && run.sequence.imu[next].stamp_ns <= frame.stamp_ns) {
+      const auto& s = run.sequence.imu[next++];
+      vio.add_imu({s.stamp_ns, s.angular_velocity, s.linear_acceleration});
+    }
+    const auto raw_left = dataset::load_mono8(frame.left_path, w, h);
+    const auto raw_right = dataset::load_mono8(frame.right_path, w, h);
+    rectifier.rectify(raw_left.data(), raw_right.data(), left.data(), right.data());
+    if (auto u = vio.add_frame(frame.stamp_ns, {w, h, w, left.data()}, {w, h, w, right.data()})) {
+      run.updates.push_back(*u);
+      run.stamps.push_back(frame.stamp_ns);
+    }
+  }
+  run.counters = vio.counters();
+  return run;
+}
+
 }  // namespace canopy::estimator::vio::test

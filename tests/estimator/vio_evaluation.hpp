@@ -3,8 +3,10 @@
 // aligned, per distance flown) and per-stage frame timings.
 #pragma once
 
+#include <string>
 #include <vector>
 
+#include "canopy/dataset/euroc.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
 #include "simulated_sequence.hpp"
 
@@ -19,5 +21,15 @@ struct VioRun {
 };
 
 VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options);
+
+// The estimator over an EuRoC folder, rectified as dataset.euroc does, with its
+// calibration's T_SC and IMU noise: every update with its frame's stamp.
+struct EurocRun {
+  std::vector<VioUpdate> updates;
+  std::vector<std::int64_t> stamps;
+  dataset::EurocSequence sequence;
+  VioCounters counters;
+};
+EurocRun run_euroc(const std::string& mav0, const std::string& ground_truth_csv);
 
 }  // namespace canopy::estimator::vio::test
