@@ -7,6 +7,7 @@ add_library(canopy_framework SHARED
   src/dds/dds_settings.cpp
   src/dds/dds_transport_bench.cpp
   src/dds/participant.cpp
+  src/dds/sample_taker.cpp
   src/dds/topic_tools.cpp
   src/diagnostics.cpp
   src/graph_builder.cpp

@@ -45,6 +45,7 @@ canopy_add_test(framework_integration_tests integration SOURCES
   framework/cli_test.cpp
   framework/readme_test.cpp
   framework/dds_test.cpp
+  framework/dds_malformed_test.cpp
   LINK fastrtps canopy_dataset_core)
 add_dependencies(framework_integration_tests canopy canopy_example canopy_test_components
                  canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
@@ -56,6 +57,7 @@ canopy_add_test(example_unit_tests unit SOURCES
   LINK canopy_example_core)
 
 canopy_add_test(msgs_unit_tests unit SOURCES
+  msgs/cdr_check_test.cpp
   msgs/helpers_test.cpp
   msgs/type_support_test.cpp
   LINK canopy::msgs yaml-cpp)

@@ -5,6 +5,8 @@
 //   `fail_every`-th test.slow_stop   stop() takes `stop_delay_s` test.text_sink   in: std::string (a second
 //   message type, for type checks) test.stopper     in: ScalarStamped, ends the run after `count` messages
 #include <chrono>
+#include <fstream>
+#include <map>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -16,6 +18,7 @@
 #include <cstdio>
 #include "canopy/component.hpp"
 
+#include "canopy/msgs/all.hpp"
 #include "canopy/msgs/canopy_msgs/AttitudeThrust.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
 #include "canopy/msgs/canopy_msgs/Trajectory.hpp"
@@ -154,6 +157,37 @@ class ImageSink final : public Component {
  private:
   Context* ctx_ = nullptr;
   int count_ = 0;
+};
+
+// One optional input per catalog type with a boolean field (the types a malformed
+// boolean byte used to crash) and Image; writes "port count" per message to `path`.
+class BooleanTypesSink final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    out_.open(ctx.param<std::string>("path", "", "file that gets a line per received message"));
+    listen<canopy_msgs::msg::EstimatorUpdate>(ctx, "estimator_update");
+    listen<canopy_msgs::msg::PlannerStatus>(ctx, "planner_status");
+    listen<canopy_msgs::msg::SimStatus>(ctx, "sim_status");
+    listen<canopy_msgs::msg::StateEstimate>(ctx, "state_estimate");
+    listen<canopy_msgs::msg::Submap>(ctx, "submap");
+    listen<octomap_msgs::msg::Octomap>(ctx, "octomap");
+    listen<sensor_msgs::msg::CameraInfo>(ctx, "camera_info");
+    listen<sensor_msgs::msg::Image>(ctx, "image");
+    listen<sensor_msgs::msg::PointCloud2>(ctx, "point_cloud");
+    listen<sensor_msgs::msg::RegionOfInterest>(ctx, "roi");
+    listen<visualization_msgs::msg::Marker>(ctx, "marker");
+  }
+
+ private:
+  template <class T>
+  void listen(Context& ctx, const char* port) {
+    ctx.subscribe<T>(
+        port, [this, port](const T&) { out_ << port << " " << ++counts_[port] << std::endl; },
+        SubscribeOptions{.queue_depth = 200, .required = false});
+  }
+
+  std::ofstream out_;
+  std::map<std::string, int> counts_;
 };
 
 class KillSelf final : public Component {
@@ -316,6 +350,8 @@ CANOPY_REGISTER_COMPONENT(canopy::testing::SlowStop, "test.slow_stop", "stop() t
 CANOPY_REGISTER_COMPONENT(canopy::testing::TextSink, "test.text_sink", "Subscribes to std::string");
 CANOPY_REGISTER_COMPONENT(canopy::testing::Stopper, "test.stopper", "Ends the run after N messages");
 CANOPY_REGISTER_COMPONENT(canopy::testing::ImageSink, "test.image_sink", "Logs the images it receives");
+CANOPY_REGISTER_COMPONENT(canopy::testing::BooleanTypesSink, "test.boolean_types_sink",
+                          "Counts messages of the catalog types with boolean fields");
 CANOPY_REGISTER_COMPONENT(canopy::testing::KillSelf, "test.kill_self",
                           "SIGKILLs its process after N messages");
 CANOPY_REGISTER_COMPONENT(canopy::testing::AttitudePattern, "test.attitude_pattern",

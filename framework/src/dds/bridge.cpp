@@ -3,8 +3,8 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "dds/sample_taker.hpp"
 #include "log_output.hpp"
 
 namespace canopy::detail {
@@ -29,32 +29,18 @@ struct DdsBridge::Outgoing {
 };
 
 struct DdsBridge::Incoming : public dds::DataReaderListener {
-  std::string topic;
-  const msgs::MessageTypeSupport* type;
+  Incoming(const msgs::MessageTypeSupport& type, const std::string& topic) : taker(type, topic) {}
+  SampleTaker taker;
   Topic* bus_topic = nullptr;
   const std::function<Time()>* now;
   dds::DataReader* reader = nullptr;
   std::atomic<std::uint64_t> received{0};
-  std::atomic<std::uint64_t> rejected{0};
 
   void on_data_available(dds::DataReader* from) override {
-    for (;;) {
-      std::shared_ptr<void> sample = type->create();
-      dds::SampleInfo info;
-      if (from->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) return;
-      if (!info.valid_data) continue;
-      if (const std::string problem = type->validate(sample.get()); !problem.empty()) {
-        const auto count = ++rejected;
-        if (should_log(count)) {
-          write_log_line(LogLevel::warn, "dds", std::nullopt,
-                         "dropped an invalid " + type->name + " sample on " + topic + ": " + problem + " (" +
-                             std::to_string(count) + " dropped so far)");
-        }
-        continue;
-      }
+    taker.take_all(from, [&](std::shared_ptr<void> sample) {
       ++received;
       bus_topic->publish(std::shared_ptr<const void>(std::move(sample)), (*now)());
-    }
+    });
   }
 };
 
@@ -83,9 +69,7 @@ DdsBridge::DdsBridge(BuiltGraph& graph, const std::string& process_name) {
       outgoing_.push_back(std::move(out));
     }
     if (bridged.incoming) {
-      auto in = std::make_unique<Incoming>();
-      in->topic = bridged.topic;
-      in->type = type;
+      auto in = std::make_unique<Incoming>(*type, bridged.topic);
       in->bus_topic = &bus_topic;
       in->now = &now_;
       in->reader = participant_->create_reader(bridged.topic, *type, qos, in.get());
@@ -135,7 +119,7 @@ std::vector<BridgeStats> DdsBridge::stats() const {
   for (const auto& out : outgoing_)
     rows.push_back({out->topic, true, out->sent.load(), 0, out->rejected.load()});
   for (const auto& in : incoming_)
-    rows.push_back({in->topic, false, 0, in->received.load(), in->rejected.load()});
+    rows.push_back({in->taker.topic(), false, 0, in->received.load(), in->taker.rejected()});
   return rows;
 }
 

@@ -3,7 +3,8 @@
 // dds.export): an outgoing bridge subscribes to the in-process topic like any
 // component and writes each message (the in-process object itself, no copy) to
 // rt/<topic>; an incoming bridge takes DDS samples, validates them and publishes
-// them in-process. Invalid samples are dropped, counted and logged at a bounded rate.
+// them in-process. Undecodable and invalid samples are dropped, counted and logged at a
+// bounded rate (SampleTaker).
 #pragma once
 
 #include <atomic>
@@ -24,7 +25,7 @@ struct BridgeStats {
   bool outgoing = false;
   std::uint64_t sent = 0;
   std::uint64_t received = 0;
-  std::uint64_t rejected = 0;  // failed validation or could not be taken
+  std::uint64_t rejected = 0;  // incoming: undecodable or invalid; outgoing: not written
 };
 
 class DdsBridge {

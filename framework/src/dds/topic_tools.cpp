@@ -7,7 +7,6 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <iomanip>
 #include <map>
 #include <mutex>
@@ -15,6 +14,7 @@
 #include <thread>
 
 #include "dds/participant.hpp"
+#include "dds/sample_taker.hpp"
 #include "diagnostics.hpp"
 
 namespace canopy::detail {
@@ -92,22 +92,19 @@ const msgs::MessageTypeSupport& resolve_type(const std::string& topic,
 // A best-effort reader matches reliable and best-effort writers alike.
 TopicQos reader_qos() { return TopicQos{Reliability::best_effort, 100, Durability::volatile_}; }
 
-// Calls `on_sample` for every sample taken, from Fast DDS's thread.
+// Calls `on_sample` for every valid sample taken, from Fast DDS's thread; counts the rejected.
 class CallbackReader : public dds::DataReaderListener {
  public:
-  CallbackReader(const msgs::MessageTypeSupport& type, std::function<void(const void*)> on_sample)
-      : type_(type), on_sample_(std::move(on_sample)) {}
+  CallbackReader(const msgs::MessageTypeSupport& type, const std::string& topic,
+                 std::function<void(const void*)> on_sample)
+      : taker_(type, topic), on_sample_(std::move(on_sample)) {}
   void on_data_available(dds::DataReader* reader) override {
-    for (;;) {
-      auto sample = type_.create();
-      dds::SampleInfo info;
-      if (reader->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) return;
-      if (info.valid_data) on_sample_(sample.get());
-    }
+    taker_.take_all(reader, [&](const std::shared_ptr<void>& sample) { on_sample_(sample.get()); });
   }
+  std::uint64_t rejected() const { return taker_.rejected(); }
 
  private:
-  const msgs::MessageTypeSupport& type_;
+  SampleTaker taker_;
   std::function<void(const void*)> on_sample_;
 };
 
@@ -128,7 +125,7 @@ void echo_topic(const EchoOptions& options, std::ostream& out, const StopControl
   std::mutex mutex;
   std::condition_variable printed;
   int count = 0;
-  CallbackReader listener(type, [&](const void* sample) {
+  CallbackReader listener(type, options.topic, [&](const void* sample) {
     const std::lock_guard lock(mutex);
     if (options.count > 0 && count >= options.count) return;
     out << type.to_yaml(sample, options.max_elements) << "---" << std::endl;
@@ -149,7 +146,7 @@ void hz_topic(const HzOptions& options, std::ostream& out, const StopControl& st
   const auto& type = resolve_type(options.topic, options.type, options.discovery_wait, stop);
   std::mutex mutex;
   std::deque<std::chrono::steady_clock::time_point> arrivals;
-  CallbackReader listener(type, [&](const void*) {
+  CallbackReader listener(type, options.topic, [&](const void*) {
     const std::lock_guard lock(mutex);
     arrivals.push_back(std::chrono::steady_clock::now());
     while (arrivals.size() > static_cast<std::size_t>(options.window) + 1) arrivals.pop_front();
@@ -160,14 +157,16 @@ void hz_topic(const HzOptions& options, std::ostream& out, const StopControl& st
                                     : std::chrono::steady_clock::time_point::max();
   while (!stop.wait_for(std::chrono::seconds(1)) && std::chrono::steady_clock::now() < end) {
     const std::lock_guard lock(mutex);
+    const std::string rejected =
+        listener.rejected() ? ", " + std::to_string(listener.rejected()) + " rejected" : std::string();
     if (arrivals.size() < 2) {
-      out << "no new messages" << std::endl;
+      out << "no new messages" << rejected << std::endl;
       continue;
     }
     const double span = std::chrono::duration<double>(arrivals.back() - arrivals.front()).count();
     out << "average rate: " << std::fixed << std::setprecision(3)
         << static_cast<double>(arrivals.size() - 1) / span << " Hz (window " << arrivals.size() - 1 << ")"
-        << std::endl;
+        << rejected << std::endl;
   }
   reader->set_listener(nullptr);
 }

@@ -14,27 +14,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "canopy/msgs/cdr_check.hpp"
+#include "canopy/msgs/fields.hpp"
 #include "canopy/msgs/type_support.hpp"
 #include "sensor_msgs/msg/Image.h"
 
 namespace canopy::msgs {
-
-template <class T>
-struct Fields;  // specialised by the generated catalog_registry.cpp
-
-template <class T>
-concept Introspectable = requires {
-  Fields<T>::name;
-};
-
-template <class T>
-struct IsVector : std::false_type {};
-template <class T>
-struct IsVector<std::vector<T>> : std::true_type {};
-template <class T>
-struct IsArray : std::false_type {};
-template <class T, std::size_t N>
-struct IsArray<std::array<T, N>> : std::true_type {};
 
 // ---- YAML output ----------------------------------------------------------------
 
@@ -242,7 +227,9 @@ MessageTypeSupport make_type_support(const char* dds_name) {
   s.name = Fields<T>::name;
   s.dds_name = dds_name;
   s.create = [] { return std::shared_ptr<void>(std::make_shared<T>()); };
-  s.make_dds_type = []() -> eprosima::fastdds::dds::TopicDataType* { return new PubSub(); };
+  s.make_dds_type = []() -> eprosima::fastdds::dds::TopicDataType* {
+    return new CheckedPubSubType<T, PubSub>();
+  };
   s.to_yaml = [](const void* sample, std::size_t max_elements) {
     std::ostringstream out;
     write_yaml_fields(out, *static_cast<const T*>(sample), 0, max_elements);
@@ -256,6 +243,7 @@ MessageTypeSupport make_type_support(const char* dds_name) {
     validate_fields(*static_cast<const T*>(sample), "", error);
     return error;
   };
+  s.check_cdr = &msgs::check_cdr<T>;
   s.fill_test_pattern = [](void* sample, std::uint32_t seed) { fill_fields(*static_cast<T*>(sample), seed); };
   s.equal = [](const void* a, const void* b) {
     return *static_cast<const T*>(a) == *static_cast<const T*>(b);

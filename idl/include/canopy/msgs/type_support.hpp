@@ -30,9 +30,34 @@ struct MessageTypeSupport {
   void (*from_yaml)(const YAML::Node& node, void* sample);
   // "" when the sample is valid, else what is wrong (NaN values, image size ≠ step × height, …).
   std::string (*validate)(const void* sample);
+  // "" when `payload` (CDR with its encapsulation header) is well formed, else what is
+  // wrong with it (cdr_check.hpp); the registered Fast DDS type runs it before decoding.
+  std::string (*check_cdr)(const std::uint8_t* payload, std::size_t size);
   void (*fill_test_pattern)(void* sample, std::uint32_t seed);  // every field set, for tests
   bool (*equal)(const void* a, const void* b);
 };
+
+// Fast DDS drops a sample whose bytes its type support refuses to decode, and tells
+// the reader nothing. Canopy's type supports check the bytes first (cdr_check.hpp) and
+// charge each refusal to the DecodeRejections in scope on the thread that takes the
+// sample (Fast DDS decodes inside DataReader::take_next_sample), or to a process-wide
+// count when none is in scope.
+struct DecodeRejections {
+  std::uint64_t count = 0;
+  std::string last_problem;  // type and what was wrong, of the newest refusal
+};
+class DecodeRejectionScope {
+ public:
+  explicit DecodeRejectionScope(DecodeRejections& into);
+  ~DecodeRejectionScope();
+  DecodeRejectionScope(const DecodeRejectionScope&) = delete;
+  DecodeRejectionScope& operator=(const DecodeRejectionScope&) = delete;
+
+ private:
+  DecodeRejections* previous_;
+};
+void note_decode_rejection(std::string_view type, std::string_view problem);
+std::uint64_t unscoped_decode_rejections();
 
 // Every catalog type, in name order.
 const std::vector<MessageTypeSupport>& catalog();
