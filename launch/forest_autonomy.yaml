@@ -34,14 +34,14 @@ components:
     process: autonomy
     params: {iterations: 2000, seed: 1}
     inputs: {goal: /mission/goal, odometry: /estimator/odometry, update: /estimator/update,
-             submaps: /map/submaps, submap_poses: /map/submap_poses}
+             submaps: /map/submaps, submap_poses: /map/submap_poses, anchored: /anchor/trajectory}
     outputs: {trajectory: /planner/trajectory, path: /planner/path, status: /planner/status}
 
   anchor:
     type: anchor.elastic       # anchor.rigid | anchor.none: the strategies of the paper's Table I
     process: autonomy
     inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: /estimator/odometry}
-    outputs: {reference: /control/reference, path: /anchor/path}
+    outputs: {reference: /control/reference, anchored: /anchor/trajectory, path: /anchor/path}
 
   controller:
     type: mpc.linear

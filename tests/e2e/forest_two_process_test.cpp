@@ -27,9 +27,9 @@ TEST(ForestTwoProcess, FliesOverDdsInRealTime) {
                                    "--set",  "recorder.directory=" + out.string(),
                                    "--set",  "sim.export_dir=" + out.string(),
                                    "--set",  "submapper.export_mesh=''"};
-  // One goal straight ahead: on the wall clock a loaded machine drops frames, and a goal
-  // behind the vehicle (as in the lawnmower's turns) can then take longer than CI allows.
-  for (const char* set : {"mission.length_m=12", "mission.width_m=0"}) {
+  // The 3-goal lawnmower: along a 12 m lane, across to the next, and back along it (the
+  // last goal behind the vehicle).
+  for (const char* set : {"mission.length_m=12", "mission.width_m=10"}) {
     args.push_back("--set");
     args.push_back(set);
   }
@@ -37,12 +37,16 @@ TEST(ForestTwoProcess, FliesOverDdsInRealTime) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("started process 'sim'"));
   EXPECT_THAT(r.err, HasSubstr("started process 'autonomy'"));
-  EXPECT_THAT(r.err, HasSubstr("mission completed: 1 of 1 goals reached"));
+  EXPECT_THAT(r.err, HasSubstr("mission completed: 3 of 3 goals reached"));
   const std::string flight = test::read_file((out / "flight.json").string());
   EXPECT_THAT(flight, HasSubstr("\"collisions\":0,"));
   EXPECT_GT(std::count(std::istreambuf_iterator<char>(std::ifstream(out / "truth.tum").rdbuf()), {}, '\n'),
             100);
-  EXPECT_THAT(flight, HasSubstr("\"distance_m\":1"));  // 10–20 m flown
+  const auto at = flight.find("\"distance_m\":");
+  ASSERT_NE(at, std::string::npos) << flight;
+  const double distance_m = std::stod(flight.substr(at + 13));
+  EXPECT_GT(distance_m, 30);  // the lanes are 12 + 10 + 12 m
+  EXPECT_LT(distance_m, 70);
 }
 
 }  // namespace

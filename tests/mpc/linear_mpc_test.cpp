@@ -116,6 +116,58 @@ double closed_loop_step(bool use_mpc) {
 TEST(ClosedLoop, MpcSettlesOnAStep) { EXPECT_LT(closed_loop_step(true), 0.3); }
 TEST(ClosedLoop, GeometricSettlesOnAStep) { EXPECT_LT(closed_loop_step(false), 0.5); }
 
+// The vehicle at rest, 2 m behind a reference that cruises at 3 m/s along x (a lag, a
+// correction or a new plan that starts ahead): the fastest it flies while catching up.
+double peak_speed_catching_up(double max_speed) {
+  sim::QuadrotorState start;
+  start.position = Eigen::Vector3d(0, 0, 1.5);
+  start.thrust_n = 1.5 * 9.81;
+  sim::Quadrotor drone(sim::QuadrotorParams{}, start);
+  LinearMpcOptions options;
+  options.max_speed_mps = max_speed;
+  LinearMpc mpc(options);
+  std::vector<TrajectorySample> samples;
+  for (int i = 0; i <= 400; ++i) {
+    TrajectorySample s{0.05 * i, {}};
+    s.point.position = Eigen::Vector3d(2 + 3.0 * s.t, 0.5, 1.5);
+    s.point.velocity = Eigen::Vector3d(3.0, 0, 0);
+    samples.push_back(s);
+  }
+  const ReferenceTrajectory reference(0, samples);
+  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
+  double peak = 0;
+  for (int ms = 0; ms < 15000; ++ms) {
+    if (ms % 20 == 0) {
+      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
+      const AttitudeCommand c = mpc.solve(s, reference.window(ms * 1'000'000LL, 20, 0.05));
+      command = {c.attitude(), c.thrust_n};
+    }
+    drone.step(command, 1e-3);
+    peak = std::max(peak, drone.state().velocity.norm());
+  }
+  return peak;
+}
+
+TEST(ClosedLoop, TheSpeedLimitHoldsWhileCatchingUp) {
+  EXPECT_GT(peak_speed_catching_up(0), 3.5) << "without a limit it races to catch up";
+  EXPECT_LE(peak_speed_catching_up(3.0), 3.0 * 1.03);
+}
+
+TEST(SpeedGoverned, PullsInWhatCannotBeReachedAndCapsVelocities) {
+  std::vector<ReferencePoint> reference(3);
+  for (int k = 0; k < 3; ++k) {
+    reference[k].position = Eigen::Vector3d(1.0 + k, 0, 0);
+    reference[k].velocity = Eigen::Vector3d(0, 4.0, 0);
+  }
+  const auto governed = speed_governed(reference, Eigen::Vector3d::Zero(), 2.0, 0.5);
+  EXPECT_EQ(governed[0].position, Eigen::Vector3d::Zero());     // nothing is reachable in no time
+  EXPECT_EQ(governed[1].position, Eigen::Vector3d(1.0, 0, 0));  // 2 m away, 1 m reachable
+  EXPECT_EQ(governed[2].position, Eigen::Vector3d(2.0, 0, 0));
+  EXPECT_EQ(governed[2].velocity, Eigen::Vector3d(0, 2.0, 0));
+  const auto near = speed_governed(reference, Eigen::Vector3d(2.5, 0, 0), 2.0, 0.5);
+  EXPECT_EQ(near[1].position, reference[1].position);  // within reach: unchanged
+}
+
 TEST(ReferenceTrajectory, InterpolatesAndHoldsTheEnd) {
   ReferencePoint a, b;
   b.position = Eigen::Vector3d(2, 0, 0);

@@ -96,6 +96,98 @@ TEST(Replanner, ReplansWhenAnObstacleAppears) {
   EXPECT_TRUE(planner.trajectory_valid(kSecond / 5));
 }
 
+// A loop closure moves the map and the vehicle's estimate 0.8 m sideways; anchoring
+// moves the trajectory with them. The trajectory as planned now runs through a pillar
+// of the moved map; as anchored it is clear. The planner checks, and continues from,
+// what the vehicle flies.
+std::vector<TrajectoryState> shifted(std::vector<TrajectoryState> states, const Vector3d& by) {
+  for (auto& s : states) s.position += by;
+  return states;
+}
+
+TEST(Replanner, ChecksAndContinuesTheAnchoredTrajectoryAfterACorrection) {
+  Replanner planner(fast_options());
+  const Eigen::Vector2d pillar(6, -0.9);
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box({pillar}));
+  planner.set_goal({10, 0, 1.5});
+  ASSERT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  const auto planned = *planner.trajectory();
+  const Vector3d correction(0, 0.8, 0);
+  planner.space().set_pose(0, Eigen::Isometry3d(Eigen::Translation3d(correction)));
+  ASSERT_FALSE(planner.trajectory_valid(kSecond)) << "as planned, it crosses the moved pillar";
+
+  EXPECT_FALSE(planner.set_anchored(planned.plan_id + 1, shifted(planned.states, correction)));
+  ASSERT_TRUE(planner.set_anchored(planned.plan_id, shifted(planned.states, correction)));
+  EXPECT_TRUE(planner.trajectory_valid(kSecond));
+  const Vector3d vehicle = planned.at(kSecond).position + correction;
+  EXPECT_FALSE(planner.step(kSecond, vehicle, planned.at(kSecond).velocity, 0).has_value());
+  planner.set_goal({10, 0.8, 1.5});  // the mission's next goal: a new plan from where the vehicle is
+  const std::int64_t later = kSecond + kSecond / 5;
+  const Vector3d reference_now = planned.at(later).position + correction;
+  const auto report = planner.step(later, reference_now, planned.at(later).velocity, 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->reason, ReplanReason::new_goal);
+  ASSERT_TRUE(report->accepted);
+  EXPECT_LT((planner.trajectory()->states.front().position - reference_now).norm(), 1e-6)
+      << "the new plan starts where the vehicle's reference is, not where it was planned";
+}
+
+// Anchoring moved the end 0.8 m from the goal: before the trajectory runs out, a new
+// plan takes the vehicle to the goal itself.
+TEST(Replanner, ReplansToTheGoalWhenAnchoringMovedTheEnd) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  const Vector3d goal(6, 0, 1.5);
+  planner.set_goal(goal);
+  ASSERT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  const auto planned = *planner.trajectory();
+  ASSERT_TRUE(planner.set_anchored(planned.plan_id, shifted(planned.states, {0, 0.8, 0})));
+  const double end_s = planned.states.back().t;
+  const auto near_end = static_cast<std::int64_t>((end_s - 1.0) * kSecond);
+  const auto report = planner.step(near_end, planned.at(near_end).position + Vector3d(0, 0.8, 0),
+                                   planned.at(near_end).velocity, 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->reason, ReplanReason::end_moved);
+  EXPECT_TRUE(report->accepted);
+  EXPECT_LT((planner.trajectory()->states.back().position - goal).norm(), 1e-9);
+}
+
+// After a correction an older submap puts a trunk next to the vehicle, whose own
+// position the newest submap has not seen (the camera looks ahead): the plan moves out
+// to the nearest valid point and goes on, instead of hovering on a blocked start.
+TEST(Replanner, ABlockedStartMovesOutInsteadOfHovering) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box({{3, 0.5}}));
+  planner.space().set_submap(
+      1, 30, 1, Eigen::Isometry3d::Identity(),
+      test::dense_box({34, -50, 0}, {120, 50, 30}, 0.1, [](const Vector3d&) { return false; }));
+  planner.set_goal({10, 0, 1.5});
+  const Vector3d vehicle(3, -0.1, 1.5);
+  ASSERT_FALSE(planner.space().escape_point(vehicle, 0.0).has_value());
+  const auto report = planner.step(0, vehicle, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->outcome, PlanOutcome::solved);
+  EXPECT_FALSE(planner.trajectory()->holding);
+  EXPECT_LT((planner.trajectory()->states.front().position - vehicle).norm(), 1e-9);
+  EXPECT_LT((planner.trajectory()->states.back().position - Vector3d(10, 0, 1.5)).norm(), 1e-9);
+  EXPECT_TRUE(planner.trajectory_valid(kSecond / 10)) << "the escape is not re-checked into a loop";
+}
+
+// Drift put the goal next to a trunk, 1.4 m ahead: no reachable point is a whole metre
+// closer, but half the way is, and the vehicle gets within a mission's tolerance.
+TEST(Replanner, ApproachesAGoalThatDriftPutNextToATrunk) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box({{6.45, 0}}));
+  const Vector3d goal(6.0, 0, 1.5), start(4.6, 0, 1.5);
+  ASSERT_FALSE(planner.space().point_valid(goal));
+  planner.set_goal(goal);
+  const auto report = planner.step(0, start, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->outcome, PlanOutcome::solved);
+  EXPECT_TRUE(planner.trajectory()->to_subgoal);
+  EXPECT_LT((planner.trajectory()->states.back().position - goal).norm(), 0.7);
+}
+
 // The planner finds nothing within its limit (one iteration for a goal behind a
 // wall's gap): hover where the vehicle is and retry later.
 TEST(Replanner, NoSolutionHovers) {

@@ -72,6 +72,71 @@ TEST(SubmapSpace, SegmentsMayStraddleSubmaps) {
   EXPECT_FALSE(space.segment_valid(a, b));
 }
 
+// Two submaps of one place, 0.8 m apart by drift: each sees the trunk where its frame
+// put it. Per sample, each point of the line through the true trunk (at y = 0) is free in
+// the misaligned submap — the union would open a way through the trunk. One submap
+// against one, the obstacle is believed.
+TEST(SubmapSpace, ATrunkIsBelievedUnlessMoreSubmapsSawThePlaceFree) {
+  auto trunk_at = [](const Eigen::Vector2d& trunk) {
+    return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1,
+                           [trunk](const Vector3d& c) { return (c.head<2>() - trunk).norm() < 0.3; });
+  };
+  const Vector3d a(0, 0, 1.5), b(10, 0, 1.5);
+  for (const bool blocks : {true, false}) {
+    SubmapSpaceOptions options;
+    options.obstacles_vote = blocks;
+    SubmapSpace space(options);
+    space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0}));     // aligned
+    space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0.8}));  // drifted
+    EXPECT_EQ(space.segment_valid(a, b), !blocks) << "obstacles_vote " << blocks;
+    space.select({1});
+    EXPECT_FALSE(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5}));
+  }
+}
+
+// A spurious obstacle in one submap (stereo noise, kept since that submap froze) is
+// outvoted by the two that saw the place free later (with obstacles_vote).
+TEST(SubmapSpace, ASpuriousObstacleInOneSubmapIsOutvoted) {
+  auto box = [](bool with_speck) {
+    return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1, [with_speck](const Vector3d& c) {
+      return with_speck && (c - Vector3d(5, 0, 1.5)).norm() < 0.1;
+    });
+  };
+  SubmapSpaceOptions options;
+  options.obstacles_vote = true;
+  SubmapSpace space(options);
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), box(true));
+  space.set_submap(1, 20, 1, Eigen::Isometry3d::Identity(), box(false));
+  EXPECT_FALSE(space.point_valid({5, 0, 1.5})) << "one against one";
+  space.set_submap(2, 40, 1, Eigen::Isometry3d::Identity(), box(false));
+  EXPECT_TRUE(space.point_valid({5, 0, 1.5}));
+}
+
+// The vehicle next to what a drifted older submap saw as a trunk, where the newest
+// submap has not looked (the camera looks ahead): its own position is blocked, and the
+// nearest valid point it can move to without touching what the newest submap saw
+// occupied is where the plan starts.
+TEST(SubmapSpace, EscapesABlockedStartToTheNearestValidPoint) {
+  SubmapSpace space({});
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                   test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1, [](const Vector3d& c) {
+                     return (c.head<2>() - Eigen::Vector2d(5, 0.5)).norm() < 0.3;  // older, drifted
+                   }));
+  space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(),
+                   test::dense_box({56, -30, 0}, {120, 30, 30}, 0.1, [](const Vector3d& c) {
+                     return (c.head<2>() - Eigen::Vector2d(7, -0.5)).norm() < 0.3;  // newest, ahead
+                   }));
+  const Vector3d vehicle(5, -0.1, 1.5);
+  space.set_vehicle(vehicle);
+  ASSERT_FALSE(space.point_valid(vehicle));
+  const auto escape = space.escape_point(vehicle, 1.0);
+  ASSERT_TRUE(escape.has_value());
+  EXPECT_TRUE(space.point_valid(*escape));
+  EXPECT_LT((*escape - vehicle).norm(), 0.5);
+  EXPECT_LT(escape->y(), vehicle.y()) << "away from the obstacle";
+  EXPECT_FALSE(space.escape_point(vehicle, 0.05).has_value()) << "nothing valid that close";
+}
+
 // Submaps are checked in their own frame: moving a submap's pose moves its free space.
 TEST(SubmapSpace, FollowsSubmapPoses) {
   SubmapSpace space({});

@@ -4,6 +4,8 @@
 //            odometry   (nav_msgs/msg/Odometry): the latest estimate
 //   outputs: reference  (canopy_msgs/msg/ReferenceUpdate): every odometry together with the
 //                       trajectory deformed to the same estimates
+//            anchored   (canopy_msgs/msg/Trajectory): the deformed trajectory, when it changes (the
+//                       planner continues from what the vehicle flies, not from what it planned)
 //            path       (nav_msgs/msg/Path): the deformed trajectory, when it changes, for viewers
 // The trajectory is re-deformed only when an update changed states it is anchored to.
 #include <chrono>
@@ -35,6 +37,8 @@ class AnchorComponent final : public Component {
     states_ = EstimatorStates(static_cast<std::size_t>(recent));
     reference_out_ =
         ctx.publisher<canopy_msgs::msg::ReferenceUpdate>("reference", "odometry + anchored trajectory");
+    anchored_out_ =
+        ctx.publisher<canopy_msgs::msg::Trajectory>("anchored", "the anchored trajectory, when it changes");
     path_out_ = ctx.publisher<nav_msgs::msg::Path>("path", "the anchored trajectory, for viewers");
     ctx.subscribe<canopy_msgs::msg::Trajectory>(
         "trajectory", [this](const canopy_msgs::msg::Trajectory& t) { on_trajectory(t); },
@@ -141,6 +145,7 @@ class AnchorComponent final : public Component {
       }
     }
     if (path_out_.has_subscribers()) path_out_.publish(std::move(path));
+    if (anchored_out_.has_subscribers()) anchored_out_.publish(message_);
   }
 
   Context* ctx_ = nullptr;
@@ -152,6 +157,7 @@ class AnchorComponent final : public Component {
   canopy_msgs::msg::Trajectory message_;
   std::uint64_t trajectories_ = 0, deformations_ = 0;
   Publisher<canopy_msgs::msg::ReferenceUpdate> reference_out_;
+  Publisher<canopy_msgs::msg::Trajectory> anchored_out_;
   Publisher<nav_msgs::msg::Path> path_out_;
 };
 

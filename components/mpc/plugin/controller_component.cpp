@@ -96,6 +96,9 @@ class ControllerComponent : public Component {
           ctx.param("weight.climb", o.weight_climb, "vertical velocity error", Bounds::at_least(0));
       o.weight_thrust = ctx.param("weight.thrust", o.weight_thrust, "thrust away from feed-forward",
                                   Bounds::at_least(1e-6));
+      o.max_speed_mps = ctx.param(
+          "max_speed_mps", 3.0, "speed limit of the governed reference [m/s] (the planner's v_max; 0: none)",
+          Bounds::at_least(0));
     } else {
       GeometricControllerOptions& o = geometric_options_;
       o.mass_kg = mass_;

@@ -30,7 +30,21 @@ bool LinearMpcOptions::IsValid(std::string* error) const {
   }
   if (!(weight_tilt_input > 0 && weight_thrust > 0))
     return fail("input weights must be > 0 (the QP must be convex)");
+  if (!(max_speed_mps >= 0)) return fail("max_speed_mps must be >= 0 (0: no limit)");
   return true;
+}
+
+std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& reference,
+                                           const Eigen::Vector3d& position, double max_speed, double step_s) {
+  std::vector<ReferencePoint> governed = reference;
+  for (std::size_t k = 0; k < governed.size(); ++k) {
+    ReferencePoint& r = governed[k];
+    const Eigen::Vector3d offset = r.position - position;
+    const double reach = max_speed * step_s * static_cast<double>(k);
+    if (offset.norm() > reach) r.position = position + offset * (reach / offset.norm());
+    if (r.velocity.norm() > max_speed) r.velocity *= max_speed / r.velocity.norm();
+  }
+  return governed;
 }
 
 DiscreteModel discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double step_s) {
@@ -133,13 +147,17 @@ double LinearMpc::solve_axis(Axis& axis, const Eigen::VectorXd& x0, const Eigen:
   return result.u[0];
 }
 
-AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<ReferencePoint>& reference,
+AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<ReferencePoint>& requested,
                                  MpcReport* report) {
   const int N = options_.horizon;
-  if (static_cast<int>(reference.size()) < N + 1) {
+  if (static_cast<int>(requested.size()) < N + 1) {
     throw std::invalid_argument("LinearMpc::solve needs horizon + 1 = " + std::to_string(N + 1) +
-                                " reference samples, got " + std::to_string(reference.size()));
+                                " reference samples, got " + std::to_string(requested.size()));
   }
+  const std::vector<ReferencePoint> reference =
+      options_.max_speed_mps > 0
+          ? speed_governed(requested, state.position, options_.max_speed_mps, options_.step_s)
+          : requested;
   if (report != nullptr) *report = MpcReport{};
   const double g = options_.gravity_mps2;
   // Current yaw and tilt, and everything in the yaw-aligned frame.

@@ -4,6 +4,8 @@
 //            update       (canopy_msgs/msg/EstimatorUpdate): keyframes and covisibility edges
 //            submaps      (canopy_msgs/msg/Submap): submap contents, cached by (id, version)
 //            submap_poses (canopy_msgs/msg/SubmapPoses): submaps moved by re-estimation
+//            anchored     (canopy_msgs/msg/Trajectory, optional): the current plan as trajectory
+//                         anchoring moved it, which validity checks and the next plan start from
 //   outputs: trajectory   (canopy_msgs/msg/Trajectory): every accepted plan (or hover)
 //            path         (nav_msgs/msg/Path): the same for viewers
 //            status       (canopy_msgs/msg/PlannerStatus): every planning attempt
@@ -38,6 +40,9 @@ class PlannerComponent final : public Component {
     o.space.vehicle_zone_m =
         ctx.param("vehicle_zone_m", 1.0, "around the vehicle only observed occupied space is avoided [m]",
                   Bounds::range(0, 5));
+    o.space.obstacles_vote = ctx.param("obstacles_vote", false,
+                                       "where submaps disagree, valid only if more saw the ball free than "
+                                       "saw an obstacle (false: any free)");
     std::vector<std::string> names(available_planners().begin(), available_planners().end());
     o.path.planner = ctx.param("planner", "InformedRRTstar", "OMPL geometric planner", Bounds::one_of(names));
     o.path.time_limit_s =
@@ -96,6 +101,10 @@ class PlannerComponent final : public Component {
     ctx.subscribe<canopy_msgs::msg::SubmapPoses>(
         "submap_poses", [this](const canopy_msgs::msg::SubmapPoses& p) { on_poses(p); },
         SubscribeOptions{.queue_depth = 10, .description = "submap poses"});
+    ctx.subscribe<canopy_msgs::msg::Trajectory>(
+        "anchored", [this](const canopy_msgs::msg::Trajectory& t) { on_anchored(t); },
+        SubscribeOptions{
+            .queue_depth = 1, .required = false, .description = "the plan as anchoring moved it"});
     ctx.timer("plan", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)), [this] { plan(); });
   }
 
@@ -156,6 +165,28 @@ class PlannerComponent final : public Component {
     ctx_->log().debug(
         "submap ", submap.id(), " version ", submap.version(), " (", data.size(), " bytes): ",
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count(), " ms");
+  }
+
+  void on_anchored(const canopy_msgs::msg::Trajectory& anchored) {
+    std::vector<TrajectoryState> states;
+    states.reserve(anchored.states().size());
+    for (const auto& s : anchored.states()) {
+      TrajectoryState state;
+      state.t = s.t();
+      state.position = msgs::to_eigen(s.position());
+      state.velocity = msgs::to_eigen(s.velocity());
+      state.acceleration = msgs::to_eigen(s.acceleration());
+      const Eigen::Matrix3d R = msgs::to_eigen(s.orientation()).normalized().toRotationMatrix();
+      state.yaw = std::atan2(R(1, 0), R(0, 0));
+      if (!std::isfinite(state.t) || !state.position.allFinite() || !state.velocity.allFinite() ||
+          !state.acceleration.allFinite() || !std::isfinite(state.yaw)) {
+        ctx_->log().warn("ignored anchored trajectory ", anchored.plan_id(),
+                         ": non-finite values (input 'anchored')");
+        return;
+      }
+      states.push_back(state);
+    }
+    replanner_->set_anchored(anchored.plan_id(), std::move(states));
   }
 
   void on_poses(const canopy_msgs::msg::SubmapPoses& poses) {

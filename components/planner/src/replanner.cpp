@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -11,8 +12,24 @@ namespace canopy::planner {
 namespace {
 
 constexpr double kNsPerS = 1e9;
+// A trajectory whose end lies farther than this from its target no longer gets there.
+constexpr double kAtTargetM = 0.25;
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
+
+// When the trajectory passes closest to `point` (the end of its escape move).
+double time_at(const std::vector<TrajectoryState>& states, const Eigen::Vector3d& point) {
+  double best_t = 0, best = std::numeric_limits<double>::infinity();
+  for (const TrajectoryState& s : states) {
+    const double d = (s.position - point).squaredNorm();
+    if (d < best) {
+      best = d;
+      best_t = s.t;
+    }
+    if (d > best + 1.0) break;  // past it
+  }
+  return best_t;
+}
 
 }  // namespace
 
@@ -33,6 +50,7 @@ bool ReplannerOptions::IsValid(std::string* error) const {
   if (!(subgoal_lattice_m > 0) || !(subgoal_radius_m > 0))
     return fail("subgoal_lattice_m and subgoal_radius_m must be > 0");
   if (!(turn_rate_rad_s > 0)) return fail("turn_rate_rad_s must be > 0");
+  if (!(escape_radius_m >= 0)) return fail("escape_radius_m must be >= 0");
   return true;
 }
 
@@ -46,6 +64,8 @@ const char* to_string(ReplanReason reason) {
       return "trajectory no longer valid";
     case ReplanReason::subgoal_reached:
       return "sub-goal reached";
+    case ReplanReason::end_moved:
+      return "anchoring moved the end away from the goal";
     case ReplanReason::periodic:
       return "periodic";
     case ReplanReason::retry:
@@ -87,6 +107,14 @@ void Replanner::set_goal(const Eigen::Vector3d& goal_W) {
   goal_ = goal_W;
 }
 
+bool Replanner::set_anchored(std::uint64_t plan_id, std::vector<TrajectoryState> states) {
+  if (!trajectory_ || trajectory_->holding || trajectory_->plan_id != plan_id ||
+      states.size() != trajectory_->states.size())
+    return false;
+  trajectory_->states = std::move(states);  // the target stays: the goal has not moved
+  return true;
+}
+
 void Replanner::select_subset() {
   if (!current_keyframe_ || !graph_.contains(*current_keyframe_)) return;  // all submaps until keyframes come
   space_.select(
@@ -98,7 +126,10 @@ bool Replanner::trajectory_valid(std::int64_t now_ns) const {
   const double t = seconds(now_ns - trajectory_->start_ns);
   Eigen::Vector3d previous = trajectory_->at(now_ns).position;
   for (const TrajectoryState& s : trajectory_->states) {
-    if (s.t <= t) continue;
+    if (s.t <= std::max(t, trajectory_->escape_until_s)) {
+      if (s.t > t) previous = s.position;  // the escape: valid when planned, as the vehicle saw it
+      continue;
+    }
     if (!space_.segment_valid(previous, s.position)) return false;
     previous = s.position;
   }
@@ -111,8 +142,11 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
     return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ? ReplanReason::retry
                                                                          : ReplanReason::none;
   if (!trajectory_valid(now_ns)) return ReplanReason::invalid;
-  if (trajectory_->to_subgoal && trajectory_->remaining_s(now_ns) <= options_.subgoal_remaining_s)
-    return ReplanReason::subgoal_reached;
+  if (trajectory_->remaining_s(now_ns) <= options_.subgoal_remaining_s) {
+    if (trajectory_->to_subgoal) return ReplanReason::subgoal_reached;
+    if ((trajectory_->states.back().position - trajectory_->target).norm() > kAtTargetM)
+      return ReplanReason::end_moved;
+  }
   if (seconds(now_ns - last_plan_ns_) >= options_.replan_period_s) return ReplanReason::periodic;
   return ReplanReason::none;
 }
@@ -148,13 +182,15 @@ std::vector<Eigen::Vector3d> Replanner::reachable(const Eigen::Vector3d& start) 
 }
 
 // Appends to `targets` the reachable points closest to the goal that bring the vehicle
-// at least min_progress_m closer, at least 1 m apart from each other and from what
+// at least min_progress_m closer (half the distance left, when that is less: a goal that
+// drift put next to a trunk is still approached), at least 1 m apart from each other and from what
 // `targets` holds — used when the goal is unknown, or the plan to it fails.
 void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Eigen::Vector3d>& targets) const {
   std::vector<Eigen::Vector3d> candidates;
   const double start_distance = (start - *goal_).norm();
+  const double progress = std::min(options_.min_progress_m, 0.5 * start_distance);
   for (const Eigen::Vector3d& p : reachable(start)) {
-    if ((p - *goal_).norm() <= start_distance - options_.min_progress_m) candidates.push_back(p);
+    if ((p - *goal_).norm() <= start_distance - progress) candidates.push_back(p);
   }
   std::sort(candidates.begin(), candidates.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (a - *goal_).squaredNorm() < (b - *goal_).squaredNorm();
@@ -221,6 +257,12 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     const Eigen::Vector3d ahead = start + std::max(0.3, braking) * start_velocity / speed;
     if (space_.segment_valid(start, ahead)) lead = ahead;
   }
+  // A blocked start (see escape_point): plan from the nearest valid point instead.
+  std::optional<Eigen::Vector3d> escape;
+  if (!lead && !space_.point_valid(start)) {
+    escape = space_.escape_point(start, options_.escape_radius_m);
+    if (escape) lead = escape;
+  }
   // The goal when it is known free; sub-goals only when it is not, or its plan fails
   // (the reachability flood is the expensive part).
   std::vector<Eigen::Vector3d> candidates;
@@ -248,6 +290,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
         [this](const auto& a, const auto& b) { return space_.segment_valid(a, b); });
     candidate.target = target;
     candidate.to_subgoal = target != *goal_;
+    if (escape) candidate.escape_until_s = time_at(candidate.states, *escape);
     report.first_solution_ms = path.first_solution_ms;
     report.length_m = path.length_m;
     report.to_subgoal = candidate.to_subgoal;

@@ -102,10 +102,51 @@ bool SubmapSpace::unobstructed_in_selected(const Eigen::Vector3d& p_W) const {
                      [&](const Entry* e) { return e->grid->unobstructed(e->T_KW * p_W); });
 }
 
+bool SubmapSpace::free_outvotes_obstacles(const Eigen::Vector3d& p_W) const {
+  int free = 0, obstructed = 0;
+  for (const Entry* e : active_) {
+    const Eigen::Vector3d p_K = e->T_KW * p_W;
+    if (e->grid->safe(p_K))
+      ++free;
+    else if (!e->grid->unobstructed(p_K))
+      ++obstructed;
+  }
+  return free > obstructed;
+}
+
 bool SubmapSpace::point_valid(const Eigen::Vector3d& p_W) const {
   if (!p_W.allFinite()) return false;
-  if (safe_in_selected(p_W)) return true;
+  if (safe_in_selected(p_W)) return !options_.obstacles_vote || free_outvotes_obstacles(p_W);
   return (p_W - vehicle_W_).norm() <= options_.vehicle_zone_m && unobstructed_in_selected(p_W);
+}
+
+std::optional<Eigen::Vector3d> SubmapSpace::escape_point(const Eigen::Vector3d& from, double radius) const {
+  if (active_.empty() || !from.allFinite()) return std::nullopt;
+  const Entry* newest = nullptr;  // of P, by id: submap ids grow with time
+  for (auto it = submaps_.rbegin(); it != submaps_.rend() && newest == nullptr; ++it)
+    if (std::find(active_.begin(), active_.end(), &it->second) != active_.end()) newest = &it->second;
+  const double step = options_.check_step_m < 0.1 ? 0.1 : options_.check_step_m;
+  const int n = static_cast<int>(radius / step);
+  std::vector<Eigen::Vector3d> offsets;
+  for (int x = -n; x <= n; ++x)
+    for (int y = -n; y <= n; ++y)
+      for (int z = -n; z <= n; ++z) {
+        const Eigen::Vector3d d = step * Eigen::Vector3d(x, y, z);
+        if (d.norm() <= radius) offsets.push_back(d);
+      }
+  std::sort(offsets.begin(), offsets.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return a.squaredNorm() < b.squaredNorm();
+  });
+  for (const Eigen::Vector3d& d : offsets) {
+    const Eigen::Vector3d to = from + d;
+    if (!point_valid(to)) continue;
+    const int samples = std::max(1, static_cast<int>(std::ceil(d.norm() / options_.check_step_m)));
+    bool clear = true;
+    for (int i = 0; i <= samples && clear; ++i)
+      clear = newest->grid->unobstructed(newest->T_KW * (from + d * (static_cast<double>(i) / samples)));
+    if (clear) return to;
+  }
+  return std::nullopt;
 }
 
 bool SubmapSpace::segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const {

@@ -7,6 +7,10 @@
 // axis, a box-constrained QP over the horizon (tilt and thrust limits), warm-started
 // from the previous solution shifted by one step. The reference's acceleration is fed
 // forward (as attitude and thrust references). Yaw is commanded from the reference.
+// A speed limit governs the reference: a reference position farther from the vehicle
+// than it can reach at the limit by that step is pulled in towards the vehicle, and
+// reference velocities are capped, so catching up with a reference that ran ahead
+// (after a lag, a correction or a new plan) never asks for more than the limit.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -35,6 +39,7 @@ struct LinearMpcOptions {
   // Weights: position and velocity errors, attitude away from its reference, inputs.
   double weight_position = 10.0, weight_velocity = 1.0, weight_attitude = 0.5, weight_tilt_input = 2.0;
   double weight_height = 20.0, weight_climb = 2.0, weight_thrust = 0.02;
+  double max_speed_mps = 0;  // 0: no speed limit
 
   bool IsValid(std::string* error) const;
 };
@@ -69,6 +74,10 @@ struct MpcReport {
   bool converged = true;  // every axis' QP met its KKT tolerance
   int iterations = 0;     // summed over the axes
 };
+
+// The reference as a vehicle at `position` can follow it at `max_speed` (see above).
+std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& reference,
+                                           const Eigen::Vector3d& position, double max_speed, double step_s);
 
 class LinearMpc {
  public:

@@ -3,6 +3,8 @@
 //   new_goal         the mission sent a different goal;
 //   invalid          the rest of the current trajectory is no longer valid in the latest map;
 //   subgoal_reached  the trajectory ends at a sub-goal and little of it is left;
+//   end_moved        anchoring moved the trajectory's end away from its goal, and little
+//                    of it is left;
 //   periodic         every replan_period_s, accepted only when it gets closer or faster;
 //   retry            the last attempt found nothing (the vehicle hovers meanwhile).
 // The map is the submap subset P of the current keyframe's covisibility neighbourhood.
@@ -10,7 +12,9 @@
 // reachable known-free point closest to it — a sub-goal, replanned as the map grows.
 // Reachable: a breadth-first flood over a lattice of valid points from the start.
 // When no reachable point gets closer, the vehicle turns in place to look towards the
-// goal. It never plans into unknown space.
+// goal. It never plans into unknown space. When the start itself is not valid (after a
+// correction, an older submap may put an obstacle next to the vehicle), the plan first
+// moves to the nearest valid point within escape_radius_m (SubmapSpace::escape_point).
 #pragma once
 
 #include <Eigen/Core>
@@ -34,16 +38,17 @@ struct ReplannerOptions {
   double replan_period_s = 2.0;
   double retry_period_s = 0.5;
   double subgoal_remaining_s = 1.5;   // replan a sub-goal trajectory with this little left
-  double min_progress_m = 1.0;        // a sub-goal must bring the vehicle this much closer
+  double min_progress_m = 1.0;        // a sub-goal must bring the vehicle this much closer (or half way)
   double improvement_fraction = 0.1;  // a periodic plan must be this much faster to replace
   int subgoal_attempts = 3;           // candidates tried, at least 1 m apart
   double subgoal_lattice_m = 0.3;     // spacing of the reachability flood
   double subgoal_radius_m = 25.0;     // how far from the start the flood looks
   double turn_rate_rad_s = 1.0;       // when turning to look
+  double escape_radius_m = 1.0;       // how far a blocked start may move to a valid point
   bool IsValid(std::string* error) const;
 };
 
-enum class ReplanReason { none, new_goal, invalid, subgoal_reached, periodic, retry };
+enum class ReplanReason { none, new_goal, invalid, subgoal_reached, end_moved, periodic, retry };
 const char* to_string(ReplanReason reason);
 
 struct PlannedTrajectory {
@@ -52,7 +57,8 @@ struct PlannedTrajectory {
   std::vector<TrajectoryState> states;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // where it ends
   bool to_subgoal = false;
-  bool holding = false;  // hover or turn in place: no path was found (or none needed)
+  bool holding = false;       // hover or turn in place: no path was found (or none needed)
+  double escape_until_s = 0;  // t where the move out of a blocked start ends (not re-checked)
   // Linear interpolation of the states at a time (the last state after the end).
   TrajectoryState at(std::int64_t time_ns) const;
   double remaining_s(std::int64_t time_ns) const;
@@ -80,6 +86,12 @@ class Replanner {
   CovisibilityGraph& covisibility() { return graph_; }
   void set_current_keyframe(std::uint64_t id) { current_keyframe_ = id; }
   void set_goal(const Eigen::Vector3d& goal_W);
+  // The current plan as trajectory anchoring moved it with the estimator's corrections
+  // (what the vehicle flies). From then on its validity is checked, and the next plan
+  // starts, on these states: the planned ones no longer agree with the corrected map or
+  // with the vehicle's estimate after a loop closure. Ignored (false) unless `plan_id`
+  // is the current plan's and the states are as many.
+  bool set_anchored(std::uint64_t plan_id, std::vector<TrajectoryState> states);
 
   // One decision at `now_ns` for the vehicle's estimated state: nullopt when nothing
   // needed planning, else what was tried. The trajectory to fly is trajectory().

@@ -9,6 +9,13 @@
 // free in one consistent submap. Between samples the swept capsule is covered by
 // checking balls of radius √(r² + (step/2)²) instead of r.
 //
+// With `obstacles_vote`, where submaps of P disagree the obstacle is believed unless
+// more submaps saw the ball free than saw an obstacle in it: after drift, two submaps of
+// one place disagree by the drift, and the union of their free space alone can open a
+// way through a trunk. Off by default (the paper's rule, free in any submap): with
+// stereo depth, a new submap's noise against one older submap blocks the vehicle's way
+// (measured: the 12 m lawnmower of tests/e2e/euroc_recording_test.cpp hovers from 7 s).
+//
 // The vehicle's own neighbourhood (`vehicle_zone_m` around its position) is mostly
 // unobserved — the camera looks forward and sits ahead of the body — yet the vehicle
 // is there: in that zone only observed occupied space is avoided.
@@ -31,6 +38,7 @@ struct SubmapSpaceOptions {
   double robot_radius_m = 0.35;  // the drone's collision sphere plus a margin
   double check_step_m = 0.05;    // sample spacing along segments
   double vehicle_zone_m = 1.0;   // around the vehicle only occupied space is avoided
+  bool obstacles_vote = false;
   bool IsValid(std::string* error) const;
   // The ball radius the grids are built for.
   double clearance_m() const;
@@ -64,6 +72,11 @@ class SubmapSpace {
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
   // The last valid fraction of the segment (0..1) and whether all of it is valid.
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double* last_valid) const;
+  // The valid point nearest to `from` within `radius` (lattice of check_step_m) that a
+  // straight move from `from` reaches without touching what the newest submap of P saw
+  // occupied: where to go first when the vehicle's own position is blocked, e.g. by an
+  // older submap that a correction left a few decimetres off. nullopt when none is.
+  std::optional<Eigen::Vector3d> escape_point(const Eigen::Vector3d& from, double radius) const;
   // Bounds of P's grids in W (each box's corners transformed); nullopt when P is empty.
   std::optional<Box> bounds() const;
   std::size_t memory_bytes() const;
@@ -81,6 +94,8 @@ class SubmapSpace {
              const Eigen::Isometry3d& T_WK, FreeSpaceGrid grid);
   bool safe_in_selected(const Eigen::Vector3d& p_W) const;
   bool unobstructed_in_selected(const Eigen::Vector3d& p_W) const;
+  // More submaps of P saw the ball around p free than saw an obstacle in it.
+  bool free_outvotes_obstacles(const Eigen::Vector3d& p_W) const;
 
   SubmapSpaceOptions options_;
   std::map<std::uint64_t, Entry> submaps_;
