@@ -10,19 +10,19 @@ The reference is in the estimate's frame; it is carried into the true frame by t
 vehicle's own offset, true + (reference − estimate), which is exact for position drift
 and off by yaw drift × the offset (centimetres here).
 
-Causes of a failed run (the first that applies):
-  through_trunk        collided, and the reference itself (in the true frame) passed closer
-                       to the trunk than the robot radius: the planner accepted a path that
-                       the real forest blocks (map error or too permissive a free-space test)
-  off_reference_after_correction
-                       collided within 10 s of a loop closure while more than 0.3 m off the
-                       reference, which was clear: the reference was not moved with the estimate
-  tracking             collided, the reference clear, the drone more than 0.3 m off it
+Causes of a failed run (the first that applies). A collision is "after a correction"
+(suffix _after_correction) when a loop closure came less than 10 s before it:
+  through_trunk        the reference itself, in the true frame, came closer to the trunk than
+                       the simulator's collision radius: the planner accepted, or the
+                       correction left, a path that the real forest blocks
+  margin_lost          the reference kept the collision radius but not the planner's robot
+                       radius (the map was off the true trunk by up to their difference), and
+                       the drone's tracking error took the rest
+  tracking             the reference kept the robot radius from the trunk; the drone left it
   start_blocked        timed out after the planner refused its own start again and again
                        ("start not in known free space")
   goal_unreachable     timed out while the planner found no way closer (turning to look,
                        no solution)
-  collision_other      collided with the reference clear and the drone on it
   timeout_other        timed out for none of the reasons above
 """
 import bisect
@@ -32,23 +32,13 @@ import os
 import re
 import sys
 
-ROBOT_RADIUS_M = 0.35
-OFF_REFERENCE_M = 0.3
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from report import read_tum  # noqa: E402  (rows of t, x, y, z)
+
 AFTER_CORRECTION_S = 10.0
 WINDOW_AFTER_LOOP_S = 5.0
 
 LOG_TIME = re.compile(r"^\[(\d+\.\d+)s (\w+)\] (\w[\w.]*): (.*)$")
-
-
-def read_tum(path):
-    rows = []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") or not line.strip():
-                continue
-            v = [float(x) for x in line.split()]
-            rows.append((v[0], v[1], v[2], v[3]))
-    return rows
 
 
 class Track:
@@ -79,6 +69,18 @@ def log_events(path):
             if m:
                 events.append((float(m.group(1)), m.group(2), m.group(3), m.group(4)))
     return events
+
+
+def parameter(run_dir, type_name, name, default):
+    """A parameter of the run's first instance of `type_name` (stats.json), else `default`."""
+    try:
+        stats = json.load(open(os.path.join(run_dir, "stats.json")))
+    except (OSError, json.JSONDecodeError):
+        return default
+    for instance in stats.get("instances", []):
+        if instance.get("type") == type_name:
+            return instance.get("params", {}).get(name, default)
+    return default
 
 
 def distance(a, b):
@@ -118,6 +120,8 @@ def diagnose(run_dir):
     cause, detail = None, ""
     contacts = [(t, text) for t, _, who, text in events if who == "sim" and text.startswith("contact with")]
     if not completed and contacts:
+        collision_radius = parameter(run_dir, "sim.forest", "collision_radius_m", 0.25)
+        robot_radius = parameter(run_dir, "planner.ompl", "robot_radius_m", 0.35)
         t_c, text = contacts[0]
         point = tuple(float(v) for v in re.search(r"at \(([^)]*)\)", text).group(1).split())
         tree = min(trees, key=lambda tr: math.hypot(tr[0] - point[0], tr[1] - point[1]))
@@ -127,12 +131,14 @@ def diagnose(run_dir):
         recent_loop = any(0 <= t_c - t_l <= AFTER_CORRECTION_S for t_l in loops)
         detail = (f"contact at {t_c:.1f} s, reference clearance to the trunk {clearance:.2f} m, "
                   f"drone {off:.2f} m off its reference")
-        if clearance < ROBOT_RADIUS_M:
+        if clearance < collision_radius:
             cause = "through_trunk"
-        elif off > OFF_REFERENCE_M:
-            cause = "off_reference_after_correction" if recent_loop else "tracking"
+        elif clearance < robot_radius:
+            cause = "margin_lost"
         else:
-            cause = "collision_other"
+            cause = "tracking"
+        if recent_loop:
+            cause += "_after_correction"
     elif not completed:
         last_goal = max([t for t, _, who, text in events if who == "mission" and "reached" in text], default=0.0)
         since = [text for t, _, who, text in events if who == "planner" and t >= last_goal]

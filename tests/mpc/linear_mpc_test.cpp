@@ -160,9 +160,10 @@ TEST(SpeedGoverned, PullsInWhatCannotBeReachedAndCapsVelocities) {
     reference[k].velocity = Eigen::Vector3d(0, 4.0, 0);
   }
   const auto governed = speed_governed(reference, Eigen::Vector3d::Zero(), 2.0, 0.5);
-  EXPECT_EQ(governed[0].position, Eigen::Vector3d::Zero());     // nothing is reachable in no time
-  EXPECT_EQ(governed[1].position, Eigen::Vector3d(1.0, 0, 0));  // 2 m away, 1 m reachable
-  EXPECT_EQ(governed[2].position, Eigen::Vector3d(2.0, 0, 0));
+  EXPECT_EQ(governed[0].position, Eigen::Vector3d::Zero());  // nothing is reachable in no time
+  // 2 m away, 1 m reachable at the limit (less 5 % for the attitude loop's lag)
+  EXPECT_NEAR((governed[1].position - Eigen::Vector3d(0.95, 0, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((governed[2].position - Eigen::Vector3d(1.9, 0, 0)).norm(), 0, 1e-12);
   EXPECT_EQ(governed[2].velocity, Eigen::Vector3d(0, 2.0, 0));
   const auto near = speed_governed(reference, Eigen::Vector3d(2.5, 0, 0), 2.0, 0.5);
   EXPECT_EQ(near[1].position, reference[1].position);  // within reach: unchanged

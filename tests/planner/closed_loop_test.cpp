@@ -87,11 +87,15 @@ TEST(ClosedLoop, FliesThroughALoopClosureWithAnchoring) {
                 "params: {drift_fraction: 0.03, ");
   graph.replace(graph.find("inputs: {odometry: /estimator/odometry, trajectory: /planner/trajectory}"), 72,
                 "inputs: {reference: /control/reference}");
+  // The planner checks and continues the trajectory as anchoring moved it.
+  const std::string poses = "submap_poses: /map/submap_poses}";
+  graph.replace(graph.find(poses), poses.size(),
+                "submap_poses: /map/submap_poses, anchored: /anchor/trajectory}");
   graph +=
       "  anchor:\n    type: anchor.elastic\n"
       "    inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: "
       "/estimator/odometry}\n"
-      "    outputs: {reference: /control/reference}\n";
+      "    outputs: {reference: /control/reference, anchored: /anchor/trajectory}\n";
   const auto r = test::run_canopy({"run", dir.write("loop.yaml", graph)}, -1, kFlightTimeout_s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("mission completed: 4 of 4 goals reached"));

@@ -36,11 +36,15 @@ bool LinearMpcOptions::IsValid(std::string* error) const {
 
 std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& reference,
                                            const Eigen::Vector3d& position, double max_speed, double step_s) {
+  // Positions are pulled in to a little less than the limit: the attitude loop's lag
+  // makes the vehicle overshoot the speed its references imply by a few per cent while
+  // it catches up (3.2 % measured after a loop closure with anchor.none).
+  constexpr double kReachFraction = 0.95;
   std::vector<ReferencePoint> governed = reference;
   for (std::size_t k = 0; k < governed.size(); ++k) {
     ReferencePoint& r = governed[k];
     const Eigen::Vector3d offset = r.position - position;
-    const double reach = max_speed * step_s * static_cast<double>(k);
+    const double reach = kReachFraction * max_speed * step_s * static_cast<double>(k);
     if (offset.norm() > reach) r.position = position + offset * (reach / offset.norm());
     if (r.velocity.norm() > max_speed) r.velocity *= max_speed / r.velocity.norm();
   }
