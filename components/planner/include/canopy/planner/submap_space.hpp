@@ -38,7 +38,7 @@ struct SubmapSpaceOptions {
   double robot_radius_m = 0.35;  // the drone's collision sphere plus a margin
   double check_step_m = 0.05;    // sample spacing along segments
   double vehicle_zone_m = 1.0;   // around the vehicle only occupied space is avoided
-  bool obstacles_vote = false;
+  bool obstacles_vote = false;   // see above
   bool IsValid(std::string* error) const;
   // The ball radius the grids are built for.
   double clearance_m() const;
@@ -72,10 +72,11 @@ class SubmapSpace {
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
   // The last valid fraction of the segment (0..1) and whether all of it is valid.
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double* last_valid) const;
-  // The valid point nearest to `from` within `radius` (lattice of check_step_m) that a
-  // straight move from `from` reaches without touching what the newest submap of P saw
-  // occupied: where to go first when the vehicle's own position is blocked, e.g. by an
-  // older submap that a correction left a few decimetres off. nullopt when none is.
+  // The valid point nearest to `from` within `radius` (on a lattice of 0.1 m, or of
+  // check_step_m when coarser) that a straight move from `from` reaches without touching
+  // what the newest submap of P saw occupied: where to go first when the vehicle's own
+  // position is blocked, e.g. by an older submap that a correction left a few decimetres
+  // off. nullopt when none is.
   std::optional<Eigen::Vector3d> escape_point(const Eigen::Vector3d& from, double radius) const;
   // Bounds of P's grids in W (each box's corners transformed); nullopt when P is empty.
   std::optional<Box> bounds() const;
