@@ -62,7 +62,9 @@ TEST(EurocRecording, AFlightReplaysIntoTheEstimator) {
   const auto replay = test::run_canopy(
       {"run", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "dataset.path=" + mav0.string(), "--set",
        "dataset.ground_truth=''", "--set", "estimator.calibration.euroc=" + mav0.string(), "--set",
-       "recorder.directory=" + (dir.path() / "replay").string()},
+       "recorder.directory=" + (dir.path() / "replay").string(),
+       // Iterations only: a wall-clock budget under a loaded CI makes the ATE vary run to run.
+       "--set", "estimator.optimisation.max_time_s=0"},
       -1, kTimeout_s);
   ASSERT_EQ(replay.exit_code, 0) << replay.err;
   EXPECT_THAT(replay.err, HasSubstr("dataset played to the end"));
