@@ -35,6 +35,10 @@ const char* level_name(LogLevel level) {
 
 }  // namespace
 
+bool worth_a_log_line(std::uint64_t before, std::uint64_t after) {
+  return before < 3 || after / 100 != before / 100;
+}
+
 bool log_enabled(LogLevel level) {
   static const LogLevel threshold = threshold_from_environment();
   return level >= threshold;

@@ -2,6 +2,7 @@
 // in CANOPY_LOG_LEVEL (debug | info | warn | error; default info).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string_view>
 
@@ -12,6 +13,10 @@ namespace canopy::detail {
 
 void write_log_line(LogLevel level, std::string_view source, std::optional<Time> time, std::string_view text);
 bool log_enabled(LogLevel level);
+// Whether a count of dropped things that went from `before` to `after` deserves a log
+// line: the first three, then one per hundred more (a flood of bad input must not
+// become a flood of log lines).
+bool worth_a_log_line(std::uint64_t before, std::uint64_t after);
 
 // A LogSink for framework code that is not a component ("host", "executor", ...).
 class NamedLogSink : public LogSink {

@@ -28,6 +28,13 @@
 
 namespace canopy::planner {
 
+namespace {
+
+// Heading of a body rotation about W's z axis (the planner's yaw).
+double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+}  // namespace
+
 class PlannerComponent final : public Component {
  public:
   void configure(Context& ctx) override {
@@ -136,7 +143,7 @@ class PlannerComponent final : public Component {
     }
     position_ = T_WS.translation();
     velocity_ = v_W;
-    yaw_ = std::atan2(T_WS.linear()(1, 0), T_WS.linear()(0, 0));
+    yaw_ = yaw_of(T_WS.linear());
     have_state_ = true;
   }
 
@@ -176,8 +183,7 @@ class PlannerComponent final : public Component {
       state.position = msgs::to_eigen(s.position());
       state.velocity = msgs::to_eigen(s.velocity());
       state.acceleration = msgs::to_eigen(s.acceleration());
-      const Eigen::Matrix3d R = msgs::to_eigen(s.orientation()).normalized().toRotationMatrix();
-      state.yaw = std::atan2(R(1, 0), R(0, 0));
+      state.yaw = yaw_of(msgs::to_eigen(s.orientation()).normalized().toRotationMatrix());
       if (!std::isfinite(state.t) || !state.position.allFinite() || !state.velocity.allFinite() ||
           !state.acceleration.allFinite() || !std::isfinite(state.yaw)) {
         ctx_->log().warn("ignored anchored trajectory ", anchored.plan_id(),

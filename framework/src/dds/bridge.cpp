@@ -11,14 +11,6 @@ namespace canopy::detail {
 
 namespace dds = eprosima::fastdds::dds;
 
-namespace {
-
-// Rejections are logged for the first few, then every 100th: a flood of bad samples
-// must not become a flood of log lines.
-bool should_log(std::uint64_t count) { return count <= 3 || count % 100 == 0; }
-
-}  // namespace
-
 struct DdsBridge::Outgoing {
   std::string topic;
   const msgs::MessageTypeSupport* type;
@@ -106,7 +98,7 @@ void DdsBridge::write_loop() {
                                eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
             ReturnCode_t::RETCODE_OK) {
           ++out->sent;
-        } else if (should_log(++out->rejected)) {
+        } else if (const auto before = out->rejected++; worth_a_log_line(before, before + 1)) {
           write_log_line(LogLevel::warn, "dds", std::nullopt, "writing " + out->topic + " failed");
         }
       }

@@ -33,8 +33,7 @@ void SampleTaker::take_all(dds::DataReader* reader,
 void SampleTaker::reject(std::uint64_t how_many, const std::string& problem) {
   const std::uint64_t before = rejected_.fetch_add(how_many);
   const std::uint64_t after = before + how_many;
-  // The first few, then one line per 100 more.
-  if (before < 3 || after / 100 != before / 100) {
+  if (worth_a_log_line(before, after)) {
     write_log_line(LogLevel::warn, "dds", std::nullopt,
                    "dropped a " + type_.name + " sample on " + topic_ + ", " + problem + " (" +
                        std::to_string(after) + " dropped so far)");
