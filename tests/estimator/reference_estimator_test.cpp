@@ -65,10 +65,11 @@ std::map<std::uint64_t, Eigen::Vector3d> keyframe_errors(const ReferenceEstimato
   return errors;
 }
 
-// Coming back near the way out closes a loop: the keyframes since are re-estimated,
-// published as changed, and their drift relative to the recognised keyframe (the
-// drift accumulated around the loop) shrinks.
-TEST(ReferenceEstimator, LoopClosureReducesDrift) {
+// Out, back and out again (the paper's Table I mission): only when the camera faces the
+// way it faced on the way out does it recognise the place, and the loop closes; the
+// keyframes since are re-estimated, published as changed, and their drift relative to
+// the recognised keyframe (the drift accumulated around the loop) shrinks.
+TEST(ReferenceEstimator, LoopClosesWhereTheCameraSeesTheWayOutAgain) {
   ReferenceEstimatorOptions options;
   options.drift_fraction = 0.02;
   options.yaw_drift_deg_per_m = 0.1;
@@ -95,13 +96,14 @@ TEST(ReferenceEstimator, LoopClosureReducesDrift) {
     }
     return true;
   };
-  for (int i = 0; i <= 300; ++i) fly(0.1 * i, 0, 0);         // 30 m east
-  for (int i = 0; i <= 20; ++i) fly(30, 0.1 * i, M_PI / 2);  // 2 m north
+  for (int i = 0; i <= 300; ++i) ASSERT_FALSE(fly(0.1 * i, 0, 0));  // 30 m east
+  // Back west 1 m beside the way out: the camera sees the trunks' other side, no loop.
+  for (int i = 0; i <= 300; ++i) ASSERT_FALSE(fly(30 - 0.1 * i, 1, M_PI)) << "at x " << 30 - 0.1 * i;
   bool closed = false;
-  for (int i = 0; i <= 300 && !closed; ++i) closed = fly(30 - 0.1 * i, 2, M_PI);  // back west, 2 m beside
+  for (int i = 0; i <= 100 && !closed; ++i) closed = fly(0.1 * i, 1, 0);  // east again: the start seen again
   ASSERT_TRUE(closed);
   EXPECT_EQ(estimator.loop_closures(), 1u);
-  EXPECT_GT(re_estimated, 15u);
+  EXPECT_GT(re_estimated, 50u);  // the whole loop, out and back
   EXPECT_LT(after, 0.5 * before) << "mean loop drift of re-estimated keyframes: " << before / re_estimated
                                  << " -> " << after / re_estimated << " m";
 }

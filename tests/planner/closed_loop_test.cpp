@@ -76,12 +76,13 @@ TEST(ClosedLoop, FliesASeededMissionThroughTheForest) {
   EXPECT_THAT(r.err, ContainsRegex("/planner/trajectory +[1-9][0-9]*"));
 }
 
-// Out and back with a drifting estimator: coming back closes a loop, the estimator
-// re-estimates the keyframes, submaps and the anchored reference move with them.
+// Out, back and out again with a drifting estimator: turning out again at the start
+// closes a loop, the estimator re-estimates the keyframes, submaps and the anchored
+// reference move with them.
 TEST(ClosedLoop, FliesThroughALoopClosureWithAnchoring) {
   test::TempDir dir;
   std::string graph = mission_graph(
-      "type: mission.out_and_back\n    params: {distance_m: 14, legs: 2, spacing_m: 7}", "iterations: 1500");
+      "type: mission.out_and_back\n    params: {distance_m: 10, legs: 3, spacing_m: 5}", "iterations: 1500");
   graph.replace(graph.find("type: estimator.truth"), 21, "type: estimator.drift");
   graph.replace(graph.find("params: {camera.focal_px: 95, camera.width"), 9,
                 "params: {drift_fraction: 0.03, ");
@@ -98,7 +99,7 @@ TEST(ClosedLoop, FliesThroughALoopClosureWithAnchoring) {
       "    outputs: {reference: /control/reference, anchored: /anchor/trajectory}\n";
   const auto r = test::run_canopy({"run", dir.write("loop.yaml", graph)}, -1, kFlightTimeout_s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("mission completed: 4 of 4 goals reached"));
+  EXPECT_THAT(r.err, HasSubstr("mission completed: 6 of 6 goals reached"));
   EXPECT_THAT(r.err, Not(HasSubstr("contact with")));
   EXPECT_THAT(r.err, ContainsRegex("estimator: .*[1-9][0-9]* loop closures"));
   EXPECT_THAT(r.err, ContainsRegex("anchor: [1-9][0-9]* trajectories, [1-9][0-9]* deformations"));

@@ -1,5 +1,6 @@
 #include "canopy/estimator/reference_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -91,9 +92,14 @@ bool ReferenceEstimator::close_loop(const Eigen::Isometry3d& true_T_WS, Estimate
   const std::size_t n = keyframes_.size();
   if (n < options_.loop_min_keyframes + 1 || n - last_loop_keyframe_ < options_.loop_min_keyframes)
     return false;
-  // The oldest keyframe near the current true position, old enough to be a loop.
+  // The oldest keyframe near the current true position, old enough to be a loop, and
+  // seeing the same place: a camera coming back the other way sees the trunks from
+  // their other side, which no place recognition matches.
   for (std::size_t old = 0; old + options_.loop_min_keyframes < n; ++old) {
     if ((keyframe_truth_[old].translation() - true_T_WS.translation()).norm() > options_.loop_radius_m)
+      continue;
+    if (std::min(shared_view(keyframe_truth_[old], true_T_WS), shared_view(true_T_WS, keyframe_truth_[old])) <
+        options_.min_shared)
       continue;
     // Recognised: the drift since `old` is spread linearly over the keyframes in between.
     const Drift at_old = keyframe_drift_[old];

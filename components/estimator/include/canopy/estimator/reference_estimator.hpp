@@ -4,7 +4,8 @@
 //    covisibility edges between keyframes whose camera frusta overlap;
 //  - drift: the same with an accumulating, seeded drift (position and yaw growing
 //    with distance travelled), and simulated loop closures: when the vehicle comes
-//    back near an old keyframe, the keyframes since are re-estimated (the drift is
+//    back near an old keyframe and its camera sees what that keyframe saw (facing
+//    the same way), the keyframes since are re-estimated (the drift is
 //    redistributed along the loop) and published as changed states.
 // Neither looks at images: they are honest stand-ins, not estimators.
 #pragma once
@@ -50,7 +51,7 @@ struct ReferenceEstimatorOptions {
   double drift_fraction = 0.0;  // position drift per distance travelled
   double yaw_drift_deg_per_m = 0.0;
   double loop_radius_m = 3.0;             // come back within this of an old keyframe…
-  std::uint32_t loop_min_keyframes = 20;  // …at least this many keyframes ago
+  std::uint32_t loop_min_keyframes = 20;  // …at least this many keyframes ago, sharing min_shared
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;
