@@ -77,6 +77,39 @@ TEST(Replanner, GoalInUnknownSpaceGoesToTheClosestKnownFreeSubgoal) {
   EXPECT_GT(planner.trajectory()->target.x(), 21.0);
 }
 
+// Flying through sub-goals: the continuation is planned before the trajectory starts
+// braking to rest at its sub-goal, and it starts at the vehicle's speed.
+TEST(Replanner, ContinuesASubgoalTrajectoryBeforeItBrakes) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  planner.set_goal({30, 0, 1.5});
+  ASSERT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  const PlannedTrajectory first = *planner.trajectory();
+  ASSERT_TRUE(first.to_subgoal);
+  double peak = 0, braking_t = 0;
+  for (const auto& s : first.states) {
+    if (s.velocity.norm() > peak - 1e-9) {
+      peak = s.velocity.norm();
+      braking_t = s.t;
+    }
+  }
+  ASSERT_GT(peak, 2.5);
+  planner.space().set_submap(1, 10, 1, Eigen::Isometry3d(Eigen::Translation3d(10, 0, 0)), free_box());
+  const std::int64_t before_braking = first.start_ns + static_cast<std::int64_t>((braking_t - 1.0) * kSecond);
+  const TrajectoryState now = first.at(before_braking);
+  const auto next = planner.step(before_braking, now.position, now.velocity, now.yaw);
+  ASSERT_TRUE(next.has_value());
+  EXPECT_EQ(next->reason, ReplanReason::subgoal_reached);
+  EXPECT_TRUE(next->accepted);
+  const PlannedTrajectory& second = *planner.trajectory();
+  EXPECT_GT(second.target.x(), 21.0);
+  EXPECT_NEAR(second.states.front().velocity.norm(), now.velocity.norm(), 0.1);
+  for (const auto& s : second.states) {
+    if (s.t > 1.0) break;
+    EXPECT_GT(s.velocity.norm(), 0.9 * now.velocity.norm()) << "at t " << s.t;
+  }
+}
+
 // An obstacle appears on the trajectory in a newer submap version: the trajectory is
 // no longer valid, and the new one goes around it.
 TEST(Replanner, ReplansWhenAnObstacleAppears) {

@@ -78,7 +78,9 @@ TEST(MakeTrajectory, StartsAtTheGivenSpeed) {
   EXPECT_NEAR(states.front().velocity.x(), 2.0, 1e-9);
 }
 
-// When the smoothed curve is not valid, the polyline is flown, stopping at corners.
+// When the smoothed curve is not valid, the polyline is flown: its corners at the speed
+// of a circle that passes corner_deviation_m from them (a junction speed), exactly
+// through them, and at rest with corner_deviation_m 0.
 TEST(MakeTrajectory, FallsBackToThePolylineWhenTheCurveIsInvalid) {
   const std::vector<Vector3d> path{{0, 0, 1}, {5, 0, 1}, {5, 5, 1}};
   const auto smooth = make_trajectory(path, 0, 0, {}, kAlwaysValid);
@@ -86,16 +88,35 @@ TEST(MakeTrajectory, FallsBackToThePolylineWhenTheCurveIsInvalid) {
   for (const auto& s : smooth) closest_to_corner = std::min(closest_to_corner, (s.position - path[1]).norm());
   EXPECT_GT(closest_to_corner, 0.03);  // the curve rounds the corner…
   EXPECT_LT(closest_to_corner, 0.3);   // …within about a third of the control spacing
-  const auto polyline =
-      make_trajectory(path, 0, 0, {}, [](const Vector3d&, const Vector3d&) { return false; });
-  double corner_speed = 1e9;
-  for (const auto& s : polyline) {
-    EXPECT_TRUE(std::abs(s.position.y()) < 1e-9 || std::abs(s.position.x() - 5) < 1e-9)
-        << s.position.transpose();
-    if ((s.position - path[1]).norm() < 0.05) corner_speed = std::min(corner_speed, s.velocity.norm());
+  auto never = [](const Vector3d&, const Vector3d&) { return false; };
+  TrajectoryOptions o;
+  o.corner_deviation_m = 0.05;
+  const auto polyline = make_trajectory(path, 0, 0, o, never);
+  // The circle tangent to both sides of a 90° corner 5 cm from it: r = 0.05 (√2 + 1) m.
+  const double a_split = 0.98 * o.a_max / std::sqrt(2.0);
+  const double junction = std::sqrt(a_split * 0.05 * (std::sqrt(2.0) + 1));
+  auto on_first = [](const Vector3d& p) { return std::abs(p.y()) < 1e-9; };
+  auto on_second = [](const Vector3d& p) { return std::abs(p.x() - 5) < 1e-9; };
+  double corner_speed = -1;
+  for (std::size_t i = 0; i < polyline.size(); ++i) {
+    const auto& s = polyline[i];
+    EXPECT_TRUE(on_first(s.position) || on_second(s.position)) << s.position.transpose();
+    if ((s.position - path[1]).norm() < 1e-9) corner_speed = s.velocity.norm();
+    EXPECT_LE(s.acceleration.norm(), o.a_max * 1.01);  // no feed-forward of the corner's spike
+    if (i == 0) continue;
+    // The chords between states (what the controller follows) stay on the polyline:
+    // a state sits exactly on the corner, none cuts it.
+    const Vector3d &a = polyline[i - 1].position, &b = s.position;
+    EXPECT_TRUE((on_first(a) && on_first(b)) || (on_second(a) && on_second(b)))
+        << a.transpose() << " -> " << b.transpose();
+    EXPECT_GT(s.t, polyline[i - 1].t);
   }
-  EXPECT_LT(corner_speed, 0.3);
-  EXPECT_LE(extremes(polyline).finite_difference_acceleration, 2.0 * 1.01);
+  EXPECT_NEAR(corner_speed, junction, 0.05 * junction);
+  o.corner_deviation_m = 0;
+  double stop_speed = 1e9;
+  for (const auto& s : make_trajectory(path, 0, 0, o, never))
+    if ((s.position - path[1]).norm() < 0.05) stop_speed = std::min(stop_speed, s.velocity.norm());
+  EXPECT_LT(stop_speed, 1e-9);
 }
 
 TEST(MakeTrajectory, RejectsDegeneratePathsAndOptions) {
@@ -103,6 +124,11 @@ TEST(MakeTrajectory, RejectsDegeneratePathsAndOptions) {
   TrajectoryOptions o;
   o.v_max = 0;
   EXPECT_THROW(make_trajectory({{0, 0, 1}, {1, 0, 1}}, 0, 0, o, kAlwaysValid), std::invalid_argument);
+  TrajectoryOptions negative_deviation;
+  negative_deviation.corner_deviation_m = -0.1;
+  std::string error;
+  EXPECT_FALSE(negative_deviation.IsValid(&error));
+  EXPECT_NE(error.find("corner_deviation_m"), std::string::npos) << error;
 }
 
 TEST(TurnInPlace, TurnsTheShortWayAtTheRate) {

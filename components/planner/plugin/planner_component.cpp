@@ -70,6 +70,11 @@ class PlannerComponent final : public Component {
     o.trajectory.smoothing_spacing_m =
         ctx.param("smoothing_spacing_m", 0.5, "B-spline control point spacing [m] (0: no smoothing)",
                   Bounds::range(0, 10));
+    o.trajectory.corner_deviation_m = ctx.param(
+        "corner_deviation_m", 0.05,
+        "where the smoothed curve is not valid, polyline corners are taken as by a circle passing this close "
+        "[m] (0: stop at each corner)",
+        Bounds::range(0, 1));
     o.max_covisibility_edges = ctx.param<int>(
         "max_covisibility_edges", 15, "subset P: keyframes this many edges away", Bounds::range(0, 100000));
     o.replan_period_s =
@@ -77,7 +82,7 @@ class PlannerComponent final : public Component {
     o.retry_period_s = ctx.param("retry_period_s", 0.5, "after a failure, try again this often [s]",
                                  Bounds::range(0.01, 1e6));
     o.subgoal_remaining_s =
-        ctx.param("subgoal_remaining_s", 1.5, "replan a sub-goal trajectory with this little left [s]",
+        ctx.param("subgoal_remaining_s", 1.5, "replan a sub-goal trajectory this long before it brakes to rest [s]",
                   Bounds::at_least(0));
     o.min_progress_m = ctx.param("min_progress_m", 1.0,
                                  "a sub-goal must get this much closer to the goal [m]", Bounds::at_least(0));

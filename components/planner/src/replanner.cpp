@@ -142,7 +142,13 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
     return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ? ReplanReason::retry
                                                                          : ReplanReason::none;
   if (!trajectory_valid(now_ns)) return ReplanReason::invalid;
-  if (trajectory_->remaining_s(now_ns) <= options_.subgoal_remaining_s) {
+  // The continuation is planned before the trajectory starts braking to rest at its
+  // end, so that the vehicle flies on into the next plan; after a failed attempt, once
+  // per retry period.
+  const double braking_s =
+      trajectory_->at(now_ns).velocity.norm() / (options_.trajectory.a_max / std::sqrt(2.0));
+  if (trajectory_->remaining_s(now_ns) <= options_.subgoal_remaining_s + braking_s &&
+      seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s) {
     if (trajectory_->to_subgoal) return ReplanReason::subgoal_reached;
     if ((trajectory_->states.back().position - trajectory_->target).norm() > kAtTargetM)
       return ReplanReason::end_moved;
@@ -303,7 +309,13 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     return report;
   }
 
-  if (report.reason == ReplanReason::periodic && trajectory_valid(now_ns)) return report;  // keep flying it
+  // Nothing better: a trajectory still under way and valid is flown on (stopping is no
+  // safer than finishing it); only a new goal or an invalid one makes the vehicle hold.
+  const bool under_way = trajectory_ && !trajectory_->holding && trajectory_->remaining_s(now_ns) > 0;
+  const bool continuation = report.reason == ReplanReason::periodic ||
+                            report.reason == ReplanReason::subgoal_reached ||
+                            report.reason == ReplanReason::end_moved;
+  if (continuation && under_way && trajectory_valid(now_ns)) return report;
   failed_ = true;
   report.accepted = true;
   if (candidates.empty()) {

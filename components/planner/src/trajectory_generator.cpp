@@ -54,6 +54,7 @@ struct TimedCurve {
   std::vector<double> s, v, t;             // arc length, speed, time at the points
   std::vector<Eigen::Vector3d> tangent;    // unit direction of travel at the points
   std::vector<Eigen::Vector3d> curvature;  // curvature vector dT/ds at the points
+  std::vector<std::size_t> corners;        // of a polyline: sampled exactly, so chords stay on it
 };
 
 TimedCurve time_curve(std::vector<Eigen::Vector3d> points, double start_speed, const TrajectoryOptions& o) {
@@ -79,8 +80,21 @@ TimedCurve time_curve(std::vector<Eigen::Vector3d> points, double start_speed, c
   for (std::size_t i = 0; i < n; ++i) {
     const double kappa = c.curvature[i].norm();
     if (kappa > 1e-9) c.v[i] = std::min(c.v[i], std::sqrt(a_split / kappa));
-    // A sharp corner of the unsmoothed polyline: stop there (its curvature is a spike).
-    if (o.smoothing_spacing_m == 0 && kappa > 1e-6) c.v[i] = 0;
+    // A corner of the unsmoothed polyline (its curvature is a spike): taken at the speed
+    // of a circle tangent to both sides that passes within corner_deviation_m of the
+    // corner (a junction speed, as CNC planners do); the turn itself is left to the
+    // controller, so the curvature spike is no feed-forward.
+    if (o.smoothing_spacing_m == 0 && kappa > 1e-6) {
+      const Eigen::Vector3d in = (c.points[i] - c.points[i - 1]).normalized();
+      const Eigen::Vector3d out = (c.points[i + 1] - c.points[i]).normalized();
+      const double turn = std::acos(std::clamp(in.dot(out), -1.0, 1.0));
+      const double half_opening = std::cos(0.5 * turn);  // sine of half the angle between the sides
+      c.v[i] = half_opening < 1 - 1e-12
+                   ? std::min(o.v_max, std::sqrt(a_split * o.corner_deviation_m * half_opening / (1 - half_opening)))
+                   : o.v_max;
+      c.curvature[i].setZero();
+      c.corners.push_back(i);
+    }
   }
   c.v.front() = std::min(std::max(start_speed, 0.0), c.v.front());
   c.v.back() = 0;
@@ -104,11 +118,18 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, doubl
   std::vector<TrajectoryState> states;
   const std::size_t n = c.points.size();
   const double duration = c.t.back();
+  // Every dt, and exactly at the corners of a polyline: the chords between states then
+  // lie on the path, whose clearance was checked.
+  std::vector<double> times;
   const int count = static_cast<int>(std::ceil(duration / dt));
+  for (int k = 0; k <= count; ++k) times.push_back(std::min(k * dt, duration));
+  for (const std::size_t j : c.corners) times.push_back(c.t[j]);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end(), [](double a, double b) { return b - a < 1e-6; }),
+              times.end());
   double yaw = start_yaw;
   std::size_t i = 0;  // segment [i, i + 1] holds the sample time
-  for (int k = 0; k <= count; ++k) {
-    const double time = std::min(k * dt, duration);
+  for (const double time : times) {
     while (i + 2 < n && c.t[i + 1] <= time) ++i;
     const double ds = c.s[i + 1] - c.s[i], dt_seg = c.t[i + 1] - c.t[i];
     const double accel = dt_seg > 0 ? (c.v[i + 1] - c.v[i]) / dt_seg : 0.0;  // constant along the segment
@@ -131,7 +152,7 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, doubl
     state.velocity = speed * tangent;
     state.acceleration = accel * tangent + speed * speed * kappa;
     const double wanted = yaw_of(tangent, yaw);
-    const double step = yaw_rate_max * (k == 0 ? 0.0 : time - states.back().t);
+    const double step = yaw_rate_max * (states.empty() ? 0.0 : time - states.back().t);
     yaw = std::remainder(yaw + std::clamp(std::remainder(wanted - yaw, 2 * std::numbers::pi), -step, step),
                          2 * std::numbers::pi);
     state.yaw = yaw;
@@ -153,6 +174,7 @@ bool TrajectoryOptions::IsValid(std::string* error) const {
   if (!(a_max > 0)) return fail("a_max must be > 0");
   if (!(dt_s > 0)) return fail("dt_s must be > 0");
   if (!(smoothing_spacing_m >= 0)) return fail("smoothing_spacing_m must be >= 0");
+  if (!(corner_deviation_m >= 0)) return fail("corner_deviation_m must be >= 0");
   if (!(yaw_rate_max > 0)) return fail("yaw_rate_max must be > 0");
   return true;
 }

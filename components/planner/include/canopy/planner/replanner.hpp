@@ -2,9 +2,10 @@
 // trajectory unless there is a reason to replan —
 //   new_goal         the mission sent a different goal;
 //   invalid          the rest of the current trajectory is no longer valid in the latest map;
-//   subgoal_reached  the trajectory ends at a sub-goal and little of it is left;
+//   subgoal_reached  the trajectory ends at a sub-goal and little of it is left before
+//                    it brakes to rest there (the vehicle flies on into the next plan);
 //   end_moved        anchoring moved the trajectory's end away from its goal, and little
-//                    of it is left;
+//                    of it is left (as for a sub-goal);
 //   periodic         every replan_period_s, accepted only when it gets closer or faster;
 //   retry            the last attempt found nothing (the vehicle hovers meanwhile).
 // The map is the submap subset P of the current keyframe's covisibility neighbourhood.
@@ -37,7 +38,7 @@ struct ReplannerOptions {
   int max_covisibility_edges = 15;  // the paper's subset P
   double replan_period_s = 2.0;
   double retry_period_s = 0.5;
-  double subgoal_remaining_s = 1.5;   // replan a sub-goal trajectory with this little left
+  double subgoal_remaining_s = 1.5;   // replan a sub-goal trajectory this long before it brakes
   double min_progress_m = 1.0;        // a sub-goal must bring the vehicle this much closer (or half way)
   double improvement_fraction = 0.1;  // a periodic plan must be this much faster to replace
   int subgoal_attempts = 3;           // candidates tried, at least 1 m apart

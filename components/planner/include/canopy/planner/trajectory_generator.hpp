@@ -3,7 +3,8 @@
 // stay exactly straight, corners are rounded within about a third of the spacing), then
 // timed along its arc length: speed ≤ v_max, lateral acceleration v²κ and tangential
 // acceleration each ≤ a_max/√2 (so |a| ≤ a_max), from the start speed to rest at the
-// end, by a forward and a backward pass. States are sampled every `dt_s` with t, p, v,
+// end, by a forward and a backward pass. States are sampled every `dt_s` (and exactly
+// at the corners of an unsmoothed polyline, so chords stay on it) with t, p, v,
 // a and yaw along the direction of travel, so the forward camera looks where the
 // drone goes — turning from the start yaw at most `yaw_rate_max` (a yaw step would
 // spin the vehicle faster than its linearised controller assumes).
@@ -22,6 +23,9 @@ struct TrajectoryOptions {
   double dt_s = 0.05;                // sample spacing in time
   double smoothing_spacing_m = 0.5;  // 0: no smoothing (the polyline, stopping at corners)
   double yaw_rate_max = 1.5;         // [rad/s]
+  // The unsmoothed polyline's corners are taken at the speed of a circle tangent to
+  // both sides passing this close to the corner (0: stop at every corner).
+  double corner_deviation_m = 0.05;
   bool IsValid(std::string* error) const;
 };
 
