@@ -2,7 +2,8 @@
 // drains (round-robin over components in graph order, oldest item first within a
 // component), then background jobs are awaited and their completions delivered in
 // submission order, then due timers fire, then sim time advances. Nothing depends on
-// thread timing, so a seeded run is bit-for-bit repeatable.
+// thread timing, so a seeded run is bit-for-bit repeatable. At the stop, the messages
+// still queued are delivered before components stop.
 #include <future>
 #include <thread>
 
@@ -63,6 +64,7 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
         if (ahead > WallClock::duration::zero() && stop.wait_for(ahead)) break;
       }
     }
+    deliver_queued(graph.spec.stop_timeout);
     ExecutionReport report;
     jobs_.clear();
     for (auto& label :
@@ -105,6 +107,20 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
       if (progressed) continue;
       if (jobs_.empty()) return;
       deliver_job_completions();
+    }
+  }
+
+  // After the stop: what was published before it (and what that publishes in turn) is
+  // still delivered — e.g. a mission's last status, sent with its stop request, reaches
+  // the recorder. No timer fires, no job is awaited, and time stands still; bounded by
+  // the stop timeout in case callbacks keep publishing to each other.
+  void deliver_queued(std::chrono::nanoseconds budget) {
+    const auto deadline = WallClock::now() + budget;
+    for (bool progressed = true; progressed && WallClock::now() < deadline;) {
+      progressed = false;
+      for (auto& runtime : graph_->components) {
+        if (runtime->run_one()) progressed = true;
+      }
     }
   }
 

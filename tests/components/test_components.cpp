@@ -1,9 +1,12 @@
 // Components that exercise the framework in tests (not shipped on the plugin path).
 //   test.worker      in: ScalarStamped -> out: ScalarStamped, seeded work inline or as background jobs,
 //                    plus a timer output `ticks` (interleaves timers and messages)
-//   test.faulty      in: ScalarStamped -> out: ScalarStamped (value = its message count), throws on every
-//   `fail_every`-th test.slow_stop   stop() takes `stop_delay_s` test.text_sink   in: std::string (a second
-//   message type, for type checks) test.stopper     in: ScalarStamped, ends the run after `count` messages
+//   test.faulty      in: ScalarStamped -> out: ScalarStamped (value = its message count), throws on
+//                    every `fail_every`-th
+//   test.slow_stop   stop() takes `stop_delay_s`
+//   test.text_sink   in: std::string (a second message type, for type checks)
+//   test.stopper     in: ScalarStamped, ends the run after `count` messages (passed: each of them,
+//                    the last one with the stop request)
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -135,13 +138,17 @@ class Stopper final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     count_ = ctx.param<std::int64_t>("count", 10, "messages before ending the run", Bounds::at_least(1));
-    ctx.subscribe<SampleMessage>("in", [this](const SampleMessage&) {
+    passed_ = ctx.publisher<SampleMessage>("passed", "each message received, the last one with the stop request");
+    ctx.subscribe<SampleMessage>("in", [this](const SampleMessage& m) {
+      if (seen_ >= count_) return;
+      passed_.publish(m);
       if (++seen_ == count_) ctx_->request_stop("received " + std::to_string(seen_) + " messages");
     });
   }
 
  private:
   Context* ctx_ = nullptr;
+  Publisher<SampleMessage> passed_;
   std::int64_t count_ = 10, seen_ = 0;
 };
 

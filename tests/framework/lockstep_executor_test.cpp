@@ -99,6 +99,25 @@ TEST(LockstepExecutor, DurationLimit) {
   EXPECT_EQ(graph->bus->topics()[0]->published(), 200u);
 }
 
+// What a component publishes with its stop request is still delivered: the recorder
+// gets all 20 messages the stopper passed on, the last one sent with the request.
+TEST(LockstepExecutor, MessagesPublishedBeforeTheStopAreDelivered) {
+  test::TempDir dir;
+  auto graph = test::build_test_graph(
+      dir, "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
+           "  src: {type: example.signal, owns_clock: true, outputs: {out: /raw}}\n"
+           "  rec: {type: example.recorder, params: {path: " +
+               (dir.path() / "passed.csv").string() +
+               "}, inputs: {in: /passed}}\n"  // before the stopper: its turn has passed at the stop
+               "  stopper: {type: test.stopper, params: {count: 20}, inputs: {in: /raw}, outputs: {passed: /passed}}\n");
+  StopControl stop;
+  const auto summary = run_graph(*graph, stop, {}, false);
+  graph.reset();  // closes the recorder's file
+  EXPECT_EQ(summary.reason, "stopper: received 20 messages");
+  const std::string csv = dir.read("passed.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << csv;  // header + 20
+}
+
 // realtime_factor paces sim time against the wall clock.
 TEST(LockstepExecutor, RealtimeFactorPaces) {
   test::TempDir dir;
