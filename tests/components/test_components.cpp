@@ -138,7 +138,8 @@ class Stopper final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     count_ = ctx.param<std::int64_t>("count", 10, "messages before ending the run", Bounds::at_least(1));
-    passed_ = ctx.publisher<SampleMessage>("passed", "each message received, the last one with the stop request");
+    passed_ =
+        ctx.publisher<SampleMessage>("passed", "each message received, the last one with the stop request");
     ctx.subscribe<SampleMessage>("in", [this](const SampleMessage& m) {
       if (seen_ >= count_) return;
       passed_.publish(m);

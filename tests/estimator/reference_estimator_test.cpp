@@ -41,17 +41,45 @@ TEST(ReferenceEstimator, TruthKeyframesAndCovisibility) {
   for (const auto& e : back.new_edges) EXPECT_NE(e.from_id, estimator.keyframes().front().id);
 }
 
-// estimator.drift: the drift grows at about its configured rate of the distance travelled.
+// estimator.drift: the random-walk drift grows at about its configured rate of the
+// distance travelled; a yaw drift bends the estimated track on top of it.
 TEST(ReferenceEstimator, DriftGrowsWithDistance) {
+  ReferenceEstimatorOptions options;
+  options.drift_fraction = 0.01;
+  ReferenceEstimator walk(options);
+  options.drift_fraction = 0;
+  options.yaw_drift_deg_per_m = 0.01;
+  ReferenceEstimator bend(options);
+  for (int i = 0; i <= 1000; ++i) {
+    walk.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
+    bend.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
+  }
+  EXPECT_NEAR(walk.distance_travelled_m(), 100.0, 1e-9);
+  EXPECT_GT(walk.current_drift_m(), 0.7);  // 1 % of 100 m, along a wandering direction
+  EXPECT_LE(walk.current_drift_m(), 1.0 + 1e-9);
+  // Heading error k·s after s metres: the track bends sideways by ∫ k·s ds = k·s²/2.
+  EXPECT_NEAR(bend.current_drift_m(), 0.01 * M_PI / 180 * 100 * 100 / 2, 0.01);
+}
+
+// The drifting estimate is locally consistent, as a VIO's is: a trunk seen from two
+// viewpoints 6 m apart, each through the estimate of its time, lands in one place
+// (up to the little drift accumulated in between). An orientation error alone would
+// put it 6 m · sin(yaw error) apart — 0.5 m after 100 m at 0.05°/m.
+TEST(ReferenceEstimator, ATrunkSeenFromTwoViewpointsLandsInOnePlace) {
   ReferenceEstimatorOptions options;
   options.drift_fraction = 0.01;
   options.yaw_drift_deg_per_m = 0.05;
   ReferenceEstimator estimator(options);
-  for (int i = 0; i <= 1000; ++i)
-    estimator.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero());
-  EXPECT_NEAR(estimator.distance_travelled_m(), 100.0, 1e-9);
-  EXPECT_GT(estimator.current_drift_m(), 0.7);  // 1 % of 100 m, along a wandering direction
-  EXPECT_LE(estimator.current_drift_m(), 1.0 + 1e-9);
+  const Eigen::Vector3d trunk(108, 1.5, 1.5);
+  Eigen::Vector3d first_seen;
+  for (int i = 0; i <= 1060; ++i) {
+    const auto T = pose_at(0.1 * i, 0, 0);
+    const auto update = estimator.update(i * 66'666'667LL, T, Eigen::Vector3d::Zero());
+    const Eigen::Vector3d mapped = update.latest.T_WS * (T.inverse() * trunk);
+    if (i == 1000) first_seen = mapped;
+    if (i == 1060)
+      EXPECT_LT((mapped - first_seen).norm(), 0.1) << mapped.transpose() << " vs " << first_seen.transpose();
+  }
 }
 
 // Estimated − true position of each keyframe, by id.

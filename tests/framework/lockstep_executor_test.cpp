@@ -104,12 +104,14 @@ TEST(LockstepExecutor, DurationLimit) {
 TEST(LockstepExecutor, MessagesPublishedBeforeTheStopAreDelivered) {
   test::TempDir dir;
   auto graph = test::build_test_graph(
-      dir, "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
-           "  src: {type: example.signal, owns_clock: true, outputs: {out: /raw}}\n"
-           "  rec: {type: example.recorder, params: {path: " +
-               (dir.path() / "passed.csv").string() +
-               "}, inputs: {in: /passed}}\n"  // before the stopper: its turn has passed at the stop
-               "  stopper: {type: test.stopper, params: {count: 20}, inputs: {in: /raw}, outputs: {passed: /passed}}\n");
+      dir,
+      "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
+      "  src: {type: example.signal, owns_clock: true, outputs: {out: /raw}}\n"
+      "  rec: {type: example.recorder, params: {path: " +
+          (dir.path() / "passed.csv").string() +
+          "}, inputs: {in: /passed}}\n"  // before the stopper: its turn has passed at the stop
+          "  stopper: {type: test.stopper, params: {count: 20}, inputs: {in: /raw}, outputs: {passed: "
+          "/passed}}\n");
   StopControl stop;
   const auto summary = run_graph(*graph, stop, {}, false);
   graph.reset();  // closes the recorder's file

@@ -57,8 +57,9 @@ class ReferenceEstimatorComponent : public Component {
     if (drift_) {
       o.drift_fraction =
           ctx.param("drift_fraction", 0.01, "position drift per metre travelled", Bounds::range(0, 1));
-      o.yaw_drift_deg_per_m =
-          ctx.param("yaw_drift_deg_per_m", 0.05, "yaw drift [deg per m travelled]", Bounds::range(0, 10));
+      o.yaw_drift_deg_per_m = ctx.param(
+          "yaw_drift_deg_per_m", 0.005,
+          "heading drift [deg per m travelled]; it bends the estimated track too", Bounds::range(0, 10));
       o.loop_radius_m = ctx.param("loop_radius_m", 3.0, "loop closure when this close to an old keyframe [m]",
                                   Bounds::range(0.1, 100));
       o.loop_min_keyframes = static_cast<std::uint32_t>(ctx.param<std::int64_t>(

@@ -39,10 +39,15 @@ ReferenceEstimator::ReferenceEstimator(const ReferenceEstimatorOptions& options)
   yaw_sign_ = normal(rng_) < 0 ? -1.0 : 1.0;
 }
 
+// The estimate is the true pose seen through a rigid transform of W: the yaw error
+// rotates about W's z axis, then the offset. Rigid, so that what the camera sees maps
+// consistently with where the vehicle believes it is (a real VIO drifts this way too;
+// an orientation error alone would smear every trunk across the map).
 Eigen::Isometry3d ReferenceEstimator::apply(const Drift& drift, const Eigen::Isometry3d& T) const {
+  const Eigen::AngleAxisd yaw(drift.yaw, Eigen::Vector3d::UnitZ());
   Eigen::Isometry3d estimate = T;
-  estimate.linear() = Eigen::AngleAxisd(drift.yaw, Eigen::Vector3d::UnitZ()) * T.linear();
-  estimate.translation() = T.translation() + drift.position;
+  estimate.linear() = yaw * T.linear();
+  estimate.translation() = yaw * T.translation() + drift.offset;
   return estimate;
 }
 
@@ -54,14 +59,28 @@ Eigen::Vector3d ReferenceEstimator::estimate_velocity(const Eigen::Vector3d& tru
   return Eigen::AngleAxisd(drift_.yaw, Eigen::Vector3d::UnitZ()) * true_v_W;
 }
 
-// Drift grows with distance along a slowly wandering direction: |drift| ≈ fraction · distance.
-void ReferenceEstimator::accumulate_drift(double step_m) {
+double ReferenceEstimator::current_drift_m() const {
+  return has_last_
+             ? (estimate(Eigen::Translation3d(last_position_) * Eigen::Isometry3d::Identity()).translation() -
+                last_position_)
+                   .norm()
+             : 0.0;
+}
+
+// Each step moves the estimate along the estimated heading (so the yaw error bends the
+// estimated track, as it does in a VIO), plus a random walk of drift_fraction · step
+// along a slowly wandering direction. The estimate stays continuous: the offset takes
+// up the change of yaw at the vehicle's position.
+void ReferenceEstimator::accumulate_drift(double step_m, const Eigen::Vector3d& true_position) {
   if (options_.drift_fraction == 0 && options_.yaw_drift_deg_per_m == 0) return;
   std::normal_distribution<double> normal;
   const Eigen::Vector3d wander(normal(rng_), normal(rng_), 0.3 * normal(rng_));
   drift_direction_ = (drift_direction_ + 0.05 * std::sqrt(step_m) * wander).normalized();
-  drift_.position += options_.drift_fraction * step_m * drift_direction_;
-  drift_.yaw += yaw_sign_ * options_.yaw_drift_deg_per_m * M_PI / 180.0 * step_m;
+  const double yaw = drift_.yaw + yaw_sign_ * options_.yaw_drift_deg_per_m * M_PI / 180.0 * step_m;
+  const Eigen::Vector3d continued = Eigen::AngleAxisd(drift_.yaw, Eigen::Vector3d::UnitZ()) * true_position;
+  const Eigen::Vector3d turned = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * true_position;
+  drift_.offset += continued - turned + options_.drift_fraction * step_m * drift_direction_;
+  drift_.yaw = yaw;
 }
 
 std::uint32_t ReferenceEstimator::shared_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
@@ -103,11 +122,11 @@ bool ReferenceEstimator::close_loop(const Eigen::Isometry3d& true_T_WS, Estimate
       continue;
     // Recognised: the drift since `old` is spread linearly over the keyframes in between.
     const Drift at_old = keyframe_drift_[old];
-    const Drift error{drift_.position - at_old.position, drift_.yaw - at_old.yaw};
+    const Drift error{drift_.offset - at_old.offset, drift_.yaw - at_old.yaw};
     for (std::size_t k = old + 1; k < n; ++k) {
       const double share = static_cast<double>(k - old) / static_cast<double>(n - old);
-      keyframe_drift_[k] = Drift{keyframe_drift_[k].position - share * error.position,
-                                 keyframe_drift_[k].yaw - share * error.yaw};
+      keyframe_drift_[k] =
+          Drift{keyframe_drift_[k].offset - share * error.offset, keyframe_drift_[k].yaw - share * error.yaw};
       keyframes_[k].T_WS = apply(keyframe_drift_[k], keyframe_truth_[k]);
       update.changed.push_back(keyframes_[k]);
     }
@@ -124,7 +143,7 @@ EstimateUpdate ReferenceEstimator::update(std::int64_t stamp_ns, const Eigen::Is
   if (has_last_) {
     const double step = (true_T_WS.translation() - last_position_).norm();
     distance_ += step;
-    accumulate_drift(step);
+    accumulate_drift(step, true_T_WS.translation());
   }
   has_last_ = true;
   last_position_ = true_T_WS.translation();

@@ -82,8 +82,8 @@ class PlannerComponent final : public Component {
     o.retry_period_s = ctx.param("retry_period_s", 0.5, "after a failure, try again this often [s]",
                                  Bounds::range(0.01, 1e6));
     o.subgoal_remaining_s =
-        ctx.param("subgoal_remaining_s", 1.5, "replan a sub-goal trajectory this long before it brakes to rest [s]",
-                  Bounds::at_least(0));
+        ctx.param("subgoal_remaining_s", 1.5,
+                  "replan a sub-goal trajectory this long before it brakes to rest [s]", Bounds::at_least(0));
     o.min_progress_m = ctx.param("min_progress_m", 1.0,
                                  "a sub-goal must get this much closer to the goal [m]", Bounds::at_least(0));
     seed_ = static_cast<std::uint32_t>(

@@ -90,7 +90,8 @@ TimedCurve time_curve(std::vector<Eigen::Vector3d> points, double start_speed, c
       const double turn = std::acos(std::clamp(in.dot(out), -1.0, 1.0));
       const double half_opening = std::cos(0.5 * turn);  // sine of half the angle between the sides
       c.v[i] = half_opening < 1 - 1e-12
-                   ? std::min(o.v_max, std::sqrt(a_split * o.corner_deviation_m * half_opening / (1 - half_opening)))
+                   ? std::min(o.v_max,
+                              std::sqrt(a_split * o.corner_deviation_m * half_opening / (1 - half_opening)))
                    : o.v_max;
       c.curvature[i].setZero();
       c.corners.push_back(i);

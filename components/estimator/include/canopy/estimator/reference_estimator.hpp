@@ -2,8 +2,9 @@
 // downstream of the estimator before (and beside) the real visual-inertial SLAM:
 //  - truth: the true states, keyframes chosen by distance/rotation thresholds,
 //    covisibility edges between keyframes whose camera frusta overlap;
-//  - drift: the same with an accumulating, seeded drift (position and yaw growing
-//    with distance travelled), and simulated loop closures: when the vehicle comes
+//  - drift: the same with an accumulating, seeded drift (a rigid transform of the
+//    world, its yaw and offset growing with distance travelled: locally consistent,
+//    as a VIO's estimate is), and simulated loop closures: when the vehicle comes
 //    back near an old keyframe and its camera sees what that keyframe saw (facing
 //    the same way), the keyframes since are re-estimated (the drift is
 //    redistributed along the loop) and published as changed states.
@@ -48,8 +49,8 @@ struct ReferenceEstimatorOptions {
   double covisibility_range_m = 8.0;
   std::uint32_t min_shared = 8;  // of 8 × 6 × 4 = 192 samples
   // Drift (0 = none, i.e. estimator.truth).
-  double drift_fraction = 0.0;  // position drift per distance travelled
-  double yaw_drift_deg_per_m = 0.0;
+  double drift_fraction = 0.0;  // random-walk position drift per distance travelled
+  double yaw_drift_deg_per_m = 0.0;  // heading drift; it also bends the estimated track
   double loop_radius_m = 3.0;             // come back within this of an old keyframe…
   std::uint32_t loop_min_keyframes = 20;  // …at least this many keyframes ago, sharing min_shared
   std::uint64_t seed = 1;
@@ -71,17 +72,17 @@ class ReferenceEstimator {
 
   const std::vector<StateRecord>& keyframes() const { return keyframes_; }
   double distance_travelled_m() const { return distance_; }
-  // |estimated − true position| of the current drift.
-  double current_drift_m() const { return drift_.position.norm(); }
+  // |estimated − true position| at the vehicle's current position.
+  double current_drift_m() const;
   std::uint32_t loop_closures() const { return loop_closures_; }
 
  private:
-  struct Drift {
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  struct Drift {  // estimate = R_z(yaw) · truth + offset, see apply()
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
     double yaw = 0;
   };
   Eigen::Isometry3d apply(const Drift& drift, const Eigen::Isometry3d& T) const;
-  void accumulate_drift(double step_m);
+  void accumulate_drift(double step_m, const Eigen::Vector3d& true_position);
   std::uint32_t shared_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
   bool close_loop(const Eigen::Isometry3d& true_T_WS, EstimateUpdate& update);
 
