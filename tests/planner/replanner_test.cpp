@@ -52,6 +52,16 @@ TEST(Replanner, PlansToAKnownGoalAndKeepsTheTrajectory) {
   // Nothing changed: the trajectory stays (stability).
   EXPECT_FALSE(planner.step(kSecond / 5, {1.1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
   EXPECT_EQ(planner.trajectory()->plan_id, id);
+  // A periodic plan after replan_period_s, not faster: rejected, and the next one waits
+  // its period again (not every step).
+  const TrajectoryState at_2s = planner.trajectory()->at(2 * kSecond + kSecond / 10);
+  const auto periodic = planner.step(2 * kSecond + kSecond / 10, at_2s.position, at_2s.velocity, at_2s.yaw);
+  ASSERT_TRUE(periodic.has_value());
+  EXPECT_EQ(periodic->reason, ReplanReason::periodic);
+  EXPECT_FALSE(periodic->accepted);
+  const TrajectoryState later = planner.trajectory()->at(2 * kSecond + 3 * kSecond / 10);
+  EXPECT_FALSE(
+      planner.step(2 * kSecond + 3 * kSecond / 10, later.position, later.velocity, later.yaw).has_value());
 }
 
 // A goal beyond the map: plan to the known-free point closest to it.

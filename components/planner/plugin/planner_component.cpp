@@ -47,7 +47,7 @@ class PlannerComponent final : public Component {
     o.space.vehicle_zone_m =
         ctx.param("vehicle_zone_m", 1.0, "around the vehicle only observed occupied space is avoided [m]",
                   Bounds::range(0, 5));
-    o.space.obstacles_vote = ctx.param("obstacles_vote", false,
+    o.space.obstacles_vote = ctx.param("obstacles_vote", true,
                                        "where submaps disagree, valid only if more saw the ball free than "
                                        "saw an obstacle (false: any free)");
     std::vector<std::string> names(available_planners().begin(), available_planners().end());

@@ -153,7 +153,9 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
     if ((trajectory_->states.back().position - trajectory_->target).norm() > kAtTargetM)
       return ReplanReason::end_moved;
   }
-  if (seconds(now_ns - last_plan_ns_) >= options_.replan_period_s) return ReplanReason::periodic;
+  // Since the last attempt, not the last accepted plan: a rejected periodic plan waits
+  // its period too.
+  if (seconds(now_ns - last_attempt_ns_) >= options_.replan_period_s) return ReplanReason::periodic;
   return ReplanReason::none;
 }
 
@@ -305,7 +307,6 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     ++next_plan_id_;
     report.accepted = true;
     trajectory_ = std::move(candidate);
-    last_plan_ns_ = now_ns;
     return report;
   }
 

@@ -6,7 +6,8 @@
 //                    it brakes to rest there (the vehicle flies on into the next plan);
 //   end_moved        anchoring moved the trajectory's end away from its goal, and little
 //                    of it is left (as for a sub-goal);
-//   periodic         every replan_period_s, accepted only when it gets closer or faster;
+//   periodic         replan_period_s after the last attempt, accepted only when it gets
+//                    closer or faster;
 //   retry            the last attempt found nothing (the vehicle hovers meanwhile).
 // The map is the submap subset P of the current keyframe's covisibility neighbourhood.
 // A goal outside known free space (or not reachable in it) is approached through the
@@ -117,7 +118,7 @@ class Replanner {
   std::optional<Eigen::Vector3d> goal_;
   bool goal_changed_ = false;
   std::optional<PlannedTrajectory> trajectory_;
-  std::int64_t last_plan_ns_ = 0, last_attempt_ns_ = 0;
+  std::int64_t last_attempt_ns_ = 0;
   bool failed_ = false;
   std::uint64_t next_plan_id_ = 1;
 };

@@ -9,12 +9,16 @@
 // free in one consistent submap. Between samples the swept capsule is covered by
 // checking balls of radius √(r² + (step/2)²) instead of r.
 //
-// With `obstacles_vote`, where submaps of P disagree the obstacle is believed unless
-// more submaps saw the ball free than saw an obstacle in it: after drift, two submaps of
-// one place disagree by the drift, and the union of their free space alone can open a
-// way through a trunk. Off by default (the paper's rule, free in any submap): with
-// stereo depth, a new submap's noise against one older submap blocks the vehicle's way
-// (measured: the 12 m lawnmower of tests/e2e/euroc_recording_test.cpp hovers from 7 s).
+// With `obstacles_vote` (the default), where submaps of P disagree the obstacle is
+// believed unless more submaps saw the ball free than saw an obstacle in it: after
+// drift, two submaps of one place disagree by the drift, and the union of their free
+// space alone (the paper's rule, free in any submap) opens ways through trunks — P
+// reaches far along the covisibility graph, e.g. from the way back through the turn to
+// the way out. Measured on the Table I mission (depth.truth, 80 m, elastic anchoring):
+// without the vote 6 of 7 runs collided, 4 of them before any loop closure; with it,
+// none of the same seeds did (the note of issue 17). Its price: with
+// stereo depth, a new submap's noise against one older submap can block a way until
+// another submap sees it free (the default mission is slower with depth.sgbm).
 //
 // The vehicle's own neighbourhood (`vehicle_zone_m` around its position) is mostly
 // unobserved — the camera looks forward and sits ahead of the body — yet the vehicle
@@ -38,7 +42,7 @@ struct SubmapSpaceOptions {
   double robot_radius_m = 0.35;  // the drone's collision sphere plus a margin
   double check_step_m = 0.05;    // sample spacing along segments
   double vehicle_zone_m = 1.0;   // around the vehicle only occupied space is avoided
-  bool obstacles_vote = false;   // see above
+  bool obstacles_vote = true;    // see above
   bool IsValid(std::string* error) const;
   // The ball radius the grids are built for.
   double clearance_m() const;
