@@ -49,8 +49,8 @@ struct ReferenceEstimatorOptions {
   double covisibility_range_m = 8.0;
   std::uint32_t min_shared = 8;  // of 8 × 6 × 4 = 192 samples
   // Drift (0 = none, i.e. estimator.truth).
-  double drift_fraction = 0.0;  // random-walk position drift per distance travelled
-  double yaw_drift_deg_per_m = 0.0;  // heading drift; it also bends the estimated track
+  double drift_fraction = 0.0;            // random-walk position drift per distance travelled
+  double yaw_drift_deg_per_m = 0.0;       // heading drift; it also bends the estimated track
   double loop_radius_m = 3.0;             // come back within this of an old keyframe…
   std::uint32_t loop_min_keyframes = 20;  // …at least this many keyframes ago, sharing min_shared
   std::uint64_t seed = 1;
