@@ -120,6 +120,25 @@ TEST(Replanner, ContinuesASubgoalTrajectoryBeforeItBrakes) {
   }
 }
 
+// A fast vehicle heading for a wall, with its goal to the side: the new plan first
+// brakes along its heading as far as that is valid (its momentum carries it there
+// anyway), rather than starting sideways from a standstill the vehicle is not in.
+TEST(Replanner, AFastVehicleBrakesAlongItsHeadingBeforeTurning) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1, [](const Vector3d& c) {
+                               return std::abs(c.x() - 4.2) < 0.1 && std::abs(c.y()) < 2;  // a wall ahead
+                             }));
+  planner.set_goal({2, 4, 1.5});
+  const Vector3d velocity(2.5, 0, 0);  // braking distance 2.2 m: into the wall
+  ASSERT_TRUE(planner.step(0, {2, 0, 1.5}, velocity, 0).has_value());
+  const auto& states = planner.trajectory()->states;
+  EXPECT_GT(states.front().velocity.x(), 1.5);  // under 2.5: the valid stretch is shorter than braking
+  const TrajectoryState after = planner.trajectory()->at(kSecond / 4);
+  EXPECT_GT(after.position.x(), 2.4) << "the plan turned sideways at once";
+  for (const auto& s : states) EXPECT_LT(s.position.x(), 4.2 - 0.1 - 0.3);  // never into the wall's margin
+}
+
 // An obstacle appears on the trajectory in a newer submap version: the trajectory is
 // no longer valid, and the new one goes around it.
 TEST(Replanner, ReplansWhenAnObstacleAppears) {

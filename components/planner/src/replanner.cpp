@@ -14,6 +14,8 @@ namespace {
 constexpr double kNsPerS = 1e9;
 // A trajectory whose end lies farther than this from its target no longer gets there.
 constexpr double kAtTargetM = 0.25;
+// A lead (see step) shorter than this is not worth a corner.
+constexpr double kShortestLeadM = 0.3;
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 
@@ -255,15 +257,21 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   }
   if ((start - *goal_).norm() < 1e-3) return std::nullopt;  // there already; the mission decides what next
 
-  // A moving vehicle keeps its direction for its braking distance before the new path
-  // begins (when that stretch is valid), so the reference stays continuous in velocity
-  // even when the new path turns back.
+  // A moving vehicle keeps its direction for its braking distance (or as much of it as
+  // is valid) before the new path begins, so the reference stays continuous in
+  // velocity even when the new path turns back.
   const double speed = start_velocity.norm();
   const double braking = speed * speed / (2 * options_.trajectory.a_max / std::sqrt(2.0));
   std::optional<Eigen::Vector3d> lead;
   if (speed > 1.0) {  // slower, the velocity step of a turning path is small
+    // As far along the current direction as is valid, when that is not the whole
+    // braking distance (an obstacle ahead made the replan): the vehicle's momentum
+    // carries it that way whatever the new path says, so the plan brakes along it first.
     const Eigen::Vector3d ahead = start + std::max(0.3, braking) * start_velocity / speed;
-    if (space_.segment_valid(start, ahead)) lead = ahead;
+    double valid_fraction = 0;
+    space_.segment_valid(start, ahead, &valid_fraction);
+    if (valid_fraction * (ahead - start).norm() >= kShortestLeadM)
+      lead = start + valid_fraction * (ahead - start);
   }
   // A blocked start (see escape_point): plan from the nearest valid point instead.
   std::optional<Eigen::Vector3d> escape;
