@@ -50,7 +50,8 @@ Flight fly(double duration_s) {
 TEST(ForestSim, LockstepFlightIsRepeatable) {
   const Flight a = fly(2.0), b = fly(2.0);
   ASSERT_EQ(a.result.exit_code, 0) << a.result.err;
-  EXPECT_EQ(std::count(a.truth.begin(), a.truth.end(), '\n'), 200);   // 100 Hz, t in [0, 2)
+  // 100 Hz, t in [0, 2]: the last one, sent with the simulator's stop, is delivered too.
+  EXPECT_EQ(std::count(a.truth.begin(), a.truth.end(), '\n'), 201);
   EXPECT_EQ(std::count(a.frames.begin(), a.frames.end(), '\n'), 30);  // 15 Hz
   EXPECT_EQ(a.truth, b.truth);
   EXPECT_EQ(a.frames, b.frames);
@@ -123,10 +124,10 @@ components:
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, ::testing::ContainsRegex("/depth +45 "));  // 15 Hz for 3 s
   EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/update +45 "));
-  EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/odometry +300 "));  // the truth rate
+  EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/odometry +301 "));  // the truth rate, t in [0, 3]
   EXPECT_THAT(r.err, HasSubstr("images: image 45: 160x120 32FC1"));
   const std::string estimate = dir.read("estimate.txt");
-  EXPECT_EQ(std::count(estimate.begin(), estimate.end(), '\n'), 300);
+  EXPECT_EQ(std::count(estimate.begin(), estimate.end(), '\n'), 301);
 }
 
 TEST(ForestSim, ShippedReferenceGraphRuns) {

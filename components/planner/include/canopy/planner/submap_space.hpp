@@ -16,9 +16,9 @@
 // reaches far along the covisibility graph, e.g. from the way back through the turn to
 // the way out. Measured on the Table I mission (depth.truth, 80 m, elastic anchoring):
 // without the vote 6 of 7 runs collided, 4 of them before any loop closure; with it,
-// none of the same seeds did (the note of issue 17). Its price: with
-// stereo depth, a new submap's noise against one older submap can block a way until
-// another submap sees it free (the default mission is slower with depth.sgbm).
+// 6 of the same 7 completed (the seventh lost tracking). Its price: with stereo depth,
+// a new submap's noise against one older submap can block a way until another submap
+// sees it free (the default mission is slower with depth.sgbm).
 //
 // The vehicle's own neighbourhood (`vehicle_zone_m` around its position) is mostly
 // unobserved — the camera looks forward and sits ahead of the body — yet the vehicle
