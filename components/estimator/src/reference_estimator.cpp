@@ -60,11 +60,9 @@ Eigen::Vector3d ReferenceEstimator::estimate_velocity(const Eigen::Vector3d& tru
 }
 
 double ReferenceEstimator::current_drift_m() const {
-  return has_last_
-             ? (estimate(Eigen::Translation3d(last_position_) * Eigen::Isometry3d::Identity()).translation() -
-                last_position_)
-                   .norm()
-             : 0.0;
+  if (!has_last_) return 0.0;
+  return (estimate(Eigen::Isometry3d(Eigen::Translation3d(last_position_))).translation() - last_position_)
+      .norm();
 }
 
 // Each step moves the estimate along the estimated heading (so the yaw error bends the
@@ -106,6 +104,11 @@ std::uint32_t ReferenceEstimator::shared_view(const Eigen::Isometry3d& a, const 
   return shared;
 }
 
+// What both views see of each other's samples: the lesser of the two directions.
+std::uint32_t ReferenceEstimator::mutual_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
+  return std::min(shared_view(a, b), shared_view(b, a));
+}
+
 bool ReferenceEstimator::close_loop(const Eigen::Isometry3d& true_T_WS, EstimateUpdate& update) {
   if (options_.drift_fraction == 0 && options_.yaw_drift_deg_per_m == 0) return false;
   const std::size_t n = keyframes_.size();
@@ -117,9 +120,7 @@ bool ReferenceEstimator::close_loop(const Eigen::Isometry3d& true_T_WS, Estimate
   for (std::size_t old = 0; old + options_.loop_min_keyframes < n; ++old) {
     if ((keyframe_truth_[old].translation() - true_T_WS.translation()).norm() > options_.loop_radius_m)
       continue;
-    if (std::min(shared_view(keyframe_truth_[old], true_T_WS), shared_view(true_T_WS, keyframe_truth_[old])) <
-        options_.min_shared)
-      continue;
+    if (mutual_view(keyframe_truth_[old], true_T_WS) < options_.min_shared) continue;
     // Recognised: the drift since `old` is spread linearly over the keyframes in between.
     const Drift at_old = keyframe_drift_[old];
     const Drift error{drift_.offset - at_old.offset, drift_.yaw - at_old.yaw};
@@ -162,8 +163,7 @@ EstimateUpdate ReferenceEstimator::update(std::int64_t stamp_ns, const Eigen::Is
       if ((keyframe_truth_[k].translation() - true_T_WS.translation()).norm() >
           2 * options_.covisibility_range_m)
         continue;
-      const std::uint32_t shared =
-          std::min(shared_view(keyframe_truth_[k], true_T_WS), shared_view(true_T_WS, keyframe_truth_[k]));
+      const std::uint32_t shared = mutual_view(keyframe_truth_[k], true_T_WS);
       if (shared >= options_.min_shared) update.new_edges.push_back({keyframes_[k].id, state.id, shared});
     }
     keyframes_.push_back(state);

@@ -19,6 +19,10 @@ constexpr double kShortestLeadM = 0.3;
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 
+// How hard a trajectory brakes along its path: the tangential share of a_max (see
+// trajectory_generator.hpp).
+double braking_deceleration(const TrajectoryOptions& o) { return o.a_max / std::sqrt(2.0); }
+
 // When the trajectory passes closest to `point` (the end of its escape move).
 double time_at(const std::vector<TrajectoryState>& states, const Eigen::Vector3d& point) {
   double best_t = 0, best = std::numeric_limits<double>::infinity();
@@ -148,7 +152,7 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
   // end, so that the vehicle flies on into the next plan; after a failed attempt, once
   // per retry period.
   const double braking_s =
-      trajectory_->at(now_ns).velocity.norm() / (options_.trajectory.a_max / std::sqrt(2.0));
+      trajectory_->at(now_ns).velocity.norm() / braking_deceleration(options_.trajectory);
   if (trajectory_->remaining_s(now_ns) <= options_.subgoal_remaining_s + braking_s &&
       seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s) {
     if (trajectory_->to_subgoal) return ReplanReason::subgoal_reached;
@@ -261,7 +265,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   // is valid) before the new path begins, so the reference stays continuous in
   // velocity even when the new path turns back.
   const double speed = start_velocity.norm();
-  const double braking = speed * speed / (2 * options_.trajectory.a_max / std::sqrt(2.0));
+  const double braking = speed * speed / (2 * braking_deceleration(options_.trajectory));
   std::optional<Eigen::Vector3d> lead;
   if (speed > 1.0) {  // slower, the velocity step of a turning path is small
     // As far along the current direction as is valid, when that is not the whole

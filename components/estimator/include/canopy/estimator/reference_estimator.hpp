@@ -84,6 +84,7 @@ class ReferenceEstimator {
   Eigen::Isometry3d apply(const Drift& drift, const Eigen::Isometry3d& T) const;
   void accumulate_drift(double step_m, const Eigen::Vector3d& true_position);
   std::uint32_t shared_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
+  std::uint32_t mutual_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
   bool close_loop(const Eigen::Isometry3d& true_T_WS, EstimateUpdate& update);
 
   ReferenceEstimatorOptions options_;
