@@ -73,43 +73,86 @@ TEST(SubmapSpace, SegmentsMayStraddleSubmaps) {
 }
 
 // Two submaps of one place, 0.8 m apart by drift: each sees the trunk where its frame
-// put it. Per sample, each point of the line through the true trunk (at y = 0) is free in
-// the misaligned submap — the union would open a way through the trunk. One submap
-// against one, the obstacle is believed.
-TEST(SubmapSpace, ATrunkIsBelievedUnlessMoreSubmapsSawThePlaceFree) {
+// put it, and the newer one agrees with the vehicle's current estimate (drift grows
+// with distance travelled). Per sample, each point of the line through the newer
+// submap's trunk is free in the older one — the union opens a way through the trunk.
+// The newest observation and the vote both believe the trunk.
+TEST(SubmapSpace, ADriftedOlderSubmapOpensNoWayThroughATrunk) {
   auto trunk_at = [](const Eigen::Vector2d& trunk) {
     return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1,
                            [trunk](const Vector3d& c) { return (c.head<2>() - trunk).norm() < 0.3; });
   };
   const Vector3d a(0, 0, 1.5), b(10, 0, 1.5);
-  for (const bool blocks : {true, false}) {
+  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any}) {
     SubmapSpaceOptions options;
-    options.obstacles_vote = blocks;
+    options.conflict_rule = rule;
     SubmapSpace space(options);
-    space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0}));     // aligned
-    space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0.8}));  // drifted
-    EXPECT_EQ(space.segment_valid(a, b), !blocks) << "obstacles_vote " << blocks;
-    space.select({1});
-    EXPECT_FALSE(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5}));
+    space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0.8}));  // older, drifted
+    space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0}));   // newer
+    EXPECT_EQ(space.segment_valid(a, b), rule == ConflictRule::any) << to_string(rule);
+    space.select({0});
+    EXPECT_FALSE(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5})) << to_string(rule);
   }
 }
 
+// The same two submaps seen from the other side: the older one's trunk sits where the
+// newer one saw free space. The vote believes the stale trunk and blocks the way (and,
+// next to it, the vehicle's own position); the newest observation does not, and of the
+// three only the union flies through the trunk the newer submap sees.
+TEST(SubmapSpace, ADriftedOlderSubmapBlocksNothingTheNewestSawFree) {
+  auto trunk_at = [](const Eigen::Vector2d& trunk) {
+    return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1,
+                           [trunk](const Vector3d& c) { return (c.head<2>() - trunk).norm() < 0.3; });
+  };
+  const Vector3d a(0, 0, 1.5), b(10, 0, 1.5), vehicle(5, -0.2, 1.5);
+  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any}) {
+    SubmapSpaceOptions options;
+    options.conflict_rule = rule;
+    SubmapSpace space(options);
+    space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0}));     // older, drifted
+    space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0.8}));  // newer
+    space.set_vehicle(vehicle);
+    EXPECT_EQ(space.segment_valid(a, b), rule != ConflictRule::vote) << to_string(rule);
+    EXPECT_EQ(space.point_valid(vehicle), rule != ConflictRule::vote) << to_string(rule);
+    EXPECT_EQ(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5}), rule == ConflictRule::any)
+        << to_string(rule);
+  }
+}
+
+// Where the newest submap has not looked, the next older one that did decides.
+TEST(SubmapSpace, OlderSubmapsSpeakWhereNoNewerOneLooked) {
+  auto box = [](int x0, int x1, bool with_trunk) {
+    return test::dense_box({x0, -30, 0}, {x1, 30, 30}, 0.1, [with_trunk](const Vector3d& c) {
+      return with_trunk && (c.head<2>() - Eigen::Vector2d(2, 0)).norm() < 0.3;
+    });
+  };
+  SubmapSpace space({});
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), box(-20, 120, true));
+  space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), box(50, 120, false));  // from x = 5 on
+  EXPECT_FALSE(space.point_valid({2, 0, 1.5})) << "only the older submap looked there";
+  EXPECT_TRUE(space.point_valid({2, 1, 1.5}));
+  EXPECT_TRUE(space.point_valid({8, 0, 1.5}));
+}
+
 // A spurious obstacle in one submap (stereo noise, kept since that submap froze) is
-// outvoted by the two that saw the place free later (with obstacles_vote).
-TEST(SubmapSpace, ASpuriousObstacleInOneSubmapIsOutvoted) {
+// outvoted by the two that saw the place free later (vote), and overruled by the first
+// that saw it free later (newest).
+TEST(SubmapSpace, ASpuriousObstacleInAnOlderSubmapIsOverruled) {
   auto box = [](bool with_speck) {
     return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1, [with_speck](const Vector3d& c) {
       return with_speck && (c - Vector3d(5, 0, 1.5)).norm() < 0.1;
     });
   };
-  SubmapSpaceOptions options;
-  options.obstacles_vote = true;
-  SubmapSpace space(options);
-  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), box(true));
-  space.set_submap(1, 20, 1, Eigen::Isometry3d::Identity(), box(false));
-  EXPECT_FALSE(space.point_valid({5, 0, 1.5})) << "one against one";
-  space.set_submap(2, 40, 1, Eigen::Isometry3d::Identity(), box(false));
-  EXPECT_TRUE(space.point_valid({5, 0, 1.5}));
+  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote}) {
+    SubmapSpaceOptions options;
+    options.conflict_rule = rule;
+    SubmapSpace space(options);
+    space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), box(true));
+    space.set_submap(1, 20, 1, Eigen::Isometry3d::Identity(), box(false));
+    EXPECT_EQ(space.point_valid({5, 0, 1.5}), rule == ConflictRule::newest) << "one against one";
+    space.set_submap(2, 40, 1, Eigen::Isometry3d::Identity(), box(false));
+    EXPECT_TRUE(space.point_valid({5, 0, 1.5})) << to_string(rule);
+  }
 }
 
 // The vehicle next to what a drifted older submap saw as a trunk, where the newest
@@ -135,6 +178,39 @@ TEST(SubmapSpace, EscapesABlockedStartToTheNearestValidPoint) {
   EXPECT_LT((*escape - vehicle).norm(), 0.5);
   EXPECT_LT(escape->y(), vehicle.y()) << "away from the obstacle";
   EXPECT_FALSE(space.escape_point(vehicle, 0.05).has_value()) << "nothing valid that close";
+}
+
+// Tracking error brought the vehicle closer to a trunk than the planner's margin, in
+// the newest submap itself: the move out starts inside the margin and leaves it.
+TEST(SubmapSpace, EscapesFromInsideTheNewestSubmapsMarginAwayFromTheTrunk) {
+  const Eigen::Vector2d trunk(5, 0);
+  SubmapSpace space({});
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                   test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1, [trunk](const Vector3d& c) {
+                     return (c.head<2>() - trunk).norm() < 0.3;
+                   }));
+  const Vector3d vehicle(4.34, 0.05, 1.5);  // 0.36 m from the trunk's surface
+  space.set_vehicle(vehicle);
+  ASSERT_FALSE(space.point_valid(vehicle));
+  const auto escape = space.escape_point(vehicle, 1.0);
+  ASSERT_TRUE(escape.has_value());
+  EXPECT_TRUE(space.point_valid(*escape));
+  EXPECT_GT((escape->head<2>() - trunk).norm(), (vehicle.head<2>() - trunk).norm());
+}
+
+// Between two walls, each within the margin of the vehicle: the nearest valid points
+// lie beyond a wall, and no move passes through one.
+TEST(SubmapSpace, NeverEscapesThroughAnObstacle) {
+  SubmapSpace space({});
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                   test::dense_box({20, -30, 0}, {80, 30, 30}, 0.1, [](const Vector3d& c) {
+                     return (c.x() > 4.0 && c.x() < 4.2) || (c.x() > 5.0 && c.x() < 5.3);
+                   }));
+  const Vector3d vehicle(4.6, 0, 1.5);
+  space.set_vehicle(vehicle);
+  ASSERT_FALSE(space.point_valid(vehicle));
+  ASSERT_TRUE(space.point_valid({6.0, 0, 1.5}));
+  EXPECT_FALSE(space.escape_point(vehicle, 1.5).has_value());
 }
 
 // Submaps are checked in their own frame: moving a submap's pose moves its free space.
@@ -170,6 +246,12 @@ TEST(SubmapSpace, VehicleZoneAvoidsOnlyObservedObstacles) {
   EXPECT_TRUE(space.point_valid(behind));
   EXPECT_FALSE(space.point_valid({0.3, 0.7, 2}));  // next to the pole, inside the zone
   EXPECT_FALSE(space.point_valid({-3, 0, 2}));     // unknown outside the zone
+}
+
+TEST(ConflictRule, NamesRoundTrip) {
+  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any})
+    EXPECT_EQ(conflict_rule_from(to_string(rule)), rule);
+  EXPECT_FALSE(conflict_rule_from("union").has_value());
 }
 
 TEST(SubmapSpaceOptions, Validation) {

@@ -47,9 +47,11 @@ class PlannerComponent final : public Component {
     o.space.vehicle_zone_m =
         ctx.param("vehicle_zone_m", 1.0, "around the vehicle only observed occupied space is avoided [m]",
                   Bounds::range(0, 5));
-    o.space.obstacles_vote = ctx.param("obstacles_vote", true,
-                                       "where submaps disagree, valid only if more saw the ball free than "
-                                       "saw an obstacle (false: any free)");
+    o.space.conflict_rule = *conflict_rule_from(ctx.param(
+        "conflict_rule", "newest",
+        "where submaps of P disagree: the newest that observed the ball decides (newest), free in more "
+        "than saw an obstacle (vote), free in any (any, the paper's)",
+        Bounds::one_of({"newest", "vote", "any"})));
     std::vector<std::string> names(available_planners().begin(), available_planners().end());
     o.path.planner = ctx.param("planner", "InformedRRTstar", "OMPL geometric planner", Bounds::one_of(names));
     o.path.time_limit_s =

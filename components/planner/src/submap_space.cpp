@@ -6,6 +6,24 @@
 
 namespace canopy::planner {
 
+const char* to_string(ConflictRule rule) {
+  switch (rule) {
+    case ConflictRule::newest:
+      return "newest";
+    case ConflictRule::vote:
+      return "vote";
+    case ConflictRule::any:
+      return "any";
+  }
+  return "unknown";
+}
+
+std::optional<ConflictRule> conflict_rule_from(const std::string& name) {
+  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any})
+    if (name == to_string(rule)) return rule;
+  return std::nullopt;
+}
+
 bool SubmapSpaceOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* what) {
     if (error != nullptr) *error = std::string("SubmapSpaceOptions: ") + what;
@@ -73,16 +91,13 @@ void SubmapSpace::select(const std::vector<std::uint64_t>& ids) {
 
 void SubmapSpace::refresh_active() {
   active_.clear();
-  if (select_all_) {
-    selected_.clear();
-    for (const auto& [id, entry] : submaps_) {
-      selected_.push_back(id);
-      active_.push_back(&entry);
-    }
-    return;
-  }
-  for (const std::uint64_t id : selected_) {
-    if (const auto it = submaps_.find(id); it != submaps_.end()) active_.push_back(&it->second);
+  if (select_all_) selected_.clear();
+  for (auto it = submaps_.rbegin(); it != submaps_.rend(); ++it) {  // newest first
+    if (select_all_)
+      selected_.insert(selected_.begin(), it->first);
+    else if (std::find(selected_.begin(), selected_.end(), it->first) == selected_.end())
+      continue;
+    active_.push_back(&it->second);
   }
 }
 
@@ -114,17 +129,30 @@ bool SubmapSpace::free_outvotes_obstacles(const Eigen::Vector3d& p_W) const {
   return free > obstructed;
 }
 
+std::optional<bool> SubmapSpace::newest_observation(const Eigen::Vector3d& p_W) const {
+  for (const Entry* e : active_) {
+    const Eigen::Vector3d p_K = e->T_KW * p_W;
+    if (e->grid->safe(p_K)) return true;
+    if (!e->grid->unobstructed(p_K)) return false;
+  }
+  return std::nullopt;
+}
+
 bool SubmapSpace::point_valid(const Eigen::Vector3d& p_W) const {
   if (!p_W.allFinite()) return false;
-  if (safe_in_selected(p_W)) return !options_.obstacles_vote || free_outvotes_obstacles(p_W);
-  return (p_W - vehicle_W_).norm() <= options_.vehicle_zone_m && unobstructed_in_selected(p_W);
+  const bool in_vehicle_zone = (p_W - vehicle_W_).norm() <= options_.vehicle_zone_m;
+  if (options_.conflict_rule == ConflictRule::newest) {
+    const std::optional<bool> seen = newest_observation(p_W);
+    return seen ? *seen : in_vehicle_zone;
+  }
+  if (safe_in_selected(p_W))
+    return options_.conflict_rule == ConflictRule::any || free_outvotes_obstacles(p_W);
+  return in_vehicle_zone && unobstructed_in_selected(p_W);
 }
 
 std::optional<Eigen::Vector3d> SubmapSpace::escape_point(const Eigen::Vector3d& from, double radius) const {
   if (active_.empty() || !from.allFinite()) return std::nullopt;
-  const Entry* newest = nullptr;  // of P, by id: submap ids grow with time
-  for (auto it = submaps_.rbegin(); it != submaps_.rend() && newest == nullptr; ++it)
-    if (std::find(active_.begin(), active_.end(), &it->second) != active_.end()) newest = &it->second;
+  const Entry* newest = active_.front();  // submap ids grow with time
   const double step = options_.check_step_m < 0.1 ? 0.1 : options_.check_step_m;
   const int n = static_cast<int>(radius / step);
   std::vector<Eigen::Vector3d> offsets;
@@ -137,15 +165,25 @@ std::optional<Eigen::Vector3d> SubmapSpace::escape_point(const Eigen::Vector3d& 
   std::sort(offsets.begin(), offsets.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return a.squaredNorm() < b.squaredNorm();
   });
-  for (const Eigen::Vector3d& d : offsets) {
-    const Eigen::Vector3d to = from + d;
-    if (!point_valid(to)) continue;
+  // The move may begin inside the margin around what the newest submap saw occupied
+  // (the vehicle may be there already: the margin is the robot's radius plus up to a
+  // voxel, wider than the body) but must leave it within robot_radius_m and not come
+  // back; a move through an obstacle stays in it for the obstacle's width plus twice
+  // the margin.
+  auto moves_clear = [&](const Eigen::Vector3d& d) {
     const int samples = std::max(1, static_cast<int>(std::ceil(d.norm() / options_.check_step_m)));
-    bool clear = true;
-    for (int i = 0; i <= samples && clear; ++i)
-      clear = newest->grid->unobstructed(newest->T_KW * (from + d * (static_cast<double>(i) / samples)));
-    if (clear) return to;
-  }
+    bool left_margin = false;
+    for (int i = 0; i <= samples; ++i) {
+      const Eigen::Vector3d step_d = d * (static_cast<double>(i) / samples);
+      if (newest->grid->unobstructed(newest->T_KW * (from + step_d)))
+        left_margin = true;
+      else if (left_margin || step_d.norm() > options_.robot_radius_m)
+        return false;
+    }
+    return true;
+  };
+  for (const Eigen::Vector3d& d : offsets)
+    if (point_valid(from + d) && moves_clear(d)) return from + d;
   return std::nullopt;
 }
 

@@ -9,16 +9,21 @@
 // free in one consistent submap. Between samples the swept capsule is covered by
 // checking balls of radius √(r² + (step/2)²) instead of r.
 //
-// With `obstacles_vote` (the default), where submaps of P disagree the obstacle is
-// believed unless more submaps saw the ball free than saw an obstacle in it: after
-// drift, two submaps of one place disagree by the drift, and the union of their free
-// space alone (the paper's rule, free in any submap) opens ways through trunks — P
-// reaches far along the covisibility graph, e.g. from the way back through the turn to
-// the way out. Measured on the Table I mission (depth.truth, 80 m, elastic anchoring):
-// without the vote 6 of 7 runs collided, 4 of them before any loop closure; with it,
-// 6 of the same 7 completed (the seventh lost tracking). Its price: with stereo depth,
-// a new submap's noise against one older submap can block a way until another submap
-// sees it free (the default mission is slower with depth.sgbm).
+// Where submaps of P disagree about a ball (`conflict_rule`):
+//   newest  (the default) the newest submap that observed the ball decides — free when it
+//           saw the whole ball free, blocked when it saw an obstacle in it; older submaps
+//           only speak where no newer one looked. Drift grows with distance travelled, so
+//           the newest submap is the one built closest in time to the vehicle's current
+//           estimate, and an older one of the same place is off by all the drift since.
+//   vote    free only when more submaps saw the ball free than saw an obstacle in it.
+//   any     the paper's rule: free in any submap of P.
+// After drift, two submaps of one place disagree by the drift, and the union of their
+// free space (any) opens ways through trunks — P reaches far along the covisibility
+// graph, e.g. from the way back through the turn to the way out. Measured on the Table I
+// mission (depth.truth, 80 m, elastic anchoring): without the vote 6 of 7 runs collided,
+// 4 of them before any loop closure; with it, 6 of the same 7 completed. The vote in turn
+// lets a drifted older submap block the way, or the vehicle's own position, where newer
+// submaps saw free space: the start-blocked hovers of the 20-seed experiment.
 //
 // The vehicle's own neighbourhood (`vehicle_zone_m` around its position) is mostly
 // unobserved — the camera looks forward and sits ahead of the body — yet the vehicle
@@ -38,11 +43,16 @@
 
 namespace canopy::planner {
 
+enum class ConflictRule { newest, vote, any };
+const char* to_string(ConflictRule rule);
+// nullopt for a name that is none of "newest", "vote", "any".
+std::optional<ConflictRule> conflict_rule_from(const std::string& name);
+
 struct SubmapSpaceOptions {
-  double robot_radius_m = 0.35;  // the drone's collision sphere plus a margin
-  double check_step_m = 0.05;    // sample spacing along segments
-  double vehicle_zone_m = 1.0;   // around the vehicle only occupied space is avoided
-  bool obstacles_vote = true;    // see above
+  double robot_radius_m = 0.35;                       // the drone's collision sphere plus a margin
+  double check_step_m = 0.05;                         // sample spacing along segments
+  double vehicle_zone_m = 1.0;                        // around the vehicle only occupied space is avoided
+  ConflictRule conflict_rule = ConflictRule::newest;  // see above
   bool IsValid(std::string* error) const;
   // The ball radius the grids are built for.
   double clearance_m() const;
@@ -78,9 +88,11 @@ class SubmapSpace {
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double* last_valid) const;
   // The valid point nearest to `from` within `radius` (on a lattice of 0.1 m, or of
   // check_step_m when coarser) that a straight move from `from` reaches without touching
-  // what the newest submap of P saw occupied: where to go first when the vehicle's own
-  // position is blocked, e.g. by an older submap that a correction left a few decimetres
-  // off. nullopt when none is.
+  // what the newest submap of P saw occupied (a move that starts inside its margin must
+  // leave it within robot_radius_m): where to go first when the vehicle's own position
+  // is blocked — by an older submap that a correction left a few decimetres off, or by a
+  // trunk that tracking error brought the vehicle closer to than the margin. nullopt
+  // when none is.
   std::optional<Eigen::Vector3d> escape_point(const Eigen::Vector3d& from, double radius) const;
   // Bounds of P's grids in W (each box's corners transformed); nullopt when P is empty.
   std::optional<Box> bounds() const;
@@ -101,12 +113,15 @@ class SubmapSpace {
   bool unobstructed_in_selected(const Eigen::Vector3d& p_W) const;
   // More submaps of P saw the ball around p free than saw an obstacle in it.
   bool free_outvotes_obstacles(const Eigen::Vector3d& p_W) const;
+  // What the newest submap of P that observed the ball around p saw: free (true),
+  // an obstacle (false), or nullopt when none observed it.
+  std::optional<bool> newest_observation(const Eigen::Vector3d& p_W) const;
 
   SubmapSpaceOptions options_;
   std::map<std::uint64_t, Entry> submaps_;
   std::vector<std::uint64_t> selected_;
   bool select_all_ = true;
-  std::vector<const Entry*> active_;  // the entries of P, for the checks
+  std::vector<const Entry*> active_;  // the entries of P, newest (highest id) first
   Eigen::Vector3d vehicle_W_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   void refresh_active();
 };
