@@ -76,6 +76,33 @@ TEST(PlanPath, ReportsInvalidEndsAndEmptyMaps) {
   EXPECT_EQ(plan_path(empty, {0, 0, 1}, {1, 0, 1}, fast("RRTConnect")).outcome, PlanOutcome::empty_map);
 }
 
+// A chain of 0.5 m steps through the wall's gap is shortened to a few straight pieces,
+// each valid; a chain that crosses the wall is refused.
+TEST(ShortenedPath, StraightensAValidChainAndRefusesAnInvalidOne) {
+  const SubmapSpace space = walled_space(false);
+  std::vector<Vector3d> chain;
+  auto walk = [&chain](Vector3d from, const Vector3d& to) {
+    const int steps = static_cast<int>(std::ceil((to - from).norm() / 0.5));
+    for (int i = chain.empty() ? 0 : 1; i <= steps; ++i)
+      chain.push_back(from + (to - from) * (1.0 * i / steps));
+  };
+  walk({2, 2, 1.5}, {2, 7, 1.5});
+  walk({2, 7, 1.5}, {18, 7, 1.5});
+  walk({18, 7, 1.5}, {18, 2, 1.5});
+  const PathResult result = shortened_path(space, chain);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result.path.front(), chain.front());
+  EXPECT_EQ(result.path.back(), chain.back());
+  EXPECT_LE(result.path.size(), 5u);
+  EXPECT_LT(result.length_m, path_length(chain));
+  for (std::size_t i = 1; i < result.path.size(); ++i)
+    EXPECT_TRUE(space.segment_valid(result.path[i - 1], result.path[i]));
+
+  const std::vector<Vector3d> through_the_wall{{8, 2, 1.5}, {9.5, 2, 1.5}, {10.5, 2, 1.5}, {12, 2, 1.5}};
+  EXPECT_FALSE(shortened_path(space, through_the_wall).ok());
+  EXPECT_FALSE(shortened_path(space, {{2, 2, 1.5}}).ok()) << "one point is no path";
+}
+
 TEST(PathPlannerOptions, UnknownPlannerNamesTheAvailableOnes) {
   PathPlannerOptions o;
   o.planner = "RRTfast";

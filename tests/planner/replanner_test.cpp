@@ -250,9 +250,10 @@ TEST(Replanner, ApproachesAGoalThatDriftPutNextToATrunk) {
   EXPECT_LT((planner.trajectory()->states.back().position - goal).norm(), 0.7);
 }
 
-// The planner finds nothing within its limit (one iteration for a goal behind a
-// wall's gap): hover where the vehicle is and retry later.
-TEST(Replanner, NoSolutionHovers) {
+// A wall with a gap for y > 3, a goal behind it, and a sampling planner that finds
+// nothing within its budget (one iteration): the reachability flood's own lattice path
+// to the reachable point closest to the goal is shortened and flown.
+TEST(Replanner, FliesTheFloodsLatticePathWhenTheSamplingPlannerFindsNone) {
   ReplannerOptions o = fast_options();
   o.path.iterations = 1;
   o.subgoal_attempts = 1;
@@ -261,8 +262,34 @@ TEST(Replanner, NoSolutionHovers) {
                              test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1, [](const Vector3d& c) {
                                return std::abs(c.x() - 6) < 0.15 && c.y() < 3;  // a wall, open for y > 3
                              }));
+  const Vector3d goal(10, 0, 1.5);
+  planner.set_goal(goal);
+  const auto report = planner.step(0, {1, 0.2, 1.4}, Vector3d::Zero(), 0.7);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->outcome, PlanOutcome::solved);
+  EXPECT_TRUE(report->to_subgoal);
+  const PlannedTrajectory& trajectory = *planner.trajectory();
+  EXPECT_GT(trajectory.target.x(), 6.5) << "behind the wall";
+  double highest_y = 0;
+  for (std::size_t i = 1; i < trajectory.states.size(); ++i) {
+    EXPECT_TRUE(
+        planner.space().segment_valid(trajectory.states[i - 1].position, trajectory.states[i].position));
+    highest_y = std::max(highest_y, trajectory.states[i].position.y());
+  }
+  EXPECT_GT(highest_y, 3) << "through the gap";
+}
+
+// Nothing is found (a closed wall right ahead, the goal behind it, nothing reachable
+// a metre closer): hover where the vehicle is and retry later.
+TEST(Replanner, NoSolutionHovers) {
+  ReplannerOptions o = fast_options();
+  o.path.iterations = 1;
+  Replanner planner(o);
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
+                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
   planner.set_goal({10, 0, 1.5});
-  const Vector3d position(1, 0.2, 1.4);
+  const Vector3d position(5.3, 0.2, 1.4);
   const auto report = planner.step(0, position, Vector3d::Zero(), 0.7);
   ASSERT_TRUE(report.has_value());
   EXPECT_EQ(report->outcome, PlanOutcome::no_solution);

@@ -258,4 +258,29 @@ PathResult plan_path(const SubmapSpace& space, const Eigen::Vector3d& start, con
   return result;
 }
 
+PathResult shortened_path(const SubmapSpace& space, const std::vector<Eigen::Vector3d>& chain) {
+  const auto began = std::chrono::steady_clock::now();
+  PathResult result;
+  if (chain.size() < 2 || !space.point_valid(chain.front())) {
+    result.total_ms = elapsed_ms(began);
+    return result;
+  }
+  result.path.push_back(chain.front());
+  for (std::size_t from = 0; from + 1 < chain.size();) {
+    std::size_t to = from;
+    while (to + 1 < chain.size() && space.segment_valid(chain[from], chain[to + 1])) ++to;
+    if (to == from) {  // a link of the chain itself is not valid
+      result.path.clear();
+      result.total_ms = elapsed_ms(began);
+      return result;
+    }
+    result.path.push_back(chain[to]);
+    from = to;
+  }
+  result.outcome = PlanOutcome::solved;
+  result.length_m = path_length(result.path);
+  result.total_ms = result.first_solution_ms = elapsed_ms(began);
+  return result;
+}
+
 }  // namespace canopy::planner

@@ -166,9 +166,10 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
 }
 
 // Lattice points reachable from the start through valid points (6-neighbour flood,
-// within the altitude band and subgoal_radius_m). Points only: an estimate of what is
-// reachable for choosing sub-goals; the path to one is planned and checked as usual.
-std::vector<Eigen::Vector3d> Replanner::reachable(const Eigen::Vector3d& start) const {
+// within the altitude band and subgoal_radius_m), each with the point it was reached
+// from: an estimate of what is reachable for choosing sub-goals, and a lattice path to
+// each when the sampling planner finds none.
+Replanner::Flood Replanner::reachable(const Eigen::Vector3d& start) const {
   const double step = options_.subgoal_lattice_m;
   const int radius = static_cast<int>(options_.subgoal_radius_m / step);
   auto key = [](int x, int y, int z) {
@@ -177,7 +178,7 @@ std::vector<Eigen::Vector3d> Replanner::reachable(const Eigen::Vector3d& start) 
   };
   std::unordered_set<std::int64_t> seen{key(0, 0, 0)};
   std::vector<std::array<int, 3>> queue{{0, 0, 0}};
-  std::vector<Eigen::Vector3d> points{start};
+  Flood flood{{start}, {0}};
   constexpr std::array<std::array<int, 3>, 6> kSteps{
       {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
   for (std::size_t head = 0; head < queue.size(); ++head) {
@@ -189,32 +190,42 @@ std::vector<Eigen::Vector3d> Replanner::reachable(const Eigen::Vector3d& start) 
       if (p.z() < options_.path.altitude_min_m || p.z() > options_.path.altitude_max_m) continue;
       if (!space_.point_valid(p)) continue;
       queue.push_back(n);
-      points.push_back(p);
+      flood.points.push_back(p);
+      flood.parent.push_back(head);  // queue and points share their indices
     }
   }
-  return points;
+  return flood;
+}
+
+std::vector<Eigen::Vector3d> Replanner::Flood::path_to(std::size_t i) const {
+  std::vector<Eigen::Vector3d> path{points[i]};
+  for (; i != 0; i = parent[i]) path.push_back(points[parent[i]]);
+  std::reverse(path.begin(), path.end());
+  return path;
 }
 
 // Appends to `targets` the reachable points closest to the goal that bring the vehicle
 // at least min_progress_m closer (half the distance left, when that is less: a goal that
 // drift put next to a trunk is still approached), at least 1 m apart from each other and from what
 // `targets` holds — used when the goal is unknown, or the plan to it fails.
-void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Eigen::Vector3d>& targets) const {
-  std::vector<Eigen::Vector3d> candidates;
+void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const {
+  const Flood flood = reachable(start);
+  std::vector<std::size_t> candidates;
   const double start_distance = (start - *goal_).norm();
   const double progress = std::min(options_.min_progress_m, 0.5 * start_distance);
-  for (const Eigen::Vector3d& p : reachable(start)) {
-    if ((p - *goal_).norm() <= start_distance - progress) candidates.push_back(p);
+  for (std::size_t i = 0; i < flood.points.size(); ++i) {
+    if ((flood.points[i] - *goal_).norm() <= start_distance - progress) candidates.push_back(i);
   }
-  std::sort(candidates.begin(), candidates.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return (a - *goal_).squaredNorm() < (b - *goal_).squaredNorm();
+  std::sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) {
+    return (flood.points[a] - *goal_).squaredNorm() < (flood.points[b] - *goal_).squaredNorm();
   });
   const std::size_t wanted = targets.size() + static_cast<std::size_t>(options_.subgoal_attempts);
-  for (const Eigen::Vector3d& c : candidates) {
+  for (const std::size_t c : candidates) {
     if (targets.size() == wanted) break;
-    const bool apart =
-        std::all_of(targets.begin(), targets.end(), [&](const auto& d) { return (c - d).norm() >= 1.0; });
-    if (apart) targets.push_back(c);
+    const Eigen::Vector3d& p = flood.points[c];
+    const bool apart = std::all_of(targets.begin(), targets.end(),
+                                   [&](const Target& t) { return (p - t.position).norm() >= 1.0; });
+    if (apart) targets.push_back({p, flood.path_to(c)});
   }
 }
 
@@ -285,8 +296,8 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   }
   // The goal when it is known free; sub-goals only when it is not, or its plan fails
   // (the reachability flood is the expensive part).
-  std::vector<Eigen::Vector3d> candidates;
-  if (space_.point_valid(*goal_)) candidates.push_back(*goal_);
+  std::vector<Target> candidates;
+  if (space_.point_valid(*goal_)) candidates.push_back({*goal_, {}});
   bool subgoals_added = false;
   for (std::size_t k = 0;; ++k) {
     if (k == candidates.size() && !subgoals_added) {
@@ -294,9 +305,14 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
       subgoals_added = true;
     }
     if (k == candidates.size()) break;
-    const Eigen::Vector3d target = candidates[k];
+    const Eigen::Vector3d target = candidates[k].position;
     ++report.attempts;
     PathResult path = plan_path(space_, lead.value_or(start), target, options_.path);
+    if (path.outcome == PlanOutcome::no_solution && !candidates[k].lattice_path.empty()) {
+      const double sampling_ms = path.total_ms;
+      path = shortened_path(space_, candidates[k].lattice_path);
+      path.total_ms += sampling_ms;
+    }
     report.planning_ms += path.total_ms;
     report.outcome = path.outcome;
     if (!path.ok()) continue;

@@ -50,6 +50,13 @@ void seed_planning(std::uint32_t seed);
 PathResult plan_path(const SubmapSpace& space, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
                      const PathPlannerOptions& options);
 
+// A chain of points (e.g. lattice points of a flood, start first) shortened greedily:
+// from each point, straight on to the farthest later point the segment to which is
+// valid. Solved only when every link of the chain is valid at the fine resolution, so
+// the result is too; no_solution otherwise. Deterministic, and complete where a
+// sampling planner's budget is not (long narrow corridors).
+PathResult shortened_path(const SubmapSpace& space, const std::vector<Eigen::Vector3d>& chain);
+
 double path_length(const std::vector<Eigen::Vector3d>& path);
 
 }  // namespace canopy::planner

@@ -12,7 +12,9 @@
 // The map is the submap subset P of the current keyframe's covisibility neighbourhood.
 // A goal outside known free space (or not reachable in it) is approached through the
 // reachable known-free point closest to it — a sub-goal, replanned as the map grows.
-// Reachable: a breadth-first flood over a lattice of valid points from the start.
+// Reachable: a breadth-first flood over a lattice of valid points from the start; when
+// the sampling planner finds no path to a sub-goal within its budget, the flood's own
+// lattice path there, shortened, is flown (shortened_path).
 // When no reachable point gets closer, the vehicle turns in place to look towards the
 // goal. It never plans into unknown space. When the start itself is not valid (after a
 // correction, an older submap may put an obstacle next to the vehicle), the plan first
@@ -106,8 +108,19 @@ class Replanner {
  private:
   void select_subset();
   ReplanReason reason(std::int64_t now_ns) const;
-  void add_subgoals(const Eigen::Vector3d& start, std::vector<Eigen::Vector3d>& targets) const;
-  std::vector<Eigen::Vector3d> reachable(const Eigen::Vector3d& start) const;
+  // Where a plan may go: the goal, or a sub-goal with the flood's lattice path to it.
+  struct Target {
+    Eigen::Vector3d position;
+    std::vector<Eigen::Vector3d> lattice_path;  // start … position; empty for the goal
+  };
+  // The reachability flood's points and, for each, the point it was reached from.
+  struct Flood {
+    std::vector<Eigen::Vector3d> points;  // the start first
+    std::vector<std::size_t> parent;
+    std::vector<Eigen::Vector3d> path_to(std::size_t i) const;
+  };
+  void add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const;
+  Flood reachable(const Eigen::Vector3d& start) const;
   bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
   PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);
 
