@@ -1,6 +1,7 @@
 // Navigable space over the submap subset P (the paper's Section III-F): a point is
-// valid when the robot's ball around it is observed free in at least one submap of P,
-// checked in that submap's own frame K, so each submap moves with its keyframe.
+// valid when the robot's ball around it is observed free in a submap of P (which one,
+// where they disagree: `conflict_rule` below), checked in that submap's own frame K, so
+// each submap moves with its keyframe.
 //
 // A segment is valid when every sample along it, spaced `check_step_m`, is valid, each
 // in whichever submap of P holds it: the union is per sample, not per segment. This
