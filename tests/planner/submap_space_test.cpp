@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "planner_test_maps.hpp"
@@ -17,6 +18,26 @@ sim::Forest small_forest() {
   o.clear_radius_m = 1.5;
   o.seed = 7;
   return sim::generate_forest(o);
+}
+
+constexpr std::array kRules{ConflictRule::newest, ConflictRule::vote, ConflictRule::any};
+
+// Observed free space with one trunk of radius 0.3 m at `trunk`.
+FreeSpaceGrid::DenseVoxels trunk_at(const Eigen::Vector2d& trunk) {
+  return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1,
+                         [trunk](const Vector3d& c) { return (c.head<2>() - trunk).norm() < 0.3; });
+}
+
+// Two submaps of one place that drift left apart: each sees the trunk where its frame
+// put it.
+SubmapSpace older_and_newer_trunk(ConflictRule rule, const Eigen::Vector2d& older,
+                                  const Eigen::Vector2d& newer) {
+  SubmapSpaceOptions options;
+  options.conflict_rule = rule;
+  SubmapSpace space(options);
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at(older));
+  space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), trunk_at(newer));
+  return space;
 }
 
 // The paper's check against the true geometry: over 10,000 random segments in a
@@ -78,17 +99,9 @@ TEST(SubmapSpace, SegmentsMayStraddleSubmaps) {
 // submap's trunk is free in the older one — the union opens a way through the trunk.
 // The newest observation and the vote both believe the trunk.
 TEST(SubmapSpace, ADriftedOlderSubmapOpensNoWayThroughATrunk) {
-  auto trunk_at = [](const Eigen::Vector2d& trunk) {
-    return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1,
-                           [trunk](const Vector3d& c) { return (c.head<2>() - trunk).norm() < 0.3; });
-  };
   const Vector3d a(0, 0, 1.5), b(10, 0, 1.5);
-  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any}) {
-    SubmapSpaceOptions options;
-    options.conflict_rule = rule;
-    SubmapSpace space(options);
-    space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0.8}));  // older, drifted
-    space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0}));   // newer
+  for (const ConflictRule rule : kRules) {
+    SubmapSpace space = older_and_newer_trunk(rule, {5, 0.8}, {5, 0});
     EXPECT_EQ(space.segment_valid(a, b), rule == ConflictRule::any) << to_string(rule);
     space.select({0});
     EXPECT_FALSE(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5})) << to_string(rule);
@@ -100,17 +113,9 @@ TEST(SubmapSpace, ADriftedOlderSubmapOpensNoWayThroughATrunk) {
 // next to it, the vehicle's own position); the newest observation does not, and of the
 // three only the union flies through the trunk the newer submap sees.
 TEST(SubmapSpace, ADriftedOlderSubmapBlocksNothingTheNewestSawFree) {
-  auto trunk_at = [](const Eigen::Vector2d& trunk) {
-    return test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1,
-                           [trunk](const Vector3d& c) { return (c.head<2>() - trunk).norm() < 0.3; });
-  };
   const Vector3d a(0, 0, 1.5), b(10, 0, 1.5), vehicle(5, -0.2, 1.5);
-  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any}) {
-    SubmapSpaceOptions options;
-    options.conflict_rule = rule;
-    SubmapSpace space(options);
-    space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0}));     // older, drifted
-    space.set_submap(1, 30, 1, Eigen::Isometry3d::Identity(), trunk_at({5, 0.8}));  // newer
+  for (const ConflictRule rule : kRules) {
+    SubmapSpace space = older_and_newer_trunk(rule, {5, 0}, {5, 0.8});
     space.set_vehicle(vehicle);
     EXPECT_EQ(space.segment_valid(a, b), rule != ConflictRule::vote) << to_string(rule);
     EXPECT_EQ(space.point_valid(vehicle), rule != ConflictRule::vote) << to_string(rule);
@@ -185,10 +190,7 @@ TEST(SubmapSpace, EscapesABlockedStartToTheNearestValidPoint) {
 TEST(SubmapSpace, EscapesFromInsideTheNewestSubmapsMarginAwayFromTheTrunk) {
   const Eigen::Vector2d trunk(5, 0);
   SubmapSpace space({});
-  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
-                   test::dense_box({-20, -30, 0}, {120, 30, 30}, 0.1, [trunk](const Vector3d& c) {
-                     return (c.head<2>() - trunk).norm() < 0.3;
-                   }));
+  space.set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), trunk_at(trunk));
   const Vector3d vehicle(4.34, 0.05, 1.5);  // 0.36 m from the trunk's surface
   space.set_vehicle(vehicle);
   ASSERT_FALSE(space.point_valid(vehicle));
@@ -249,8 +251,7 @@ TEST(SubmapSpace, VehicleZoneAvoidsOnlyObservedObstacles) {
 }
 
 TEST(ConflictRule, NamesRoundTrip) {
-  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any})
-    EXPECT_EQ(conflict_rule_from(to_string(rule)), rule);
+  for (const ConflictRule rule : kRules) EXPECT_EQ(conflict_rule_from(to_string(rule)), rule);
   EXPECT_FALSE(conflict_rule_from("union").has_value());
 }
 

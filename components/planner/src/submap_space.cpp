@@ -90,15 +90,14 @@ void SubmapSpace::select(const std::vector<std::uint64_t>& ids) {
 }
 
 void SubmapSpace::refresh_active() {
-  active_.clear();
-  if (select_all_) selected_.clear();
-  for (auto it = submaps_.rbegin(); it != submaps_.rend(); ++it) {  // newest first
-    if (select_all_)
-      selected_.insert(selected_.begin(), it->first);
-    else if (std::find(selected_.begin(), selected_.end(), it->first) == selected_.end())
-      continue;
-    active_.push_back(&it->second);
+  if (select_all_) {
+    selected_.clear();
+    for (const auto& [id, entry] : submaps_) selected_.push_back(id);
   }
+  active_.clear();
+  for (auto it = submaps_.rbegin(); it != submaps_.rend(); ++it)  // newest first
+    if (std::find(selected_.begin(), selected_.end(), it->first) != selected_.end())
+      active_.push_back(&it->second);
 }
 
 std::map<std::uint64_t, std::uint64_t> SubmapSpace::anchors() const {
