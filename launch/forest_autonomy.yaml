@@ -25,7 +25,9 @@ components:
   submapper:
     type: submapper.octomap
     process: autonomy
-    params: {camera.focal_px: 190, pixel_stride: 3, publish_rate_hz: 1, export_mesh: results/latest/map.ply}
+    # Snapshots at the default 2 Hz: at 3 m/s the vehicle uses up 3 m of its 6.5 m of seen
+    # free space per second, and the planner sees new free space only when it is published.
+    params: {camera.focal_px: 190, pixel_stride: 3, export_mesh: results/latest/map.ply}
     inputs: {depth: /depth, update: /estimator/update}
     outputs: {submaps: /map/submaps, poses: /map/submap_poses, status: /map/status}
 

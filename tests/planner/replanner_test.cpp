@@ -306,6 +306,36 @@ TEST(Replanner, NoSolutionHovers) {
   EXPECT_EQ(retry->reason, ReplanReason::retry);
 }
 
+// A new goal that finds no plan while the vehicle is under way (the goal behind a closed
+// wall, nothing reachable a metre closer): the vehicle flies on along the old trajectory,
+// braking to rest at its end, instead of stopping at once, and the new goal is retried.
+TEST(Replanner, ANewGoalWithoutAPlanFliesOnAndIsRetried) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
+                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
+  planner.set_goal({5.3, 0.2, 1.4});
+  ASSERT_TRUE(planner.step(0, {2, 0.2, 1.4}, Vector3d::Zero(), 0)->accepted);
+  const PlannedTrajectory flown = *planner.trajectory();
+  const std::int64_t now = 2 * kSecond;
+  const TrajectoryState state = flown.at(now);
+  ASSERT_GT(state.velocity.norm(), 1.0);
+  planner.set_goal({10, 0, 1.5});
+  const auto report = planner.step(now, state.position, state.velocity, state.yaw);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->reason, ReplanReason::new_goal);
+  EXPECT_EQ(report->outcome, PlanOutcome::no_solution);
+  EXPECT_FALSE(report->accepted);
+  EXPECT_EQ(planner.trajectory()->plan_id, flown.plan_id);
+  EXPECT_FALSE(planner.trajectory()->holding);
+  const TrajectoryState soon = flown.at(now + kSecond / 10);
+  EXPECT_FALSE(planner.step(now + kSecond / 10, soon.position, soon.velocity, soon.yaw).has_value());
+  const TrajectoryState later = flown.at(now + kSecond * 6 / 10);
+  const auto retry = planner.step(now + kSecond * 6 / 10, later.position, later.velocity, later.yaw);
+  ASSERT_TRUE(retry.has_value());
+  EXPECT_EQ(retry->reason, ReplanReason::retry);
+}
+
 // A known-free goal behind a closed wall: the reachable point closest to it instead.
 TEST(Replanner, UnreachableGoalGoesToTheClosestReachablePoint) {
   Replanner planner(fast_options());

@@ -65,7 +65,8 @@ class PlannerComponent final : public Component {
     o.path.altitude_min_m = ctx.param("altitude.min_m", 0.5, "lowest planned altitude in W [m]");
     o.path.altitude_max_m = ctx.param("altitude.max_m", 4.0, "highest planned altitude in W [m]");
     o.trajectory.v_max = ctx.param("v_max", 3.0, "speed limit [m/s]", Bounds::range(0.01, 30));
-    o.trajectory.a_max = ctx.param("a_max", 2.0, "acceleration limit [m/s^2]", Bounds::range(0.01, 30));
+    // 3 m/s² leaves the controller's 25° tilt (4.6 m/s²) room for drag and for tracking.
+    o.trajectory.a_max = ctx.param("a_max", 3.0, "acceleration limit [m/s^2]", Bounds::range(0.01, 30));
     o.trajectory.dt_s = ctx.param("dt_s", 0.05, "trajectory sample spacing [s]", Bounds::range(0.001, 1));
     o.trajectory.yaw_rate_max =
         ctx.param("yaw_rate_max", 1.5, "fastest yaw turn of the reference [rad/s]", Bounds::range(0.01, 20));

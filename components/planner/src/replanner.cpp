@@ -144,10 +144,10 @@ bool Replanner::trajectory_valid(std::int64_t now_ns) const {
 
 ReplanReason Replanner::reason(std::int64_t now_ns) const {
   if (goal_changed_) return ReplanReason::new_goal;
+  if (trajectory_ && !trajectory_valid(now_ns)) return ReplanReason::invalid;
   if (failed_ || !trajectory_ || trajectory_->holding)
     return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ? ReplanReason::retry
                                                                          : ReplanReason::none;
-  if (!trajectory_valid(now_ns)) return ReplanReason::invalid;
   // The continuation is planned before the trajectory starts braking to rest at its
   // end, so that the vehicle flies on into the next plan; after a failed attempt, once
   // per retry period.
@@ -338,13 +338,17 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     return report;
   }
 
-  // Nothing better: a trajectory still under way and valid is flown on (stopping is no
-  // safer than finishing it); only a new goal or an invalid one makes the vehicle hold.
+  // Nothing better: a trajectory still under way and valid is flown on (braking to rest
+  // at its end is no safer done now, and a hover would stop the vehicle at once); only an
+  // invalid one makes it hold. A new goal not planned yet is retried meanwhile.
   const bool under_way = trajectory_ && !trajectory_->holding && trajectory_->remaining_s(now_ns) > 0;
   const bool continuation = report.reason == ReplanReason::periodic ||
                             report.reason == ReplanReason::subgoal_reached ||
                             report.reason == ReplanReason::end_moved;
-  if (continuation && under_way && trajectory_valid(now_ns)) return report;
+  if (under_way && trajectory_valid(now_ns)) {
+    failed_ = !continuation;
+    return report;
+  }
   failed_ = true;
   report.accepted = true;
   if (candidates.empty()) {
