@@ -159,14 +159,90 @@ TEST(SpeedGoverned, PullsInWhatCannotBeReachedAndCapsVelocities) {
     reference[k].position = Eigen::Vector3d(1.0 + k, 0, 0);
     reference[k].velocity = Eigen::Vector3d(0, 4.0, 0);
   }
+  // The vehicle is not behind the reference along its velocity (y): no delay.
   const auto governed = speed_governed(reference, Eigen::Vector3d::Zero(), 2.0, 0.5);
   EXPECT_EQ(governed[0].position, Eigen::Vector3d::Zero());  // nothing is reachable in no time
-  // 2 m away, 1 m reachable at the limit (less 5 % for the attitude loop's lag)
-  EXPECT_NEAR((governed[1].position - Eigen::Vector3d(0.95, 0, 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((governed[2].position - Eigen::Vector3d(1.9, 0, 0)).norm(), 0, 1e-12);
+  // 2 m away, 1 m reachable at the limit
+  EXPECT_NEAR((governed[1].position - Eigen::Vector3d(1.0, 0, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((governed[2].position - Eigen::Vector3d(2.0, 0, 0)).norm(), 0, 1e-12);
   EXPECT_EQ(governed[2].velocity, Eigen::Vector3d(0, 2.0, 0));
   const auto near = speed_governed(reference, Eigen::Vector3d(2.5, 0, 0), 2.0, 0.5);
   EXPECT_EQ(near[1].position, reference[1].position);  // within reach: unchanged
+}
+
+// A vehicle 0.9 m behind a reference cruising at 3 m/s along x: the reference is
+// delayed by the 0.3 s lag (no catching up along the path). 0.2 m beside it as well:
+// that offset is closed within the limit.
+TEST(SpeedGoverned, DelaysTheReferenceByTheLagAlongItsPath) {
+  std::vector<ReferencePoint> reference(21);
+  for (int k = 0; k <= 20; ++k) {
+    reference[k].position = Eigen::Vector3d(0.15 * k, 0, 1);
+    reference[k].velocity = Eigen::Vector3d(3, 0, 0);
+  }
+  const auto behind = speed_governed(reference, Eigen::Vector3d(-0.9, 0, 1), 3.0, 0.05);
+  for (int k = 0; k <= 20; ++k) {
+    EXPECT_NEAR((behind[k].position - Eigen::Vector3d(-0.9 + 0.15 * k, 0, 1)).norm(), 0, 1e-9) << k;
+    EXPECT_EQ(behind[k].velocity, Eigen::Vector3d(3, 0, 0));
+  }
+  const Eigen::Vector3d beside(-0.9, 0.2, 1);
+  const auto governed = speed_governed(reference, beside, 3.0, 0.05);
+  for (int k = 1; k <= 20; ++k)
+    EXPECT_LE((governed[k].position - beside).norm(), 3.0 * 0.05 * k + 1e-12) << k;
+  EXPECT_NEAR((governed[20].position - Eigen::Vector3d(2.1, 0, 1)).norm(), 0, 0.01);
+}
+
+// The reference accelerates to 3 m/s, cruises 20 s and brakes to rest, the vehicle
+// starting with it: the speed limit holds throughout (a vehicle that had fallen behind
+// during the cruise overshot it while catching up as the reference braked), and it
+// stops where the reference does.
+TEST(ClosedLoop, TheSpeedLimitHoldsWhenTheReferenceBrakesAfterALongCruise) {
+  constexpr double kAccel = 2.0, kCruise = 3.0, kCruiseS = 20.0;
+  const double ramp_s = kCruise / kAccel, ramp_m = 0.5 * kCruise * ramp_s;
+  std::vector<TrajectorySample> samples;
+  for (double t = 0; t <= 2 * ramp_s + kCruiseS + 1e-9; t += 0.05) {
+    TrajectorySample s{t, {}};
+    double x = 0, v = 0, a = 0;
+    if (t < ramp_s) {
+      a = kAccel;
+      v = kAccel * t;
+      x = 0.5 * kAccel * t * t;
+    } else if (t < ramp_s + kCruiseS) {
+      v = kCruise;
+      x = ramp_m + kCruise * (t - ramp_s);
+    } else {
+      const double b = t - ramp_s - kCruiseS;  // braking for b seconds
+      a = -kAccel;
+      v = kCruise - kAccel * b;
+      x = ramp_m + kCruise * kCruiseS + kCruise * b - 0.5 * kAccel * b * b;
+    }
+    s.point.position = Eigen::Vector3d(x, 0, 1.5);
+    s.point.velocity = Eigen::Vector3d(std::max(v, 0.0), 0, 0);
+    s.point.acceleration = Eigen::Vector3d(a, 0, 0);
+    samples.push_back(s);
+  }
+  const ReferenceTrajectory reference(0, samples);
+  sim::QuadrotorState start;
+  start.position = Eigen::Vector3d(0, 0, 1.5);
+  start.thrust_n = 1.5 * 9.81;
+  sim::Quadrotor drone(sim::QuadrotorParams{}, start);
+  LinearMpcOptions options;
+  options.max_speed_mps = kCruise;
+  LinearMpc mpc(options);
+  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
+  double peak = 0;
+  const int end_ms = static_cast<int>(1000 * (2 * ramp_s + kCruiseS + 3));
+  for (int ms = 0; ms < end_ms; ++ms) {
+    if (ms % 20 == 0) {
+      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
+      const AttitudeCommand c = mpc.solve(s, reference.window(ms * 1'000'000LL, 20, 0.05));
+      command = {c.attitude(), c.thrust_n};
+    }
+    drone.step(command, 1e-3);
+    peak = std::max(peak, drone.state().velocity.norm());
+  }
+  EXPECT_LE(peak, kCruise * 1.03);
+  EXPECT_GT(peak, kCruise * 0.97);
+  EXPECT_LT((drone.state().position - samples.back().point.position).norm(), 0.1);
 }
 
 TEST(ReferenceTrajectory, InterpolatesAndHoldsTheEnd) {

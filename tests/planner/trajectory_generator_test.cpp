@@ -78,16 +78,21 @@ TEST(MakeTrajectory, StartsAtTheGivenSpeed) {
   EXPECT_NEAR(states.front().velocity.x(), 2.0, 1e-9);
 }
 
-// When the smoothed curve is not valid, the polyline is flown: its corners at the speed
-// of a circle that passes corner_deviation_m from them (a junction speed), exactly
-// through them, and at rest with corner_deviation_m 0.
-TEST(MakeTrajectory, FallsBackToThePolylineWhenTheCurveIsInvalid) {
+double closest_to(const std::vector<TrajectoryState>& states, const Vector3d& point) {
+  double closest = 1e9;
+  for (const auto& s : states) closest = std::min(closest, (s.position - point).norm());
+  return closest;
+}
+
+// Where the blends are not valid, the polyline is flown: its corners at the speed of a
+// circle that passes corner_deviation_m from them (a junction speed), exactly through
+// them, and at rest with corner_deviation_m 0.
+TEST(MakeTrajectory, FallsBackToThePolylineWhenNoBlendIsValid) {
   const std::vector<Vector3d> path{{0, 0, 1}, {5, 0, 1}, {5, 5, 1}};
-  const auto smooth = make_trajectory(path, 0, 0, {}, kAlwaysValid);
-  double closest_to_corner = 1e9;
-  for (const auto& s : smooth) closest_to_corner = std::min(closest_to_corner, (s.position - path[1]).norm());
-  EXPECT_GT(closest_to_corner, 0.03);  // the curve rounds the corner…
-  EXPECT_LT(closest_to_corner, 0.3);   // …within about a third of the control spacing
+  // The parabola from 1.5 m before a right angle to 1.5 m after passes 1.5·sin 45° / 2
+  // from the corner.
+  EXPECT_NEAR(closest_to(make_trajectory(path, 0, 0, {}, kAlwaysValid), path[1]), 1.5 * std::sqrt(0.5) / 2,
+              0.02);
   auto never = [](const Vector3d&, const Vector3d&) { return false; };
   TrajectoryOptions o;
   o.corner_deviation_m = 0.05;
@@ -117,6 +122,25 @@ TEST(MakeTrajectory, FallsBackToThePolylineWhenTheCurveIsInvalid) {
   for (const auto& s : make_trajectory(path, 0, 0, o, never))
     if ((s.position - path[1]).norm() < 0.05) stop_speed = std::min(stop_speed, s.velocity.norm());
   EXPECT_LT(stop_speed, 1e-9);
+}
+
+// Each corner gets the longest valid blend: a corner whose inside is blocked (a trunk
+// the path turns around) stays tight, the next one is still rounded in full, and the
+// trajectory is faster than with every corner sharp.
+TEST(MakeTrajectory, RoundsEachCornerAsFarAsItsOwnClearanceAllows) {
+  const std::vector<Vector3d> path{{0, 0, 1}, {5, 0, 1}, {5, 5, 1}, {10, 5, 1}};
+  auto blocked = [](const Vector3d& p) { return p.x() > 3.6 && p.x() < 4.98 && p.y() > 0.02 && p.y() < 1.4; };
+  auto valid = [&](const Vector3d& a, const Vector3d& b) {
+    return !blocked(a) && !blocked(b) && !blocked(0.5 * (a + b));
+  };
+  const auto states = make_trajectory(path, 0, 0, {}, valid);
+  EXPECT_LT(closest_to(states, path[1]), 0.05);
+  EXPECT_NEAR(closest_to(states, path[2]), 1.5 * std::sqrt(0.5) / 2, 0.02);
+  for (std::size_t i = 1; i < states.size(); ++i)
+    EXPECT_TRUE(valid(states[i - 1].position, states[i].position)) << states[i].position.transpose();
+  TrajectoryOptions sharp;
+  sharp.corner_blend_m = 0;
+  EXPECT_LT(states.back().t, make_trajectory(path, 0, 0, sharp, valid).back().t - 0.5);
 }
 
 TEST(MakeTrajectory, RejectsDegeneratePathsAndOptions) {

@@ -2,6 +2,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,19 +35,57 @@ bool LinearMpcOptions::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// The reference `steps` sample steps from sample 0 (fractional; before sample 0 it is
+// extrapolated back along sample 0's velocity, after the last one it holds the last).
+ReferencePoint sample_at(const std::vector<ReferencePoint>& reference, double steps, double step_s) {
+  if (steps <= 0) {
+    ReferencePoint r = reference.front();
+    r.position += r.velocity * (steps * step_s);
+    return r;
+  }
+  const auto last = static_cast<double>(reference.size() - 1);
+  if (steps >= last) return reference.back();
+  const auto i = static_cast<std::size_t>(steps);
+  const double f = steps - static_cast<double>(i);
+  const ReferencePoint &a = reference[i], &b = reference[i + 1];
+  ReferencePoint r;
+  r.position = a.position + f * (b.position - a.position);
+  r.velocity = a.velocity + f * (b.velocity - a.velocity);
+  r.acceleration = a.acceleration + f * (b.acceleration - a.acceleration);
+  r.yaw = a.yaw + f * std::remainder(b.yaw - a.yaw, 2 * M_PI);
+  return r;
+}
+
+}  // namespace
+
 std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& reference,
                                            const Eigen::Vector3d& position, double max_speed, double step_s) {
-  // Positions are pulled in to a little less than the limit: the attitude loop's lag
-  // makes the vehicle overshoot the speed its references imply by a few per cent while
-  // it catches up (3.2 % measured after a loop closure with anchor.none).
-  constexpr double kReachFraction = 0.95;
-  std::vector<ReferencePoint> governed = reference;
-  for (std::size_t k = 0; k < governed.size(); ++k) {
-    ReferencePoint& r = governed[k];
+  // Below this reference speed there is no path direction to be behind on.
+  constexpr double kMovingMps = 0.1;
+  // A vehicle behind its reference along the reference's direction of travel is given
+  // the reference delayed by that lag (at most the horizon): catching up would need more
+  // than the reference's own speed, which may be the limit already.
+  const ReferencePoint& now = reference.front();
+  const double speed = now.velocity.norm();
+  double delay_steps = 0;
+  if (speed > kMovingMps) {
+    const double lag_m = (now.position - position).dot(now.velocity / speed);
+    delay_steps = std::clamp(lag_m / speed / step_s, 0.0, static_cast<double>(reference.size() - 1));
+  }
+  std::vector<ReferencePoint> governed;
+  governed.reserve(reference.size());
+  for (std::size_t k = 0; k < reference.size(); ++k) {
+    ReferencePoint r = sample_at(reference, static_cast<double>(k) - delay_steps, step_s);
+    // What remains (an offset across the path, a lag beyond the horizon, a reference
+    // that jumped) is closed no faster than the limit: positions the vehicle cannot reach
+    // at the limit by their step are pulled in towards it.
     const Eigen::Vector3d offset = r.position - position;
-    const double reach = kReachFraction * max_speed * step_s * static_cast<double>(k);
+    const double reach = max_speed * step_s * static_cast<double>(k);
     if (offset.norm() > reach) r.position = position + offset * (reach / offset.norm());
     if (r.velocity.norm() > max_speed) r.velocity *= max_speed / r.velocity.norm();
+    governed.push_back(r);
   }
   return governed;
 }

@@ -70,13 +70,12 @@ class PlannerComponent final : public Component {
     o.trajectory.dt_s = ctx.param("dt_s", 0.05, "trajectory sample spacing [s]", Bounds::range(0.001, 1));
     o.trajectory.yaw_rate_max =
         ctx.param("yaw_rate_max", 1.5, "fastest yaw turn of the reference [rad/s]", Bounds::range(0.01, 20));
-    o.trajectory.smoothing_spacing_m =
-        ctx.param("smoothing_spacing_m", 0.5, "B-spline control point spacing [m] (0: no smoothing)",
-                  Bounds::range(0, 10));
+    o.trajectory.corner_blend_m = ctx.param(
+        "corner_blend_m", 1.5, "longest blend on either side of a path corner [m] (0: corners sharp)",
+        Bounds::range(0, 10));
     o.trajectory.corner_deviation_m = ctx.param(
         "corner_deviation_m", 0.05,
-        "where the smoothed curve is not valid, polyline corners are taken as by a circle passing this close "
-        "[m] (0: stop at each corner)",
+        "corners no valid blend rounds are taken as by a circle passing this close [m] (0: stop at them)",
         Bounds::range(0, 1));
     o.max_covisibility_edges = ctx.param<int>(
         "max_covisibility_edges", 15, "subset P: keyframes this many edges away", Bounds::range(0, 100000));

@@ -9,43 +9,86 @@ namespace canopy::planner {
 
 namespace {
 
-// Points spaced at most `spacing` along the polyline, its vertices included.
-std::vector<Eigen::Vector3d> densify(const std::vector<Eigen::Vector3d>& path, double spacing) {
-  std::vector<Eigen::Vector3d> out{path.front()};
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const double length = (path[i] - path[i - 1]).norm();
-    const int pieces = std::max(1, static_cast<int>(std::ceil(length / spacing)));
-    for (int k = 1; k <= pieces; ++k)
-      out.push_back(path[i - 1] + (path[i] - path[i - 1]) * (double(k) / pieces));
-  }
-  return out;
-}
-
-// A uniform cubic B-spline over the control points, the ends clamped by repeating
-// them, sampled `per_span` times per span.
-std::vector<Eigen::Vector3d> bspline(const std::vector<Eigen::Vector3d>& control, int per_span) {
-  std::vector<Eigen::Vector3d> c{control.front(), control.front()};
-  c.insert(c.end(), control.begin(), control.end());
-  c.push_back(control.back());
-  c.push_back(control.back());
-  std::vector<Eigen::Vector3d> out;
-  for (std::size_t i = 0; i + 3 < c.size(); ++i) {
-    for (int k = 0; k < per_span; ++k) {
-      const double u = static_cast<double>(k) / per_span, u2 = u * u, u3 = u2 * u;
-      out.push_back((c[i] * (1 - u) * (1 - u) * (1 - u) + c[i + 1] * (3 * u3 - 6 * u2 + 4) +
-                     c[i + 2] * (-3 * u3 + 3 * u2 + 3 * u + 1) + c[i + 3] * u3) /
-                    6.0);
-    }
-  }
-  out.push_back(control.back());
-  return out;
-}
-
 std::vector<Eigen::Vector3d> drop_duplicates(const std::vector<Eigen::Vector3d>& points) {
   std::vector<Eigen::Vector3d> out;
   for (const auto& p : points)
     if (out.empty() || (p - out.back()).norm() > 1e-6) out.push_back(p);
   return out;
+}
+
+// Points along a path, some of them corners of the polyline that are taken sharp.
+struct CornerPath {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<bool> sharp;
+  void add(const Eigen::Vector3d& p) {
+    if (!points.empty() && (p - points.back()).norm() <= 1e-9) return;
+    points.push_back(p);
+    sharp.push_back(false);
+  }
+  // Straight on to `to` in pieces of at most `spacing` (room for the timing to accelerate).
+  void add_straight(const Eigen::Vector3d& to, double spacing) {
+    const Eigen::Vector3d from = points.back();
+    const int pieces = std::max(1, static_cast<int>(std::ceil((to - from).norm() / spacing)));
+    for (int k = 1; k <= pieces; ++k) add(from + (to - from) * (double(k) / pieces));
+  }
+};
+
+constexpr double kStraightSpacingM = 0.1;
+constexpr double kShortestBlendM = 0.05;
+constexpr int kBlendPieces = 16;
+
+// The quadratic Bézier from `a` to `b` with control point `corner`, in kBlendPieces pieces.
+std::vector<Eigen::Vector3d> parabolic_blend(const Eigen::Vector3d& a, const Eigen::Vector3d& corner,
+                                             const Eigen::Vector3d& b) {
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k <= kBlendPieces; ++k) {
+    const double u = static_cast<double>(k) / kBlendPieces;
+    points.push_back((1 - u) * (1 - u) * a + 2 * u * (1 - u) * corner + u * u * b);
+  }
+  return points;
+}
+
+// The polyline with each corner rounded by a parabolic blend from d before it to d after
+// it: d at most blend_max and half of either side (blends never overlap), halved until
+// every piece of the blend is valid. A corner no blend of at least kShortestBlendM rounds
+// validly (an optimal path hugs the margin of the trunk it turns around) stays sharp.
+CornerPath blended(const std::vector<Eigen::Vector3d>& polyline, double blend_max, const CurveValid& valid) {
+  CornerPath path;
+  path.add(polyline.front());
+  for (std::size_t i = 1; i + 1 < polyline.size(); ++i) {
+    const Eigen::Vector3d& corner = polyline[i];
+    const Eigen::Vector3d in = corner - polyline[i - 1], out = polyline[i + 1] - corner;
+    std::vector<Eigen::Vector3d> blend;
+    for (double d = std::min({blend_max, 0.5 * in.norm(), 0.5 * out.norm()}); d >= kShortestBlendM;
+         d *= 0.5) {
+      blend = parabolic_blend(corner - d * in.normalized(), corner, corner + d * out.normalized());
+      bool blend_valid = true;
+      for (std::size_t k = 1; blend_valid && k < blend.size(); ++k)
+        blend_valid = valid(blend[k - 1], blend[k]);
+      if (blend_valid) break;
+      blend.clear();
+    }
+    if (blend.empty()) {
+      path.add_straight(corner, kStraightSpacingM);
+      path.sharp.back() = true;
+      continue;
+    }
+    path.add_straight(blend.front(), kStraightSpacingM);
+    for (const Eigen::Vector3d& p : blend) path.add(p);
+  }
+  path.add_straight(polyline.back(), kStraightSpacingM);
+  return path;
+}
+
+// The polyline with every corner sharp.
+CornerPath sharp_corners(const std::vector<Eigen::Vector3d>& polyline) {
+  CornerPath path;
+  path.add(polyline.front());
+  for (std::size_t i = 1; i < polyline.size(); ++i) {
+    path.add_straight(polyline[i], kStraightSpacingM);
+    if (i + 1 < polyline.size()) path.sharp.back() = true;
+  }
+  return path;
 }
 
 // A dense curve timed along its arc length.
@@ -57,9 +100,9 @@ struct TimedCurve {
   std::vector<std::size_t> corners;        // of a polyline: sampled exactly, so chords stay on it
 };
 
-TimedCurve time_curve(std::vector<Eigen::Vector3d> points, double start_speed, const TrajectoryOptions& o) {
+TimedCurve time_curve(CornerPath path, double start_speed, const TrajectoryOptions& o) {
   TimedCurve c;
-  c.points = std::move(points);
+  c.points = std::move(path.points);
   const std::size_t n = c.points.size();
   c.s.assign(n, 0);
   for (std::size_t i = 1; i < n; ++i) c.s[i] = c.s[i - 1] + (c.points[i] - c.points[i - 1]).norm();
@@ -80,11 +123,11 @@ TimedCurve time_curve(std::vector<Eigen::Vector3d> points, double start_speed, c
   for (std::size_t i = 0; i < n; ++i) {
     const double kappa = c.curvature[i].norm();
     if (kappa > 1e-9) c.v[i] = std::min(c.v[i], std::sqrt(a_split / kappa));
-    // A corner of the unsmoothed polyline (its curvature is a spike): taken at the speed
-    // of a circle tangent to both sides that passes within corner_deviation_m of the
-    // corner (a junction speed, as CNC planners do); the turn itself is left to the
-    // controller, so the curvature spike is no feed-forward.
-    if (o.smoothing_spacing_m == 0 && kappa > 1e-6) {
+    // A sharp corner (its curvature is a spike): taken at the speed of a circle tangent
+    // to both sides that passes within corner_deviation_m of the corner (a junction
+    // speed, as CNC planners do); the turn itself is left to the controller, so the
+    // curvature spike is no feed-forward.
+    if (path.sharp[i] && kappa > 1e-6) {
       const Eigen::Vector3d in = (c.points[i] - c.points[i - 1]).normalized();
       const Eigen::Vector3d out = (c.points[i + 1] - c.points[i]).normalized();
       const double turn = std::acos(std::clamp(in.dot(out), -1.0, 1.0));
@@ -174,38 +217,30 @@ bool TrajectoryOptions::IsValid(std::string* error) const {
   if (!(v_max > 0)) return fail("v_max must be > 0");
   if (!(a_max > 0)) return fail("a_max must be > 0");
   if (!(dt_s > 0)) return fail("dt_s must be > 0");
-  if (!(smoothing_spacing_m >= 0)) return fail("smoothing_spacing_m must be >= 0");
+  if (!(corner_blend_m >= 0)) return fail("corner_blend_m must be >= 0");
   if (!(corner_deviation_m >= 0)) return fail("corner_deviation_m must be >= 0");
   if (!(yaw_rate_max > 0)) return fail("yaw_rate_max must be > 0");
   return true;
 }
 
-std::vector<TrajectoryState> make_trajectory(
-    const std::vector<Eigen::Vector3d>& path, double start_speed, double start_yaw,
-    const TrajectoryOptions& options,
-    const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>& curve_valid) {
+std::vector<TrajectoryState> make_trajectory(const std::vector<Eigen::Vector3d>& path, double start_speed,
+                                             double start_yaw, const TrajectoryOptions& options,
+                                             const CurveValid& curve_valid) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const std::vector<Eigen::Vector3d> polyline = drop_duplicates(path);
   if (polyline.size() < 2) throw std::invalid_argument("make_trajectory: the path needs two distinct points");
-  if (options.smoothing_spacing_m > 0) {
-    const auto curve = drop_duplicates(bspline(densify(polyline, options.smoothing_spacing_m), 32));
-    bool valid = curve.size() >= 2;
-    for (std::size_t i = 1; valid && i < curve.size(); ++i) valid = curve_valid(curve[i - 1], curve[i]);
-    if (valid) {
-      // What the controller follows is the states, linearly interpolated: check those chords too.
-      auto states =
-          sample(time_curve(curve, start_speed, options), start_yaw, options.dt_s, options.yaw_rate_max);
-      bool chords_valid = true;
-      for (std::size_t i = 1; chords_valid && i < states.size(); ++i)
-        chords_valid = curve_valid(states[i - 1].position, states[i].position);
-      if (chords_valid) return states;
-    }
+  if (options.corner_blend_m > 0) {
+    auto states =
+        sample(time_curve(blended(polyline, options.corner_blend_m, curve_valid), start_speed, options),
+               start_yaw, options.dt_s, options.yaw_rate_max);
+    // What the controller follows is the states, linearly interpolated: check those chords too.
+    bool chords_valid = true;
+    for (std::size_t i = 1; chords_valid && i < states.size(); ++i)
+      chords_valid = curve_valid(states[i - 1].position, states[i].position);
+    if (chords_valid) return states;
   }
-  TrajectoryOptions corners = options;
-  corners.smoothing_spacing_m = 0;
-  // Dense points along the straight pieces, so the timing has room to accelerate.
-  return sample(time_curve(densify(polyline, 0.05), start_speed, corners), start_yaw, options.dt_s,
+  return sample(time_curve(sharp_corners(polyline), start_speed, options), start_yaw, options.dt_s,
                 options.yaw_rate_max);
 }
 

@@ -7,10 +7,13 @@
 // axis, a box-constrained QP over the horizon (tilt and thrust limits), warm-started
 // from the previous solution shifted by one step. The reference's acceleration is fed
 // forward (as attitude and thrust references). Yaw is commanded from the reference.
-// A speed limit governs the reference: a reference position farther from the vehicle
-// than it can reach at the limit by that step is pulled in towards the vehicle, and
-// reference velocities are capped, so catching up with a reference that ran ahead
-// (after a lag, a correction or a new plan) never asks for more than the limit.
+// A speed limit governs the reference: a vehicle lagging behind it along its direction
+// of travel gets the reference delayed by the lag instead of chasing it (a reference at
+// the limit cannot be caught up within it; chasing it made the vehicle overshoot when the
+// reference braked); what remains ahead of the vehicle farther than it can reach at the
+// limit by that step is pulled in towards it, and reference velocities are capped, so
+// catching up with a reference that ran ahead (after a correction or a new plan) never
+// asks for more than the limit.
 #pragma once
 
 #include <Eigen/Geometry>

@@ -1,13 +1,15 @@
-// Path → time-parametrised trajectory. The polyline is smoothed by a uniform cubic
-// B-spline over control points spaced `smoothing_spacing_m` along it (straight parts
-// stay exactly straight, corners are rounded within about a third of the spacing), then
-// timed along its arc length: speed ≤ v_max, lateral acceleration v²κ and tangential
-// acceleration each ≤ a_max/√2 (so |a| ≤ a_max), from the start speed to rest at the
-// end, by a forward and a backward pass. States are sampled every `dt_s` (and exactly
-// at the corners of an unsmoothed polyline, so chords stay on it) with t, p, v,
-// a and yaw along the direction of travel, so the forward camera looks where the
-// drone goes — turning from the start yaw at most `yaw_rate_max` (a yaw step would
-// spin the vehicle faster than its linearised controller assumes).
+// Path → time-parametrised trajectory. Each corner of the polyline is rounded by a
+// parabolic blend (a quadratic Bézier from d before the corner to d after it), d at
+// most `corner_blend_m` and half of either side, halved until the blend is valid; a
+// corner no valid blend rounds (an optimal path hugs the margin of the trunk it turns
+// around) stays sharp and is taken at a junction speed. The curve is timed along its
+// arc length: speed ≤ v_max, lateral acceleration v²κ and tangential acceleration each
+// ≤ a_max/√2 (so |a| ≤ a_max), from the start speed to rest at the end, by a forward and
+// a backward pass. States are sampled every `dt_s` (and exactly at sharp corners, so
+// chords stay on the polyline) with t, p, v, a and yaw along the direction of travel,
+// so the forward camera looks where the drone goes — turning from the start yaw at
+// most `yaw_rate_max` (a yaw step would spin the vehicle faster than its linearised
+// controller assumes).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,13 +20,13 @@
 namespace canopy::planner {
 
 struct TrajectoryOptions {
-  double v_max = 3.0;                // [m/s], the paper's peak speed
-  double a_max = 2.0;                // [m/s²]
-  double dt_s = 0.05;                // sample spacing in time
-  double smoothing_spacing_m = 0.5;  // 0: no smoothing (the polyline, stopping at corners)
-  double yaw_rate_max = 1.5;         // [rad/s]
-  // The unsmoothed polyline's corners are taken at the speed of a circle tangent to
-  // both sides passing this close to the corner (0: stop at every corner).
+  double v_max = 3.0;           // [m/s], the paper's peak speed
+  double a_max = 3.0;           // [m/s²]
+  double dt_s = 0.05;           // sample spacing in time
+  double corner_blend_m = 1.5;  // longest blend on either side of a corner (0: every corner sharp)
+  double yaw_rate_max = 1.5;    // [rad/s]
+  // Sharp corners are taken at the speed of a circle tangent to both sides passing this
+  // close to the corner (0: stop at every sharp corner).
   double corner_deviation_m = 0.05;
   bool IsValid(std::string* error) const;
 };
@@ -37,15 +39,17 @@ struct TrajectoryState {
   double yaw = 0;  // [rad], about W's z axis
 };
 
-// `path` from the start (≥ 2 distinct points); `start_speed` along the path's initial
-// direction [m/s]; `start_yaw` the vehicle's yaw now. The curve is accepted only
-// when `curve_valid(a, b)` holds for every piece of it; otherwise the unsmoothed
-// polyline (valid by construction) is timed instead. Throws std::invalid_argument on
-// a path with fewer than two distinct points.
-std::vector<TrajectoryState> make_trajectory(
-    const std::vector<Eigen::Vector3d>& path, double start_speed, double start_yaw,
-    const TrajectoryOptions& options,
-    const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>& curve_valid);
+using CurveValid = std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)>;
+
+// `path` from the start (≥ 2 distinct points, every segment valid); `start_speed` along
+// the path's initial direction [m/s]; `start_yaw` the vehicle's yaw now. A blend is
+// accepted only when `curve_valid(a, b)` holds for every piece of it, and the blended
+// trajectory only when it holds for the chords between its states; otherwise every
+// corner is taken sharp. Throws std::invalid_argument on a path with fewer than two
+// distinct points.
+std::vector<TrajectoryState> make_trajectory(const std::vector<Eigen::Vector3d>& path, double start_speed,
+                                             double start_yaw, const TrajectoryOptions& options,
+                                             const CurveValid& curve_valid);
 
 // A trajectory that stays at `position` and turns from `from_yaw` to `to_yaw` at
 // `yaw_rate` [rad/s], then holds (to look somewhere before going there).
