@@ -153,6 +153,7 @@ TEST(ClosedLoop, TheSpeedLimitHoldsWhileCatchingUp) {
   EXPECT_LE(peak_speed_catching_up(3.0), 3.0 * 1.03);
 }
 
+// Positions out of reach at the limit are pulled in; velocities are capped.
 TEST(SpeedGoverned, PullsInWhatCannotBeReachedAndCapsVelocities) {
   std::vector<ReferencePoint> reference(3);
   for (int k = 0; k < 3; ++k) {
@@ -168,11 +169,54 @@ TEST(SpeedGoverned, PullsInWhatCannotBeReachedAndCapsVelocities) {
   EXPECT_EQ(governed[2].velocity, Eigen::Vector3d(0, 2.0, 0));
   const auto near = speed_governed(reference, Eigen::Vector3d(2.5, 0, 0), 2.0, 0.5);
   EXPECT_EQ(near[1].position, reference[1].position);  // within reach: unchanged
+  EXPECT_EQ(near[1].velocity, Eigen::Vector3d(0, 2.0, 0));
+}
+
+// A reference cruising at 3 m/s along x jumps after 3 s (an estimator correction the
+// reference was not moved with, as with anchor.none): the fastest the vehicle, flying
+// with it until then, flies while it closes the gap.
+double peak_speed_after_a_jump(const Eigen::Vector3d& jump) {
+  constexpr double kCruise = 3.0, kJumpS = 3.0;
+  auto reference_at = [&](double t) {
+    TrajectorySample s{t, {}};
+    s.point.position = Eigen::Vector3d(kCruise * t, 0, 1.5) + (t >= kJumpS ? jump : Eigen::Vector3d::Zero());
+    s.point.velocity = Eigen::Vector3d(kCruise, 0, 0);
+    return s;
+  };
+  sim::QuadrotorState start;
+  start.position = Eigen::Vector3d(0, 0, 1.5);
+  start.velocity = Eigen::Vector3d(kCruise, 0, 0);
+  start.thrust_n = 1.5 * 9.81;
+  sim::Quadrotor drone(sim::QuadrotorParams{}, start);
+  LinearMpcOptions options;
+  options.max_speed_mps = kCruise;
+  LinearMpc mpc(options);
+  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
+  double peak = 0;
+  for (int ms = 0; ms < 8000; ++ms) {
+    if (ms % 20 == 0) {
+      std::vector<ReferencePoint> window;
+      for (int k = 0; k <= options.horizon; ++k) window.push_back(reference_at(ms * 1e-3 + 0.05 * k).point);
+      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
+      const AttitudeCommand c = mpc.solve(s, window);
+      command = {c.attitude(), c.thrust_n};
+    }
+    drone.step(command, 1e-3);
+    peak = std::max(peak, drone.state().velocity.norm());
+  }
+  EXPECT_LT(std::abs(drone.state().position.y() - jump.y()), 0.1) << "the sideways gap is closed";
+  return peak;
+}
+
+TEST(ClosedLoop, TheSpeedLimitHoldsAfterTheReferenceJumps) {
+  for (const Eigen::Vector3d& jump : {Eigen::Vector3d(0.8, -1.2, 0), Eigen::Vector3d(-1.5, 0.5, 0),
+                                      Eigen::Vector3d(-2.5, -1, 0.5), Eigen::Vector3d(2.5, 1, 0)})
+    EXPECT_LE(peak_speed_after_a_jump(jump), 3.0 * 1.03) << jump.transpose();
 }
 
 // A vehicle 0.9 m behind a reference cruising at 3 m/s along x: the reference is
 // delayed by the 0.3 s lag (no catching up along the path). 0.2 m beside it as well:
-// that offset is closed within the limit.
+// that offset is closed, never faster than the limit.
 TEST(SpeedGoverned, DelaysTheReferenceByTheLagAlongItsPath) {
   std::vector<ReferencePoint> reference(21);
   for (int k = 0; k <= 20; ++k) {
@@ -186,9 +230,11 @@ TEST(SpeedGoverned, DelaysTheReferenceByTheLagAlongItsPath) {
   }
   const Eigen::Vector3d beside(-0.9, 0.2, 1);
   const auto governed = speed_governed(reference, beside, 3.0, 0.05);
-  for (int k = 1; k <= 20; ++k)
-    EXPECT_LE((governed[k].position - beside).norm(), 3.0 * 0.05 * k + 1e-12) << k;
-  EXPECT_NEAR((governed[20].position - Eigen::Vector3d(2.1, 0, 1)).norm(), 0, 0.01);
+  for (int k = 1; k <= 20; ++k) {
+    EXPECT_LE((governed[k].position - governed[k - 1].position).norm(), 3.0 * 0.05 + 1e-12) << k;
+    EXPECT_LT(governed[k].position.y(), governed[k - 1].position.y()) << k;
+  }
+  EXPECT_LT(governed[20].position.y(), 0.05);
 }
 
 // The reference accelerates to 3 m/s, cruises 20 s and brakes to rest, the vehicle

@@ -74,17 +74,22 @@ std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& re
     const double lag_m = (now.position - position).dot(now.velocity / speed);
     delay_steps = std::clamp(lag_m / speed / step_s, 0.0, static_cast<double>(reference.size() - 1));
   }
+  // What remains (an offset across the path, a lag beyond the horizon, a reference that
+  // jumped) is closed no faster than the limit: each governed position moves from the
+  // previous one (the vehicle's, at step 0) towards its reference by at most the limit
+  // per step. (Bounding only the distance from the vehicle let governed positions swing
+  // round faster than the limit; replacing the velocities by that pursuit's made the
+  // vehicle overshoot the limit when the reference jumped behind it.)
   std::vector<ReferencePoint> governed;
   governed.reserve(reference.size());
+  Eigen::Vector3d previous = position;
   for (std::size_t k = 0; k < reference.size(); ++k) {
     ReferencePoint r = sample_at(reference, static_cast<double>(k) - delay_steps, step_s);
-    // What remains (an offset across the path, a lag beyond the horizon, a reference
-    // that jumped) is closed no faster than the limit: positions the vehicle cannot reach
-    // at the limit by their step are pulled in towards it.
-    const Eigen::Vector3d offset = r.position - position;
-    const double reach = max_speed * step_s * static_cast<double>(k);
-    if (offset.norm() > reach) r.position = position + offset * (reach / offset.norm());
+    const Eigen::Vector3d step = r.position - previous;
+    const double reach = k == 0 ? 0.0 : max_speed * step_s;
+    if (step.norm() > reach) r.position = previous + step * (reach / step.norm());
     if (r.velocity.norm() > max_speed) r.velocity *= max_speed / r.velocity.norm();
+    previous = r.position;
     governed.push_back(r);
   }
   return governed;
