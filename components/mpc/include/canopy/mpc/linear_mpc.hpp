@@ -10,10 +10,11 @@
 // A speed limit governs the reference: a vehicle lagging behind it along its direction
 // of travel gets the reference delayed by the lag instead of chasing it (a reference at
 // the limit cannot be caught up within it; chasing it made the vehicle overshoot when the
-// reference braked); what remains ahead of the vehicle farther than it can reach at the
-// limit by that step is pulled in towards it, and reference velocities are capped, so
-// catching up with a reference that ran ahead (after a correction or a new plan) never
-// asks for more than the limit.
+// reference braked); what remains is closed at the limit at most — each governed
+// position lies within one step at the limit of the previous one, the first at the
+// vehicle — and reference velocities are capped, so catching up with a reference that
+// ran ahead or aside (after a correction or a new plan) never asks for more than the
+// limit.
 #pragma once
 
 #include <Eigen/Geometry>
