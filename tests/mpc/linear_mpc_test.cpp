@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "canopy/mpc/geometric_controller.hpp"
 #include "canopy/mpc/reference_trajectory.hpp"
@@ -116,16 +117,40 @@ double closed_loop_step(bool use_mpc) {
 TEST(ClosedLoop, MpcSettlesOnAStep) { EXPECT_LT(closed_loop_step(true), 0.3); }
 TEST(ClosedLoop, GeometricSettlesOnAStep) { EXPECT_LT(closed_loop_step(false), 0.5); }
 
-// The vehicle at rest, 2 m behind a reference that cruises at 3 m/s along x (a lag, a
-// correction or a new plan that starts ahead): the fastest it flies while catching up.
-double peak_speed_catching_up(double max_speed) {
+// The simulator's vehicle at 1.5 m, starting at `start_velocity`, flown for `duration_ms`
+// by the MPC (50 Hz, speed limit `max_speed`) on the reference `window(ms)` gives.
+struct Flight {
+  double peak_speed = 0;
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
+};
+Flight fly_mpc(double max_speed, const Eigen::Vector3d& start_velocity, int duration_ms,
+               const std::function<std::vector<ReferencePoint>(int ms)>& window) {
   sim::QuadrotorState start;
   start.position = Eigen::Vector3d(0, 0, 1.5);
+  start.velocity = start_velocity;
   start.thrust_n = 1.5 * 9.81;
   sim::Quadrotor drone(sim::QuadrotorParams{}, start);
   LinearMpcOptions options;
   options.max_speed_mps = max_speed;
   LinearMpc mpc(options);
+  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
+  Flight flight;
+  for (int ms = 0; ms < duration_ms; ++ms) {
+    if (ms % 20 == 0) {
+      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
+      const AttitudeCommand c = mpc.solve(s, window(ms));
+      command = {c.attitude(), c.thrust_n};
+    }
+    drone.step(command, 1e-3);
+    flight.peak_speed = std::max(flight.peak_speed, drone.state().velocity.norm());
+  }
+  flight.final_position = drone.state().position;
+  return flight;
+}
+
+// The vehicle at rest, 2 m behind a reference that cruises at 3 m/s along x (a lag, a
+// correction or a new plan that starts ahead): the fastest it flies while catching up.
+double peak_speed_catching_up(double max_speed) {
   std::vector<TrajectorySample> samples;
   for (int i = 0; i <= 400; ++i) {
     TrajectorySample s{0.05 * i, {}};
@@ -134,18 +159,9 @@ double peak_speed_catching_up(double max_speed) {
     samples.push_back(s);
   }
   const ReferenceTrajectory reference(0, samples);
-  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
-  double peak = 0;
-  for (int ms = 0; ms < 15000; ++ms) {
-    if (ms % 20 == 0) {
-      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
-      const AttitudeCommand c = mpc.solve(s, reference.window(ms * 1'000'000LL, 20, 0.05));
-      command = {c.attitude(), c.thrust_n};
-    }
-    drone.step(command, 1e-3);
-    peak = std::max(peak, drone.state().velocity.norm());
-  }
-  return peak;
+  return fly_mpc(max_speed, Eigen::Vector3d::Zero(), 15000,
+                 [&](int ms) { return reference.window(ms * 1'000'000LL, 20, 0.05); })
+      .peak_speed;
 }
 
 TEST(ClosedLoop, TheSpeedLimitHoldsWhileCatchingUp) {
@@ -183,29 +199,14 @@ double peak_speed_after_a_jump(const Eigen::Vector3d& jump) {
     s.point.velocity = Eigen::Vector3d(kCruise, 0, 0);
     return s;
   };
-  sim::QuadrotorState start;
-  start.position = Eigen::Vector3d(0, 0, 1.5);
-  start.velocity = Eigen::Vector3d(kCruise, 0, 0);
-  start.thrust_n = 1.5 * 9.81;
-  sim::Quadrotor drone(sim::QuadrotorParams{}, start);
-  LinearMpcOptions options;
-  options.max_speed_mps = kCruise;
-  LinearMpc mpc(options);
-  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
-  double peak = 0;
-  for (int ms = 0; ms < 8000; ++ms) {
-    if (ms % 20 == 0) {
-      std::vector<ReferencePoint> window;
-      for (int k = 0; k <= options.horizon; ++k) window.push_back(reference_at(ms * 1e-3 + 0.05 * k).point);
-      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
-      const AttitudeCommand c = mpc.solve(s, window);
-      command = {c.attitude(), c.thrust_n};
-    }
-    drone.step(command, 1e-3);
-    peak = std::max(peak, drone.state().velocity.norm());
-  }
-  EXPECT_LT(std::abs(drone.state().position.y() - jump.y()), 0.1) << "the sideways gap is closed";
-  return peak;
+  const Flight flight = fly_mpc(kCruise, Eigen::Vector3d(kCruise, 0, 0), 8000, [&](int ms) {
+    std::vector<ReferencePoint> window;
+    for (int k = 0; k <= LinearMpcOptions{}.horizon; ++k)
+      window.push_back(reference_at(ms * 1e-3 + 0.05 * k).point);
+    return window;
+  });
+  EXPECT_LT(std::abs(flight.final_position.y() - jump.y()), 0.1) << "the sideways gap is closed";
+  return flight.peak_speed;
 }
 
 TEST(ClosedLoop, TheSpeedLimitHoldsAfterTheReferenceJumps) {
@@ -267,28 +268,12 @@ TEST(ClosedLoop, TheSpeedLimitHoldsWhenTheReferenceBrakesAfterALongCruise) {
     samples.push_back(s);
   }
   const ReferenceTrajectory reference(0, samples);
-  sim::QuadrotorState start;
-  start.position = Eigen::Vector3d(0, 0, 1.5);
-  start.thrust_n = 1.5 * 9.81;
-  sim::Quadrotor drone(sim::QuadrotorParams{}, start);
-  LinearMpcOptions options;
-  options.max_speed_mps = kCruise;
-  LinearMpc mpc(options);
-  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
-  double peak = 0;
   const int end_ms = static_cast<int>(1000 * (2 * ramp_s + kCruiseS + 3));
-  for (int ms = 0; ms < end_ms; ++ms) {
-    if (ms % 20 == 0) {
-      const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
-      const AttitudeCommand c = mpc.solve(s, reference.window(ms * 1'000'000LL, 20, 0.05));
-      command = {c.attitude(), c.thrust_n};
-    }
-    drone.step(command, 1e-3);
-    peak = std::max(peak, drone.state().velocity.norm());
-  }
-  EXPECT_LE(peak, kCruise * 1.03);
-  EXPECT_GT(peak, kCruise * 0.97);
-  EXPECT_LT((drone.state().position - samples.back().point.position).norm(), 0.1);
+  const Flight flight = fly_mpc(kCruise, Eigen::Vector3d::Zero(), end_ms,
+                                [&](int ms) { return reference.window(ms * 1'000'000LL, 20, 0.05); });
+  EXPECT_LE(flight.peak_speed, kCruise * 1.03);
+  EXPECT_GT(flight.peak_speed, kCruise * 0.97);
+  EXPECT_LT((flight.final_position - samples.back().point.position).norm(), 0.1);
 }
 
 TEST(ReferenceTrajectory, InterpolatesAndHoldsTheEnd) {
