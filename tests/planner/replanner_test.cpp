@@ -30,6 +30,12 @@ FreeSpaceGrid::DenseVoxels free_box(const std::vector<Eigen::Vector2d>& pillars 
   });
 }
 
+// The same free box with a closed wall, 0.3 m thick, across x = 6.
+FreeSpaceGrid::DenseVoxels closed_wall_at_x6() {
+  return test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
+                         [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; });
+}
+
 double clearance_to(const PlannedTrajectory& t, const Eigen::Vector2d& pillar) {
   double nearest = 1e9;
   for (const auto& s : t.states) nearest = std::min(nearest, (s.position.head<2>() - pillar).norm());
@@ -285,9 +291,7 @@ TEST(Replanner, NoSolutionHovers) {
   ReplannerOptions o = fast_options();
   o.path.iterations = 1;
   Replanner planner(o);
-  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
-                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
-                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), closed_wall_at_x6());
   planner.set_goal({10, 0, 1.5});
   const Vector3d position(5.3, 0.2, 1.4);
   const auto report = planner.step(0, position, Vector3d::Zero(), 0.7);
@@ -311,9 +315,7 @@ TEST(Replanner, NoSolutionHovers) {
 // braking to rest at its end, instead of stopping at once, and the new goal is retried.
 TEST(Replanner, ANewGoalWithoutAPlanFliesOnAndIsRetried) {
   Replanner planner(fast_options());
-  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
-                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
-                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), closed_wall_at_x6());
   planner.set_goal({5.3, 0.2, 1.4});
   ASSERT_TRUE(planner.step(0, {2, 0.2, 1.4}, Vector3d::Zero(), 0)->accepted);
   const PlannedTrajectory flown = *planner.trajectory();
@@ -339,9 +341,7 @@ TEST(Replanner, ANewGoalWithoutAPlanFliesOnAndIsRetried) {
 // A known-free goal behind a closed wall: the reachable point closest to it instead.
 TEST(Replanner, UnreachableGoalGoesToTheClosestReachablePoint) {
   Replanner planner(fast_options());
-  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
-                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1,
-                                             [](const Vector3d& c) { return std::abs(c.x() - 6) < 0.15; }));
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), closed_wall_at_x6());
   planner.set_goal({10, 0, 1.5});
   const auto report = planner.step(0, {1, 0.2, 1.4}, Vector3d::Zero(), 0);
   ASSERT_TRUE(report.has_value());
