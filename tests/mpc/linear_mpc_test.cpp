@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
 #include <functional>
+#include <optional>
 
 #include "canopy/mpc/geometric_controller.hpp"
 #include "canopy/mpc/reference_trajectory.hpp"
@@ -117,32 +119,47 @@ double closed_loop_step(bool use_mpc) {
 TEST(ClosedLoop, MpcSettlesOnAStep) { EXPECT_LT(closed_loop_step(true), 0.3); }
 TEST(ClosedLoop, GeometricSettlesOnAStep) { EXPECT_LT(closed_loop_step(false), 0.5); }
 
-// The simulator's vehicle at 1.5 m, starting at `start_velocity`, flown for `duration_ms`
-// by the MPC (50 Hz, speed limit `max_speed`) on the reference `window(ms)` gives.
+// The simulator's vehicle at 1.5 m, flown by the MPC at 50 Hz on the reference
+// `window(ms)` gives, each command reaching the vehicle `command_latency_ms` after the
+// state it was computed from (the graph's odometry-to-command delay).
+struct FlightSetup {
+  double max_speed = 0;  // the MPC's speed limit (0: none)
+  Eigen::Vector3d start_velocity = Eigen::Vector3d::Zero();
+  double start_pitch_rad = 0;
+  int duration_ms = 0;
+  int command_latency_ms = 0;
+};
 struct Flight {
   double peak_speed = 0;
   Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
 };
-Flight fly_mpc(double max_speed, const Eigen::Vector3d& start_velocity, int duration_ms,
-               const std::function<std::vector<ReferencePoint>(int ms)>& window) {
+Flight fly_mpc(const FlightSetup& setup, const std::function<std::vector<ReferencePoint>(int ms)>& window,
+               const std::function<void(const sim::QuadrotorState&)>& each_ms = {}) {
   sim::QuadrotorState start;
   start.position = Eigen::Vector3d(0, 0, 1.5);
-  start.velocity = start_velocity;
-  start.thrust_n = 1.5 * 9.81;
+  start.velocity = setup.start_velocity;
+  start.attitude = Eigen::AngleAxisd(setup.start_pitch_rad, Eigen::Vector3d::UnitY());
+  start.thrust_n = 1.5 * 9.81 / std::cos(setup.start_pitch_rad);
   sim::Quadrotor drone(sim::QuadrotorParams{}, start);
   LinearMpcOptions options;
-  options.max_speed_mps = max_speed;
+  options.max_speed_mps = setup.max_speed;
   LinearMpc mpc(options);
-  sim::AttitudeThrustCommand command{Eigen::Quaterniond::Identity(), drone.hover_thrust_n()};
+  sim::AttitudeThrustCommand command{start.attitude, start.thrust_n};
+  std::deque<std::pair<int, sim::AttitudeThrustCommand>> in_flight;  // (applied at ms, command)
   Flight flight;
-  for (int ms = 0; ms < duration_ms; ++ms) {
+  for (int ms = 0; ms < setup.duration_ms; ++ms) {
     if (ms % 20 == 0) {
       const VehicleState s{drone.state().position, drone.state().velocity, drone.state().attitude};
       const AttitudeCommand c = mpc.solve(s, window(ms));
-      command = {c.attitude(), c.thrust_n};
+      in_flight.push_back({ms + setup.command_latency_ms, {c.attitude(), c.thrust_n}});
+    }
+    while (!in_flight.empty() && in_flight.front().first <= ms) {
+      command = in_flight.front().second;
+      in_flight.pop_front();
     }
     drone.step(command, 1e-3);
     flight.peak_speed = std::max(flight.peak_speed, drone.state().velocity.norm());
+    if (each_ms) each_ms(drone.state());
   }
   flight.final_position = drone.state().position;
   return flight;
@@ -159,7 +176,7 @@ double peak_speed_catching_up(double max_speed) {
     samples.push_back(s);
   }
   const ReferenceTrajectory reference(0, samples);
-  return fly_mpc(max_speed, Eigen::Vector3d::Zero(), 15000,
+  return fly_mpc({.max_speed = max_speed, .duration_ms = 15000},
                  [&](int ms) { return reference.window(ms * 1'000'000LL, 20, 0.05); })
       .peak_speed;
 }
@@ -169,23 +186,33 @@ TEST(ClosedLoop, TheSpeedLimitHoldsWhileCatchingUp) {
   EXPECT_LE(peak_speed_catching_up(3.0), 3.0 * 1.03);
 }
 
-// Positions out of reach at the limit are pulled in; velocities are capped.
-TEST(SpeedGoverned, PullsInWhatCannotBeReachedAndCapsVelocities) {
-  std::vector<ReferencePoint> reference(3);
-  for (int k = 0; k < 3; ++k) {
-    reference[k].position = Eigen::Vector3d(1.0 + k, 0, 0);
+// Positions out of reach at the limit are pursued from the vehicle at rest: the pursuit's
+// velocity turns towards them by at most max_accel·Ts per step, within the limit, and its
+// positions follow that velocity. Samples within reach are kept; velocities are capped.
+TEST(SpeedGoverned, PursuesWhatCannotBeReachedAsTheVehicleCouldFlyIt) {
+  std::vector<ReferencePoint> reference(4);
+  for (int k = 0; k < 4; ++k) {
+    reference[k].position = Eigen::Vector3d(3.0 + k, 0, 0);
     reference[k].velocity = Eigen::Vector3d(0, 4.0, 0);
   }
   // The vehicle is not behind the reference along its velocity (y): no delay.
-  const auto governed = speed_governed(reference, Eigen::Vector3d::Zero(), 2.0, 0.5);
+  const auto governed =
+      speed_governed(reference, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), {2.0, 2.0}, 0.5);
   EXPECT_EQ(governed[0].position, Eigen::Vector3d::Zero());  // nothing is reachable in no time
-  // 2 m away, 1 m reachable at the limit
-  EXPECT_NEAR((governed[1].position - Eigen::Vector3d(1.0, 0, 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((governed[2].position - Eigen::Vector3d(2.0, 0, 0)).norm(), 0, 1e-12);
-  EXPECT_EQ(governed[2].velocity, Eigen::Vector3d(0, 2.0, 0));
-  const auto near = speed_governed(reference, Eigen::Vector3d(2.5, 0, 0), 2.0, 0.5);
-  EXPECT_EQ(near[1].position, reference[1].position);  // within reach: unchanged
-  EXPECT_EQ(near[1].velocity, Eigen::Vector3d(0, 2.0, 0));
+  EXPECT_EQ(governed[0].velocity, Eigen::Vector3d(0, 2.0, 0));
+  const Eigen::Vector3d expected_speeds(1.0, 2.0, 2.0);  // 1 m/s more per step, up to the limit
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  for (int k = 1; k < 4; ++k) {
+    position += Eigen::Vector3d(expected_speeds[k - 1], 0, 0) * 0.5;
+    EXPECT_NEAR((governed[k].velocity - Eigen::Vector3d(expected_speeds[k - 1], 0, 0)).norm(), 0, 1e-12) << k;
+    EXPECT_NEAR((governed[k].position - position).norm(), 0, 1e-12) << k;
+  }
+  const auto near =
+      speed_governed(reference, Eigen::Vector3d(3.5, 0, 0), Eigen::Vector3d::Zero(), {2.0, 2.0}, 0.5);
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_EQ(near[k].position, reference[k].position) << k;  // within reach: kept
+    EXPECT_EQ(near[k].velocity, Eigen::Vector3d(0, 2.0, 0)) << k;
+  }
 }
 
 // A reference cruising at 3 m/s along x jumps after 3 s (an estimator correction the
@@ -199,12 +226,13 @@ double peak_speed_after_a_jump(const Eigen::Vector3d& jump) {
     s.point.velocity = Eigen::Vector3d(kCruise, 0, 0);
     return s;
   };
-  const Flight flight = fly_mpc(kCruise, Eigen::Vector3d(kCruise, 0, 0), 8000, [&](int ms) {
-    std::vector<ReferencePoint> window;
-    for (int k = 0; k <= LinearMpcOptions{}.horizon; ++k)
-      window.push_back(reference_at(ms * 1e-3 + 0.05 * k).point);
-    return window;
-  });
+  const Flight flight =
+      fly_mpc({.max_speed = kCruise, .start_velocity = {kCruise, 0, 0}, .duration_ms = 8000}, [&](int ms) {
+        std::vector<ReferencePoint> window;
+        for (int k = 0; k <= LinearMpcOptions{}.horizon; ++k)
+          window.push_back(reference_at(ms * 1e-3 + 0.05 * k).point);
+        return window;
+      });
   EXPECT_LT(std::abs(flight.final_position.y() - jump.y()), 0.1) << "the sideways gap is closed";
   return flight.peak_speed;
 }
@@ -217,25 +245,30 @@ TEST(ClosedLoop, TheSpeedLimitHoldsAfterTheReferenceJumps) {
 
 // A vehicle 0.9 m behind a reference cruising at 3 m/s along x: the reference is
 // delayed by the 0.3 s lag (no catching up along the path). 0.2 m beside it as well:
-// that offset is closed, never faster than the limit.
+// that offset is closed, never faster than the limit, the velocity turning within it.
 TEST(SpeedGoverned, DelaysTheReferenceByTheLagAlongItsPath) {
   std::vector<ReferencePoint> reference(21);
   for (int k = 0; k <= 20; ++k) {
     reference[k].position = Eigen::Vector3d(0.15 * k, 0, 1);
     reference[k].velocity = Eigen::Vector3d(3, 0, 0);
   }
-  const auto behind = speed_governed(reference, Eigen::Vector3d(-0.9, 0, 1), 3.0, 0.05);
+  const auto behind =
+      speed_governed(reference, Eigen::Vector3d(-0.9, 0, 1), Eigen::Vector3d(3, 0, 0), {3.0, 3.0}, 0.05);
   for (int k = 0; k <= 20; ++k) {
     EXPECT_NEAR((behind[k].position - Eigen::Vector3d(-0.9 + 0.15 * k, 0, 1)).norm(), 0, 1e-9) << k;
     EXPECT_EQ(behind[k].velocity, Eigen::Vector3d(3, 0, 0));
   }
   const Eigen::Vector3d beside(-0.9, 0.2, 1);
-  const auto governed = speed_governed(reference, beside, 3.0, 0.05);
+  const auto governed = speed_governed(reference, beside, Eigen::Vector3d(3, 0, 0), {3.0, 3.0}, 0.05);
   for (int k = 1; k <= 20; ++k) {
     EXPECT_LE((governed[k].position - governed[k - 1].position).norm(), 3.0 * 0.05 + 1e-12) << k;
-    EXPECT_LT(governed[k].position.y(), governed[k - 1].position.y()) << k;
+    EXPECT_LE(governed[k].velocity.norm(), 3.0 + 1e-12) << k;
+    if (k > 1) {
+      EXPECT_LE((governed[k].velocity - governed[k - 1].velocity).norm(), 3.0 * 0.05 + 1e-12) << k;
+    }
   }
-  EXPECT_LT(governed[20].position.y(), 0.05);
+  EXPECT_LT(governed[1].position.y(), 0.2);
+  EXPECT_LT(std::abs(governed[20].position.y()), 0.05);
 }
 
 // The reference accelerates to 3 m/s, cruises 20 s and brakes to rest, the vehicle
@@ -269,11 +302,100 @@ TEST(ClosedLoop, TheSpeedLimitHoldsWhenTheReferenceBrakesAfterALongCruise) {
   }
   const ReferenceTrajectory reference(0, samples);
   const int end_ms = static_cast<int>(1000 * (2 * ramp_s + kCruiseS + 3));
-  const Flight flight = fly_mpc(kCruise, Eigen::Vector3d::Zero(), end_ms,
+  const Flight flight = fly_mpc({.max_speed = kCruise, .duration_ms = end_ms},
                                 [&](int ms) { return reference.window(ms * 1'000'000LL, 20, 0.05); });
   EXPECT_LE(flight.peak_speed, kCruise * 1.03);
   EXPECT_GT(flight.peak_speed, kCruise * 0.97);
   EXPECT_LT((flight.final_position - samples.back().point.position).norm(), 0.1);
+}
+
+// The vehicle accelerates along x at 2.5 m/s² (pitched about 14°) towards 3 m/s; after
+// 0.6 s the reference climbs 1 m at once (a correction that moved the estimate down). The
+// climb's extra thrust must not push the vehicle forward: its forward speed stays what
+// it is in the same flight without the climb.
+TEST(ClosedLoop, AClimbWhileTiltedAddsNoForwardAcceleration) {
+  auto forward_speeds = [](double climb_m) {
+    constexpr double kAccel = 2.5, kCruise = 3.0, kClimbS = 0.6;
+    std::vector<TrajectorySample> samples;
+    for (double t = 0; t <= 6; t += 0.05) {
+      TrajectorySample s{t, {}};
+      const double ramp_s = kCruise / kAccel, v = std::min(kAccel * t, kCruise);
+      const double x = t < ramp_s ? 0.5 * kAccel * t * t : 0.5 * kCruise * ramp_s + kCruise * (t - ramp_s);
+      s.point.position = Eigen::Vector3d(x, 0, 1.5 + (t >= kClimbS ? climb_m : 0.0));
+      s.point.velocity = Eigen::Vector3d(v, 0, 0);
+      s.point.acceleration = Eigen::Vector3d(t < ramp_s ? kAccel : 0.0, 0, 0);
+      samples.push_back(s);
+    }
+    const ReferenceTrajectory reference(0, samples);
+    std::vector<double> speeds;
+    fly_mpc(
+        {.duration_ms = 3000}, [&](int ms) { return reference.window(ms * 1'000'000LL, 20, 0.05); },
+        [&](const sim::QuadrotorState& state) { speeds.push_back(state.velocity.x()); });
+    return speeds;
+  };
+  const std::vector<double> level = forward_speeds(0), climbing = forward_speeds(1.0);
+  double largest_difference = 0;
+  for (std::size_t i = 0; i < level.size(); ++i)
+    largest_difference = std::max(largest_difference, std::abs(climbing[i] - level[i]));
+  EXPECT_LT(largest_difference, 0.05);  // 0.17 m/s with the small-angle model
+}
+
+// Anchor-none seed 4 of the Table I experiment, replayed: the vehicle accelerates at
+// 2 m/s² from 2.2 to 3 m/s when a loop closure moves its estimate (the reference jumps by
+// the correction), and 0.12 s later a new plan starts at the vehicle at 3 m/s, climbing.
+// Commands reach the vehicle 20–40 ms after their state, as in the graph. The speed
+// limit holds (pursuing the jumped reference at the limit without turning the velocity
+// gradually reached 3.12–3.35 m/s here).
+TEST(ClosedLoop, TheSpeedLimitHoldsAfterACorrectionWhileAccelerating) {
+  constexpr double kStart = 2.2, kAccel = 2.0, kCruise = 3.0, kReplanAfterS = 0.12;
+  const double ramp_s = (kCruise - kStart) / kAccel;
+  const Eigen::Vector3d replan_velocity = Eigen::Vector3d(2.96, 0.14, 0.49).normalized() * kCruise;
+  for (int latency_ms : {20, 40}) {
+    for (double jump_s : {0.2, 0.3, 0.4}) {
+      for (const Eigen::Vector3d& jump :
+           {Eigen::Vector3d(0.42, 0.94, 0.44), Eigen::Vector3d(0.42, -0.94, -0.44)}) {
+        auto ramp_at = [&](double t) {
+          ReferencePoint p;
+          const double x = t < ramp_s
+                               ? kStart * t + 0.5 * kAccel * t * t
+                               : kStart * ramp_s + 0.5 * kAccel * ramp_s * ramp_s + kCruise * (t - ramp_s);
+          p.position = Eigen::Vector3d(x, 0, 1.5) + (t >= jump_s ? jump : Eigen::Vector3d::Zero());
+          p.velocity = Eigen::Vector3d(t < ramp_s ? kStart + kAccel * t : kCruise, 0, 0);
+          p.acceleration = Eigen::Vector3d(t < ramp_s ? kAccel : 0.0, 0, 0);
+          return p;
+        };
+        std::optional<Eigen::Vector3d> replanned_at;
+        Eigen::Vector3d position = Eigen::Vector3d::Zero();
+        const FlightSetup setup{.max_speed = kCruise,
+                                .start_velocity = {kStart, 0, 0},
+                                .start_pitch_rad = 0.25,
+                                .duration_ms = 3000,
+                                .command_latency_ms = latency_ms};
+        const Flight flight = fly_mpc(
+            setup,
+            [&](int ms) {
+              const double now = ms * 1e-3;
+              if (!replanned_at && now >= jump_s + kReplanAfterS) replanned_at = position;
+              std::vector<ReferencePoint> window;
+              for (int k = 0; k <= LinearMpcOptions{}.horizon; ++k) {
+                const double t = now + 0.05 * k;
+                if (!replanned_at) {
+                  window.push_back(ramp_at(t));
+                  continue;
+                }
+                ReferencePoint p;
+                p.position = *replanned_at + replan_velocity * (t - jump_s - kReplanAfterS);
+                p.velocity = replan_velocity;
+                window.push_back(p);
+              }
+              return window;
+            },
+            [&](const sim::QuadrotorState& state) { position = state.position; });
+        EXPECT_LE(flight.peak_speed, kCruise * 1.03)
+            << "latency " << latency_ms << " ms, jump " << jump.transpose() << " at " << jump_s << " s";
+      }
+    }
+  }
 }
 
 TEST(ReferenceTrajectory, InterpolatesAndHoldsTheEnd) {

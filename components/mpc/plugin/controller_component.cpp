@@ -99,6 +99,9 @@ class ControllerComponent : public Component {
       o.max_speed_mps = ctx.param(
           "max_speed_mps", 3.0, "speed limit of the governed reference [m/s] (the planner's v_max; 0: none)",
           Bounds::at_least(0));
+      o.max_accel_mps2 = ctx.param("max_accel_mps2", o.max_accel_mps2,
+                                   "how fast the speed limit's pursuit of a jumped reference turns [m/s^2]",
+                                   Bounds::range(0.01, 30));
     } else {
       GeometricControllerOptions& o = geometric_options_;
       o.mass_kg = mass_;

@@ -32,6 +32,7 @@ bool LinearMpcOptions::IsValid(std::string* error) const {
   if (!(weight_tilt_input > 0 && weight_thrust > 0))
     return fail("input weights must be > 0 (the QP must be convex)");
   if (!(max_speed_mps >= 0)) return fail("max_speed_mps must be >= 0 (0: no limit)");
+  if (!(max_accel_mps2 > 0)) return fail("max_accel_mps2 must be > 0");
   return true;
 }
 
@@ -58,10 +59,29 @@ ReferencePoint sample_at(const std::vector<ReferencePoint>& reference, double st
   return r;
 }
 
+// Below this share of g the thrust direction is too uncertain to carry a tilt.
+constexpr double kMinVerticalShare = 0.1;
+
+// The attitude and thrust whose specific force is (a_x, a_y, f_z) in the yaw-aligned
+// frame: the body z axis Rz(ψ)·Ry(θ)·Rx(φ)·e_z = (cos φ sin θ, −sin φ, cos φ cos θ)
+// along it, each tilt within its limit, and the thrust that keeps f_z.
+AttitudeCommand command_for(double accel_x, double accel_y, double f_z, double yaw,
+                            const LinearMpcOptions& o) {
+  const double max_tilt = o.max_tilt_deg * M_PI / 180.0;
+  AttitudeCommand command;
+  command.yaw = yaw;
+  command.pitch = std::clamp(std::atan2(accel_x, f_z), -max_tilt, max_tilt);
+  command.roll = std::clamp(std::atan2(-accel_y, std::hypot(accel_x, f_z)), -max_tilt, max_tilt);
+  const double tilt_cosine = std::cos(command.roll) * std::cos(command.pitch);
+  command.thrust_n = std::clamp(o.mass_kg * f_z / tilt_cosine, o.min_thrust_n, o.max_thrust_n);
+  return command;
+}
+
 }  // namespace
 
 std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& reference,
-                                           const Eigen::Vector3d& position, double max_speed, double step_s) {
+                                           const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                                           const SpeedLimit& limit, double step_s) {
   // Below this reference speed there is no path direction to be behind on.
   constexpr double kMovingMps = 0.1;
   // A vehicle behind its reference along the reference's direction of travel is given
@@ -75,21 +95,35 @@ std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& re
     delay_steps = std::clamp(lag_m / speed / step_s, 0.0, static_cast<double>(reference.size() - 1));
   }
   // What remains (an offset across the path, a lag beyond the horizon, a reference that
-  // jumped) is closed no faster than the limit: each governed position moves from the
-  // previous one (the vehicle's, at step 0) towards its reference by at most the limit
-  // per step. (Bounding only the distance from the vehicle let governed positions swing
-  // round faster than the limit; replacing the velocities by that pursuit's made the
-  // vehicle overshoot the limit when the reference jumped behind it.)
+  // jumped) is closed by a pursuit that a vehicle at the limit can fly: from the vehicle's
+  // position and velocity, each step heads for its reference sample at the limit, its
+  // velocity turned by at most max_accel·Ts; samples within one step of the previous are
+  // kept. (Pursuing at the limit without turning the velocity gradually asked for a
+  // sideways or reversed velocity at once, and the vehicle's sum of old and new velocity
+  // overshot the limit.)
+  auto capped = [](const Eigen::Vector3d& v, double norm) {
+    return v.norm() > norm ? Eigen::Vector3d(v * (norm / v.norm())) : v;
+  };
   std::vector<ReferencePoint> governed;
   governed.reserve(reference.size());
-  Eigen::Vector3d previous = position;
+  Eigen::Vector3d previous = position, previous_velocity = capped(velocity, limit.speed_mps);
   for (std::size_t k = 0; k < reference.size(); ++k) {
     ReferencePoint r = sample_at(reference, static_cast<double>(k) - delay_steps, step_s);
+    r.velocity = capped(r.velocity, limit.speed_mps);
     const Eigen::Vector3d step = r.position - previous;
-    const double reach = k == 0 ? 0.0 : max_speed * step_s;
-    if (step.norm() > reach) r.position = previous + step * (reach / step.norm());
-    if (r.velocity.norm() > max_speed) r.velocity *= max_speed / r.velocity.norm();
+    if (k == 0) {
+      r.position = position;
+    } else if (step.norm() > limit.speed_mps * step_s) {
+      const Eigen::Vector3d heading = step * (limit.speed_mps / step.norm());
+      const Eigen::Vector3d v =
+          capped(previous_velocity + capped(heading - previous_velocity, limit.accel_mps2 * step_s),
+                 limit.speed_mps);
+      r.acceleration = (v - previous_velocity) / step_s;
+      r.velocity = v;
+      r.position = previous + v * step_s;
+    }
     previous = r.position;
+    previous_velocity = k == 0 ? previous_velocity : r.velocity;
     governed.push_back(r);
   }
   return governed;
@@ -152,11 +186,13 @@ LinearMpc::Axis LinearMpc::make_axis(const Eigen::MatrixXd& A_c, const Eigen::Ma
   return axis;
 }
 
-LinearMpc::LinearMpc(const LinearMpcOptions& options) : options_(options) {
+LinearMpc::LinearMpc(const LinearMpcOptions& options)
+    : options_(options), vertical_specific_force_(options.gravity_mps2) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const double g = options.gravity_mps2, d = options.drag_per_s, tau = options.attitude_time_constant_s;
-  const double tilt = options.max_tilt_deg * M_PI / 180.0;
+  // The lateral input is the horizontal acceleration over g; at hover it is tan(tilt).
+  const double tilt = std::tan(options.max_tilt_deg * M_PI / 180.0);
   Eigen::MatrixXd A(3, 3), B(3, 1);
   A << 0, 1, 0, 0, -d, g, 0, 0, -1 / tau;
   B << 0, 0, options.attitude_gain / tau;
@@ -175,6 +211,7 @@ LinearMpc::LinearMpc(const LinearMpcOptions& options) : options_(options) {
 }
 
 void LinearMpc::reset() {
+  vertical_specific_force_ = options_.gravity_mps2;
   for (Axis* axis : {&x_, &y_, &z_})
     axis->warm = Eigen::VectorXd::Zero(axis->warm.size()).cwiseMax(axis->lo).cwiseMin(axis->hi);
 }
@@ -204,7 +241,8 @@ AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<Re
   }
   const std::vector<ReferencePoint> reference =
       options_.max_speed_mps > 0
-          ? speed_governed(requested, state.position, options_.max_speed_mps, options_.step_s)
+          ? speed_governed(requested, state.position, state.velocity,
+                           {options_.max_speed_mps, options_.max_accel_mps2}, options_.step_s)
           : requested;
   if (report != nullptr) *report = MpcReport{};
   const double g = options_.gravity_mps2;
@@ -227,22 +265,22 @@ AttitudeCommand LinearMpc::solve(const VehicleState& state, const std::vector<Re
     const Eigen::Vector3d ra = R_yaw.transpose() * r.acceleration;
     // The attitude that produces the reference acceleration, as the attitude state's reference.
     rx.segment(3 * (k - 1), 3) << rp.x(), rv.x(), (ra.x() + options_.drag_per_s * rv.x()) / g;
-    ry.segment(3 * (k - 1), 3) << rp.y(), rv.y(), (ra.y() + options_.drag_per_s * rv.y()) / g;  // φ' = −φ
+    ry.segment(3 * (k - 1), 3) << rp.y(), rv.y(), (ra.y() + options_.drag_per_s * rv.y()) / g;
     rz.segment(2 * (k - 1), 2) << rp.z(), rv.z();
   }
+  // The lateral states are the horizontal accelerations (over g) the current tilt gives
+  // at the current vertical specific force f_z (the last command's): a_x = f_z·tan θ,
+  // a_y = −f_z·tan φ / cos θ.
+  const double f_z = vertical_specific_force_;
   Eigen::VectorXd x0(3), y0(3), z0(2);
-  x0 << p.x(), v.x(), pitch;
-  y0 << p.y(), v.y(), -roll;
+  x0 << p.x(), v.x(), f_z * std::tan(pitch) / g;
+  y0 << p.y(), v.y(), -f_z * std::tan(roll) / std::cos(pitch) / g;
   z0 << p.z(), v.z();
-  AttitudeCommand command;
-  command.pitch = solve_axis(x_, x0, rx, ux, report);
-  command.roll = -solve_axis(y_, y0, ry, uy, report);
+  const double accel_x = g * solve_axis(x_, x0, rx, ux, report);
+  const double accel_y = g * solve_axis(y_, y0, ry, uy, report);
   const double delta_thrust = solve_axis(z_, z0, rz, uz, report);
-  command.yaw = reference[0].yaw;
-  const double tilt_cosine = std::cos(command.roll) * std::cos(command.pitch);
-  command.thrust_n = std::clamp((options_.mass_kg * g + delta_thrust) / tilt_cosine, options_.min_thrust_n,
-                                options_.max_thrust_n);
-  return command;
+  vertical_specific_force_ = std::max(g + delta_thrust / options_.mass_kg, kMinVerticalShare * g);
+  return command_for(accel_x, accel_y, vertical_specific_force_, reference[0].yaw, options_);
 }
 
 }  // namespace canopy::mpc

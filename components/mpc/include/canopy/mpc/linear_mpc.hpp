@@ -1,20 +1,24 @@
 // Linear model predictive control of a multicopter about hover, after Tzoumanikas
 // et al. (JFR 2019). In the yaw-aligned frame the dynamics separate per axis:
-//   x: [p, v, θ]  v̇ = g·θ − d·v,   θ̇ = (k·θ_ref − θ)/τ    (input θ_ref, pitch)
-//   y: [p, v, φ'] the same with φ' = −φ                      (input −φ_ref, roll)
+//   x: [p, v, α]  v̇ = g·α − d·v,   α̇ = (k·α_ref − α)/τ    (input α_ref)
+//   y: [p, v, β]  the same                                  (input β_ref)
 //   z: [p, v]     v̇ = δT/m − d·v                           (input δT = thrust − m·g)
-// each discretised exactly (matrix exponential) at step Ts. Every step solves, per
-// axis, a box-constrained QP over the horizon (tilt and thrust limits), warm-started
-// from the previous solution shifted by one step. The reference's acceleration is fed
-// forward (as attitude and thrust references). Yaw is commanded from the reference.
+// where α, β are the horizontal accelerations over g that the tilt gives (tan θ and
+// −tan φ at hover). Commands are the attitude and thrust of that specific force with
+// the vertical part g + δT/m, so a climb while tilted adds no horizontal acceleration
+// (the small-angle model v̇ = g·θ, which ignores the thrust, let a climb push the
+// vehicle forward). Each axis is discretised exactly (matrix exponential) at step Ts.
+// Every step solves, per axis, a box-constrained QP over the horizon (tilt and thrust
+// limits), warm-started from the previous solution shifted by one step. The reference's
+// acceleration is fed forward (as attitude and thrust references). Yaw is commanded
+// from the reference.
 // A speed limit governs the reference: a vehicle lagging behind it along its direction
 // of travel gets the reference delayed by the lag instead of chasing it (a reference at
 // the limit cannot be caught up within it; chasing it made the vehicle overshoot when the
-// reference braked); what remains is closed at the limit at most — each governed
-// position lies within one step at the limit of the previous one, the first at the
-// vehicle — and reference velocities are capped, so catching up with a reference that
-// ran ahead or aside (after a correction or a new plan) never asks for more than the
-// limit.
+// reference braked); what remains (an offset aside, a reference that jumped after a
+// correction or a new plan) is closed by a pursuit a vehicle at the limit can fly — from
+// the vehicle's position and velocity, at most the limit, the velocity turning by at most
+// max_accel — and reference velocities are capped.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -43,7 +47,8 @@ struct LinearMpcOptions {
   // Weights: position and velocity errors, attitude away from its reference, inputs.
   double weight_position = 10.0, weight_velocity = 1.0, weight_attitude = 0.5, weight_tilt_input = 2.0;
   double weight_height = 20.0, weight_climb = 2.0, weight_thrust = 0.02;
-  double max_speed_mps = 0;  // 0: no speed limit
+  double max_speed_mps = 0;     // 0: no speed limit
+  double max_accel_mps2 = 3.0;  // how fast the speed limit's pursuit turns its velocity
 
   bool IsValid(std::string* error) const;
 };
@@ -79,9 +84,15 @@ struct MpcReport {
   int iterations = 0;     // summed over the axes
 };
 
-// The reference as a vehicle at `position` can follow it at `max_speed` (see above).
+struct SpeedLimit {
+  double speed_mps = 0;
+  double accel_mps2 = 0;
+};
+// The reference as a vehicle at `position` with `velocity` can follow it within the
+// limit (see above).
 std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& reference,
-                                           const Eigen::Vector3d& position, double max_speed, double step_s);
+                                           const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                                           const SpeedLimit& limit, double step_s);
 
 class LinearMpc {
  public:
@@ -113,6 +124,7 @@ class LinearMpc {
 
   LinearMpcOptions options_;
   Axis x_, y_, z_;
+  double vertical_specific_force_;  // of the last command [m/s²]
 };
 
 }  // namespace canopy::mpc
