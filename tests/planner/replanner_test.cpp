@@ -164,6 +164,22 @@ TEST(Replanner, ReplansWhenAnObstacleAppears) {
   EXPECT_TRUE(planner.trajectory_valid(kSecond / 5));
 }
 
+// The ablation of Table I: with re-validation off, the planner believes its trajectory
+// until its next periodic plan, as a system that relies on anchoring alone would.
+TEST(Replanner, WithoutRevalidationFliesOnThroughAnObstacleThatAppeared) {
+  ReplannerOptions options = fast_options();
+  options.revalidate = false;
+  Replanner planner(options);
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  planner.set_goal({11, 0, 1.5});
+  ASSERT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  const Eigen::Vector2d pillar(6, 0);
+  planner.space().set_submap(0, 0, 2, Eigen::Isometry3d::Identity(), free_box({pillar}));
+  EXPECT_FALSE(planner.trajectory_valid(kSecond / 10));  // it is invalid, and not looked at
+  EXPECT_FALSE(planner.step(kSecond / 5, {1.1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  EXPECT_LT(clearance_to(*planner.trajectory(), pillar), 0.3);
+}
+
 // A loop closure moves the map and the vehicle's estimate 0.8 m sideways; anchoring
 // moves the trajectory with them. The trajectory as planned now runs through a pillar
 // of the moved map; as anchored it is clear. The planner checks, and continues from,

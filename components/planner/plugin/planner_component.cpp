@@ -88,6 +88,9 @@ class PlannerComponent final : public Component {
                   "replan a sub-goal trajectory this long before it brakes to rest [s]", Bounds::at_least(0));
     o.min_progress_m = ctx.param("min_progress_m", 1.0,
                                  "a sub-goal must get this much closer to the goal [m]", Bounds::at_least(0));
+    o.revalidate = ctx.param("revalidate", o.revalidate,
+                             "replace the trajectory when the current submaps no longer keep it free "
+                             "(false only for ablations)");
     seed_ = static_cast<std::uint32_t>(
         ctx.param<int>("seed", 1, "OMPL's random seed", Bounds::range(1, 2147483647)));
     const double rate =

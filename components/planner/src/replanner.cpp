@@ -144,7 +144,7 @@ bool Replanner::trajectory_valid(std::int64_t now_ns) const {
 
 ReplanReason Replanner::reason(std::int64_t now_ns) const {
   if (goal_changed_) return ReplanReason::new_goal;
-  if (trajectory_ && !trajectory_valid(now_ns)) return ReplanReason::invalid;
+  if (options_.revalidate && trajectory_ && !trajectory_valid(now_ns)) return ReplanReason::invalid;
   if (failed_ || !trajectory_ || trajectory_->holding)
     return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ? ReplanReason::retry
                                                                          : ReplanReason::none;
@@ -345,7 +345,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   const bool continuation = report.reason == ReplanReason::periodic ||
                             report.reason == ReplanReason::subgoal_reached ||
                             report.reason == ReplanReason::end_moved;
-  if (under_way && trajectory_valid(now_ns)) {
+  if (under_way && (!options_.revalidate || trajectory_valid(now_ns))) {
     failed_ = !continuation;
     return report;
   }

@@ -49,6 +49,10 @@ struct ReplannerOptions {
   double subgoal_radius_m = 25.0;     // how far from the start the flood looks
   double turn_rate_rad_s = 1.0;       // when turning to look
   double escape_radius_m = 1.0;       // how far a blocked start may move to a valid point
+  // Re-check the rest of the trajectory against the current submaps at every decision and
+  // replace it when it is no longer free. Off only for ablations: the trajectory is then
+  // believed until the next periodic plan.
+  bool revalidate = true;
   bool IsValid(std::string* error) const;
 };
 
