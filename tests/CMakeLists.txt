@@ -47,7 +47,8 @@ canopy_add_test(framework_integration_tests integration SOURCES
   framework/dds_test.cpp
   framework/dds_malformed_test.cpp
   LINK fastrtps canopy_dataset_core)
-add_dependencies(framework_integration_tests canopy canopy_example canopy_test_components
+get_property(canopy_plugins GLOBAL PROPERTY CANOPY_PLUGINS)  # `canopy check` of every launch graph
+add_dependencies(framework_integration_tests canopy ${canopy_plugins} canopy_test_components
                  canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
 
 canopy_add_test(example_unit_tests unit SOURCES

@@ -9,6 +9,7 @@ function(canopy_add_plugin name)
     set(ARG_OUTPUT_DIRECTORY ${CANOPY_PLUGIN_OUTPUT_DIRECTORY})
   endif()
   add_library(${name} MODULE ${ARG_SOURCES} ${CANOPY_PLUGIN_ENTRY_SOURCE})
+  set_property(GLOBAL APPEND PROPERTY CANOPY_PLUGINS ${name})  # e.g. for tests that load every graph
   target_link_libraries(${name} PRIVATE canopy::framework ${ARG_LINK})
   set_target_properties(${name} PROPERTIES
     PREFIX "lib"

@@ -2,6 +2,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <iostream>
+
 #include "test_support.hpp"
 
 namespace canopy {
@@ -61,6 +64,31 @@ TEST(Cli, CheckReportsEveryError) {
   const auto good = test::run_canopy({"check", std::string(CANOPY_SOURCE_DIR) + "/launch/signal_demo.yaml"});
   EXPECT_EQ(good.exit_code, 0) << good.err;
   EXPECT_THAT(good.out, HasSubstr("ok (3 components, 2 topics)"));
+}
+
+// Every graph a user is pointed to in launch/ passes `canopy check`, run from the
+// repository root as the README does (paths in the graphs are relative to it). Graphs
+// that read the reference data are skipped, by name, when ../shared/data is absent.
+TEST(Cli, EveryLaunchGraphChecks) {
+  const std::filesystem::path root(CANOPY_SOURCE_DIR);
+  const bool have_data = std::filesystem::is_directory(root / "../shared/data");
+  const std::filesystem::path previous = std::filesystem::current_path();
+  std::filesystem::current_path(root);
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(root / "launch")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string relative = "launch/" + entry.path().filename().string();
+    if (!have_data && test::read_file(entry.path().string()).find("../shared/data") != std::string::npos) {
+      std::cout << "skipped " << relative << ": it reads ../shared/data, which is not here\n";
+      continue;
+    }
+    const auto r = test::run_canopy({"check", relative});
+    EXPECT_EQ(r.exit_code, 0) << relative << "\n" << r.err;
+    EXPECT_THAT(r.out, HasSubstr(relative + ": ok (")) << r.out;
+    ++checked;
+  }
+  std::filesystem::current_path(previous);
+  EXPECT_GE(checked, 10);
 }
 
 TEST(Cli, RunWithOverridesIsRepeatable) {
