@@ -181,6 +181,10 @@ Time ComponentRuntime::step_clock(Time now) {
   return next;
 }
 
+void ComponentRuntime::stop_blocking_publishers() {
+  for (auto& input : inputs_) input.queue->stop_blocking();
+}
+
 void ComponentRuntime::close_queues() {
   for (auto& input : inputs_) input.queue->close();
 }

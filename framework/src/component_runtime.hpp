@@ -79,6 +79,8 @@ class ComponentRuntime : private ContextServices {
   void wake_waiter();
   // The clock owner's step; applies the failure policy when it throws.
   Time step_clock(Time now);
+  // At the stop (threaded executor): publishers into these queues no longer block.
+  void stop_blocking_publishers();
   void close_queues();
 
   std::uint64_t generation() const { return generation_; }

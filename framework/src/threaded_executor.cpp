@@ -1,7 +1,8 @@
 // Threaded: each component runs on its own thread (its callbacks stay serialised),
 // one thread fires timers, and with clock: sim one thread steps the clock owner,
 // pacing sim time to realtime_factor × wall time. Slow components lose timer
-// firings and, with drop_oldest queues, messages — as on a real vehicle.
+// firings and, with drop_oldest queues, messages — as on a real vehicle. At the stop,
+// the messages still queued are delivered before components stop.
 #include <atomic>
 #include <future>
 #include <thread>
@@ -64,7 +65,7 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
 
     // Release everything that may wait: components, blocked publishers, timers.
     for (auto& runtime : graph.components) {
-      runtime->close_queues();
+      runtime->stop_blocking_publishers();
       runtime->wake_waiter();
     }
     notify_clock_changed();
@@ -76,6 +77,8 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
         report.stuck.push_back(name + " (still in a callback)");
       }
     }
+    if (report.stuck.empty()) deliver_queued(deadline);
+    for (auto& runtime : graph.components) runtime->close_queues();
     for (auto& label : pool.shutdown(std::chrono::duration_cast<std::chrono::milliseconds>(timeout))) {
       report.stuck.push_back("background job " + label);
     }
@@ -119,6 +122,20 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
       timers_.schedule(runtime, now());
     }
     notify_clock_changed();
+  }
+
+  // After the stop, with every component thread ended: what was published before it (and
+  // what that publishes in turn) is delivered on this thread, as the lockstep executor
+  // does — e.g. a mission's last status, sent with its stop request, reaches the
+  // recorder. No timer fires; bounded by the stop timeout in case callbacks keep
+  // publishing to each other.
+  void deliver_queued(std::chrono::steady_clock::time_point deadline) {
+    for (bool progressed = true; progressed && std::chrono::steady_clock::now() < deadline;) {
+      progressed = false;
+      for (auto& runtime : graph_->components) {
+        if (runtime->run_one()) progressed = true;
+      }
+    }
   }
 
   void fire_timers() {

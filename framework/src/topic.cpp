@@ -16,7 +16,7 @@ void InputQueue::push(Envelope envelope) {
         queue_.pop_front();
         ++stats_.dropped;
       } else if (!grow_when_full_) {
-        room_.wait(lock, [&] { return queue_.size() < depth_ || closed_; });
+        room_.wait(lock, [&] { return queue_.size() < depth_ || closed_ || growing_; });
       }
     }
     if (closed_) {
@@ -44,6 +44,14 @@ bool InputQueue::pop(Envelope& out) {
 std::uint64_t InputQueue::front_sequence() const {
   const std::lock_guard lock(mutex_);
   return queue_.empty() ? std::numeric_limits<std::uint64_t>::max() : queue_.front().sequence;
+}
+
+void InputQueue::stop_blocking() {
+  {
+    const std::lock_guard lock(mutex_);
+    growing_ = true;
+  }
+  room_.notify_all();
 }
 
 void InputQueue::close() {

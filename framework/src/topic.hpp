@@ -51,7 +51,10 @@ class InputQueue {
   bool pop(Envelope& out);
   // Sequence of the oldest queued message, or UINT64_MAX when empty.
   std::uint64_t front_sequence() const;
-  // Wakes blocked publishers; later pushes are dropped (the graph is stopping).
+  // The graph is stopping: blocked publishers are woken and a full `block` queue grows
+  // from now on, so what is published before the queues close is still delivered.
+  void stop_blocking();
+  // Wakes blocked publishers; later pushes are dropped (the graph has stopped).
   void close();
   void record_latency(double microseconds);
 
@@ -63,6 +66,7 @@ class InputQueue {
   const std::size_t depth_;
   const QueuePolicy policy_;
   const bool grow_when_full_;
+  bool growing_ = false;  // since stop_blocking(): a full `block` queue grows
   std::function<void()> notify_;
   mutable std::mutex mutex_;
   std::condition_variable room_;

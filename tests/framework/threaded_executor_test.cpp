@@ -79,5 +79,24 @@ TEST(ThreadedExecutor, ComponentRequestsStop) {
   EXPECT_THAT(summary.reason, HasSubstr("stopper: received 20 messages"));
 }
 
+// What a component publishes with its stop request is still delivered, as in lockstep:
+// the recorder gets all 20 messages the stopper passed on, the last one sent with the
+// request, though its own thread sees the stop at once.
+TEST(ThreadedExecutor, MessagesPublishedBeforeTheStopAreDelivered) {
+  test::TempDir dir;
+  auto graph = test::build_test_graph(
+      dir,
+      "components:\n"
+      "  src: {type: example.signal, params: {rate_hz: 1000}, outputs: {out: /raw}}\n"
+      "  stopper: {type: test.stopper, params: {count: 20}, inputs: {in: /raw}, outputs: {passed: /passed}}\n"
+      "  rec: {type: example.recorder, params: {path: " +
+          (dir.path() / "passed.csv").string() + "}, inputs: {in: /passed}}\n");
+  StopControl stop;
+  const auto summary = run_graph(*graph, stop, ExecutionLimits{std::chrono::seconds(10)}, false);
+  graph.reset();  // closes the recorder's file
+  EXPECT_THAT(summary.reason, HasSubstr("stopper: received 20 messages"));
+  EXPECT_EQ(lines_in(dir.read("passed.csv")), 21u);  // header + 20
+}
+
 }  // namespace
 }  // namespace canopy::detail
