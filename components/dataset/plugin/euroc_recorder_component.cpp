@@ -90,7 +90,7 @@ class EurocRecorderComponent final : public Component {
       writer_->write_frame(msgs::from_msg(f.header().stamp()).ns, left.row(0).data(), right.row(0).data(),
                            static_cast<int>(f.left().step()));
     } catch (const std::invalid_argument& e) {
-      if (++rejected_ <= 3 || rejected_ % 100 == 0)
+      if (log_this_occurrence(++rejected_))
         ctx_->log().warn("did not record a stereo frame: ", e.what(), " (", rejected_, " so far)");
     }
   }

@@ -70,7 +70,7 @@ class ReferenceEstimatorComponent : public Component {
     }
     const double rate = ctx.param("update_rate_hz", 15.0, "estimator updates per second (the frame rate)",
                                   Bounds::range(0.1, 1000));
-    update_period_ns_ = static_cast<std::int64_t>(1e9 / rate + 0.5);
+    update_period_ns_ = period_of_rate(rate).count();
     odometry_ = ctx.publisher<nav_msgs::msg::Odometry>("odometry", "current estimate of S in W");
     update_ = ctx.publisher<canopy_msgs::msg::EstimatorUpdate>("update", "states changed by this update");
     ctx.subscribe<nav_msgs::msg::Odometry>(
@@ -117,7 +117,7 @@ class ReferenceEstimatorComponent : public Component {
       const auto after = std::lower_bound(truth_.begin(), truth_.end(), stamp,
                                           [](const TruthSample& s, std::int64_t t) { return s.stamp < t; });
       if (after == truth_.begin() && after->stamp != stamp) {
-        if (++frames_too_old_ <= 3 || frames_too_old_ % 100 == 0)
+        if (log_this_occurrence(++frames_too_old_))
           ctx_->log().warn("frame of ", to_string(Time{stamp}), " is older than the truth kept (",
                            frames_too_old_, " such frames so far): no update for it");
         continue;
@@ -145,7 +145,7 @@ class ReferenceEstimatorComponent : public Component {
     const Eigen::Vector3d v_W = T_WS.linear() * msgs::to_eigen(truth.twist().twist().linear());
     const std::int64_t stamp = msgs::from_msg(truth.header().stamp()).ns;
     if (!truth_.empty() && stamp <= truth_.back().stamp) {  // the history stays sorted
-      if (++truth_out_of_order_ <= 3 || truth_out_of_order_ % 100 == 0)
+      if (log_this_occurrence(++truth_out_of_order_))
         ctx_->log().warn("ignored a truth sample of ", to_string(Time{stamp}),
                          ", not after the previous one (", truth_out_of_order_, " so far)");
       return;

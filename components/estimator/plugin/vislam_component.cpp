@@ -159,7 +159,7 @@ class VislamComponent final : public Component {
     if (!vio_->add_imu(sample)) {
       const auto& c = vio_->counters();
       const auto bad = c.imu_non_finite + c.imu_out_of_order;
-      if (bad <= 3 || bad % 100 == 0)
+      if (log_this_occurrence(bad))
         ctx_->log().warn("ignored an IMU sample of ", to_string(Time{sample.stamp_ns}), " (",
                          c.imu_non_finite, " non-finite, ", c.imu_out_of_order, " out of order so far)");
       return;
@@ -241,7 +241,7 @@ class VislamComponent final : public Component {
   }
 
   void reject(const std::string& why) {
-    if (++frames_rejected_ <= 3 || frames_rejected_ % 100 == 0)
+    if (log_this_occurrence(++frames_rejected_))
       ctx_->log().warn("dropped a ", why, " (", frames_rejected_, " frames dropped so far)");
   }
 

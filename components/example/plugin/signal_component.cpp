@@ -25,7 +25,7 @@ class SignalComponent final : public Component {
     duration_s_ =
         ctx.param("duration_s", 0.0, "clock owner only: end the run after this much sim time (0 = never)",
                   Bounds::at_least(0));
-    period_ = seconds_to_duration(1.0 / rate_hz);
+    period_ = period_of_rate(rate_hz);
     options_ = options;
     out_ = ctx.publisher<SampleMessage>("out", "the signal");
     if (ctx.owns_clock()) {

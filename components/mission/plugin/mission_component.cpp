@@ -55,8 +55,7 @@ class MissionComponent : public Component {
     ctx.subscribe<canopy_msgs::msg::SimStatus>(
         "sim_status", [this](const canopy_msgs::msg::SimStatus& s) { collisions_ = s.collisions(); },
         SubscribeOptions{.queue_depth = 1, .description = "collisions from the simulator (optional)"});
-    ctx.timer("progress", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)),
-              [this] { check(); });
+    ctx.timer("progress", period_of_rate(rate), [this] { check(); });
   }
 
   void start() override {

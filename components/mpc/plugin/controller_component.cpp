@@ -128,8 +128,7 @@ class ControllerComponent : public Component {
     ctx.subscribe<canopy_msgs::msg::Trajectory>(
         "trajectory", [this](const canopy_msgs::msg::Trajectory& t) { on_trajectory(t); },
         SubscribeOptions{.queue_depth = 2, .required = false, .description = "reference trajectory"});
-    ctx.timer("control", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)),
-              [this] { control(); });
+    ctx.timer("control", period_of_rate(rate), [this] { control(); });
   }
 
   void start() override {

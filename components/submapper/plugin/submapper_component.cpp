@@ -73,8 +73,7 @@ class SubmapperComponent final : public Component {
         "update", [this](const canopy_msgs::msg::EstimatorUpdate& u) { on_update(u); },
         SubscribeOptions{
             .queue_depth = 50, .policy = QueuePolicy::block, .description = "estimator updates"});
-    ctx.timer("publish", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)),
-              [this] { publish_active(); });
+    ctx.timer("publish", period_of_rate(rate), [this] { publish_active(); });
   }
 
   void start() override { map_.emplace(options_); }
@@ -137,7 +136,7 @@ class SubmapperComponent final : public Component {
         }
       } else if (newest_state - stamp <= state_timeout_ns_ || states_.empty()) {
         return;  // its state may still come
-      } else if (++dropped_ <= 3 || dropped_ % 100 == 0) {
+      } else if (log_this_occurrence(++dropped_)) {
         ctx_->log().warn("dropped the depth frame of ", to_string(Time{stamp}),
                          ": no estimator state with its stamp (", dropped_, " dropped so far)");
       }

@@ -2,6 +2,7 @@
 // the level and the instance name, and lines from concurrent components never interleave.
 #pragma once
 
+#include <cstdint>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -15,6 +16,10 @@ class LogSink {
   virtual ~LogSink() = default;
   virtual void write(LogLevel level, std::string_view line) const = 0;
 };
+
+// Whether the n-th occurrence (from 1) of a repeated problem gets a log line: the first
+// three and every hundredth, so a flood stays visible without drowning the log.
+constexpr bool log_this_occurrence(std::uint64_t n) { return n <= 3 || n % 100 == 0; }
 
 class Logger {
  public:

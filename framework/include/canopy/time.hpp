@@ -28,4 +28,9 @@ std::string to_string(Time t);
 
 constexpr Duration seconds_to_duration(double s) { return Duration{static_cast<std::int64_t>(s * 1e9)}; }
 
+// The period of a rate > 0, to the nearest nanosecond.
+constexpr Duration period_of_rate(double rate_hz) {
+  return Duration{static_cast<std::int64_t>(1e9 / rate_hz + 0.5)};
+}
+
 }  // namespace canopy
