@@ -164,11 +164,11 @@ TEST(Replanner, ReplansWhenAnObstacleAppears) {
   EXPECT_TRUE(planner.trajectory_valid(kSecond / 5));
 }
 
-// The ablation of Table I: with re-validation off, the planner believes its trajectory
-// until its next periodic plan, as a system that relies on anchoring alone would.
-TEST(Replanner, WithoutRevalidationFliesOnThroughAnObstacleThatAppeared) {
+// The ablations of Table I. `never`: the planner believes its trajectory until the next
+// periodic plan, as a system without re-checks would.
+TEST(Replanner, NeverRevalidatingFliesOnThroughAnObstacleThatAppeared) {
   ReplannerOptions options = fast_options();
-  options.revalidate = false;
+  options.revalidate = Revalidation::never;
   Replanner planner(options);
   planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
   planner.set_goal({11, 0, 1.5});
@@ -178,6 +178,45 @@ TEST(Replanner, WithoutRevalidationFliesOnThroughAnObstacleThatAppeared) {
   EXPECT_FALSE(planner.trajectory_valid(kSecond / 10));  // it is invalid, and not looked at
   EXPECT_FALSE(planner.step(kSecond / 5, {1.1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
   EXPECT_LT(clearance_to(*planner.trajectory(), pillar), 0.3);
+}
+
+// `not_after_corrections`: a trajectory that a correction moved the submaps under is
+// believed (anchoring alone must keep it safe), while `always` replaces it; the next plan
+// is checked again.
+TEST(Replanner, NotAfterCorrectionsBelievesOnlyTheTrajectoryACorrectionMovedTheMapUnder) {
+  for (const Revalidation mode : {Revalidation::always, Revalidation::not_after_corrections}) {
+    ReplannerOptions options = fast_options();
+    options.revalidate = mode;
+    Replanner planner(options);
+    const Eigen::Vector2d pillar(6, 1);  // 1 m beside the straight way to the goal
+    planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box({pillar}));
+    planner.set_goal({11, 0, 1.5});
+    ASSERT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+    const std::uint64_t first_plan = planner.trajectory()->plan_id;
+    // A correction moves the map 1 m sideways: the pillar now stands on the way.
+    planner.set_submap_pose(0, Eigen::Isometry3d(Eigen::Translation3d(0, -1, 0)));
+    ASSERT_FALSE(planner.trajectory_valid(kSecond / 10));
+    const auto report = planner.step(kSecond / 5, {1.1, 0, 1.5}, Vector3d::Zero(), 0);
+    if (mode == Revalidation::always) {
+      ASSERT_TRUE(report.has_value()) << to_string(mode);
+      EXPECT_EQ(report->reason, ReplanReason::invalid);
+      continue;
+    }
+    EXPECT_FALSE(report.has_value());
+    EXPECT_EQ(planner.trajectory()->plan_id, first_plan);
+    planner.set_goal({11, 0.5, 1.5});  // the next plan goes round the pillar, and is checked
+    ASSERT_TRUE(planner.step(2 * kSecond / 5, {1.2, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+    EXPECT_NE(planner.trajectory()->plan_id, first_plan);
+    EXPECT_TRUE(planner.trajectory_valid(2 * kSecond / 5));
+    // A trunk seen on the new way (the submap's frame is 1 m off W since the correction).
+    const Vector3d on_the_way =
+        planner.trajectory()->states[planner.trajectory()->states.size() * 3 / 5].position;
+    planner.space().set_submap(0, 0, 2, Eigen::Isometry3d(Eigen::Translation3d(0, -1, 0)),
+                               free_box({pillar, Eigen::Vector2d(on_the_way.x(), on_the_way.y() + 1)}));
+    const auto recheck = planner.step(3 * kSecond / 5, {1.3, 0, 1.5}, Vector3d::Zero(), 0);
+    ASSERT_TRUE(recheck.has_value());
+    EXPECT_EQ(recheck->reason, ReplanReason::invalid);
+  }
 }
 
 // A loop closure moves the map and the vehicle's estimate 0.8 m sideways; anchoring

@@ -88,9 +88,11 @@ class PlannerComponent final : public Component {
                   "replan a sub-goal trajectory this long before it brakes to rest [s]", Bounds::at_least(0));
     o.min_progress_m = ctx.param("min_progress_m", 1.0,
                                  "a sub-goal must get this much closer to the goal [m]", Bounds::at_least(0));
-    o.revalidate = ctx.param("revalidate", o.revalidate,
-                             "replace the trajectory when the current submaps no longer keep it free "
-                             "(false only for ablations)");
+    o.revalidate = *revalidation_from(
+        ctx.param("revalidate", std::string(to_string(o.revalidate)),
+                  "re-check the trajectory against the current submaps: always, or for ablations "
+                  "not_after_corrections (anchoring alone keeps it safe) or never",
+                  Bounds::one_of({"always", "not_after_corrections", "never"})));
     seed_ = static_cast<std::uint32_t>(
         ctx.param<int>("seed", 1, "OMPL's random seed", Bounds::range(1, 2147483647)));
     const double rate =
@@ -122,7 +124,7 @@ class PlannerComponent final : public Component {
         "anchored", [this](const canopy_msgs::msg::Trajectory& t) { on_anchored(t); },
         SubscribeOptions{
             .queue_depth = 1, .required = false, .description = "the plan as anchoring moved it"});
-    ctx.timer("plan", std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate)), [this] { plan(); });
+    ctx.timer("plan", period_of_rate(rate), [this] { plan(); });
   }
 
   void start() override {
@@ -206,7 +208,7 @@ class PlannerComponent final : public Component {
   }
 
   void on_poses(const canopy_msgs::msg::SubmapPoses& poses) {
-    for (const auto& p : poses.submaps()) replanner_->space().set_pose(p.id(), msgs::to_eigen(p.pose()));
+    for (const auto& p : poses.submaps()) replanner_->set_submap_pose(p.id(), msgs::to_eigen(p.pose()));
   }
 
   void plan() {

@@ -60,6 +60,25 @@ bool ReplannerOptions::IsValid(std::string* error) const {
   return true;
 }
 
+const char* to_string(Revalidation revalidation) {
+  switch (revalidation) {
+    case Revalidation::always:
+      return "always";
+    case Revalidation::not_after_corrections:
+      return "not_after_corrections";
+    case Revalidation::never:
+      return "never";
+  }
+  return "unknown";
+}
+
+std::optional<Revalidation> revalidation_from(const std::string& name) {
+  for (const Revalidation r :
+       {Revalidation::always, Revalidation::not_after_corrections, Revalidation::never})
+    if (name == to_string(r)) return r;
+  return std::nullopt;
+}
+
 const char* to_string(ReplanReason reason) {
   switch (reason) {
     case ReplanReason::none:
@@ -142,9 +161,27 @@ bool Replanner::trajectory_valid(std::int64_t now_ns) const {
   return true;
 }
 
+bool Replanner::rechecks_trajectory() const {
+  if (!trajectory_) return false;
+  switch (options_.revalidate) {
+    case Revalidation::always:
+      return true;
+    case Revalidation::not_after_corrections:
+      return believed_plan_ != trajectory_->plan_id;
+    case Revalidation::never:
+      return false;
+  }
+  return true;
+}
+
+void Replanner::set_submap_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK) {
+  if (space_.set_pose(id, T_WK) && options_.revalidate == Revalidation::not_after_corrections && trajectory_)
+    believed_plan_ = trajectory_->plan_id;
+}
+
 ReplanReason Replanner::reason(std::int64_t now_ns) const {
   if (goal_changed_) return ReplanReason::new_goal;
-  if (options_.revalidate && trajectory_ && !trajectory_valid(now_ns)) return ReplanReason::invalid;
+  if (rechecks_trajectory() && !trajectory_valid(now_ns)) return ReplanReason::invalid;
   if (failed_ || !trajectory_ || trajectory_->holding)
     return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ? ReplanReason::retry
                                                                          : ReplanReason::none;
@@ -345,7 +382,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   const bool continuation = report.reason == ReplanReason::periodic ||
                             report.reason == ReplanReason::subgoal_reached ||
                             report.reason == ReplanReason::end_moved;
-  if (under_way && (!options_.revalidate || trajectory_valid(now_ns))) {
+  if (under_way && (!rechecks_trajectory() || trajectory_valid(now_ns))) {
     failed_ = !continuation;
     return report;
   }

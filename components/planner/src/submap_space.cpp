@@ -76,11 +76,12 @@ bool SubmapSpace::has(std::uint64_t id, std::uint32_t version) const {
   return it != submaps_.end() && it->second.version == version;
 }
 
-void SubmapSpace::set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK) {
+bool SubmapSpace::set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK) {
   const auto it = submaps_.find(id);
-  if (it == submaps_.end()) return;
+  if (it == submaps_.end() || it->second.T_WK.matrix() == T_WK.matrix()) return false;
   it->second.T_WK = T_WK;
   it->second.T_KW = T_WK.inverse();
+  return true;
 }
 
 void SubmapSpace::select(const std::vector<std::uint64_t>& ids) {

@@ -34,6 +34,15 @@
 
 namespace canopy::planner {
 
+// Whether the rest of the trajectory is re-checked against the current submaps at every
+// decision (and replaced when no longer free). Anything but `always` is for ablations:
+// `not_after_corrections` believes a trajectory that a correction moved the submaps
+// under (anchoring alone keeps it safe), `never` believes every trajectory until the next
+// periodic plan.
+enum class Revalidation { always, not_after_corrections, never };
+const char* to_string(Revalidation revalidation);
+std::optional<Revalidation> revalidation_from(const std::string& name);
+
 struct ReplannerOptions {
   SubmapSpaceOptions space;
   PathPlannerOptions path;
@@ -49,10 +58,7 @@ struct ReplannerOptions {
   double subgoal_radius_m = 25.0;     // how far from the start the flood looks
   double turn_rate_rad_s = 1.0;       // when turning to look
   double escape_radius_m = 1.0;       // how far a blocked start may move to a valid point
-  // Re-check the rest of the trajectory against the current submaps at every decision and
-  // replace it when it is no longer free. Off only for ablations: the trajectory is then
-  // believed until the next periodic plan.
-  bool revalidate = true;
+  Revalidation revalidate = Revalidation::always;
   bool IsValid(std::string* error) const;
 };
 
@@ -100,6 +106,8 @@ class Replanner {
   // with the vehicle's estimate after a loop closure. Ignored (false) unless `plan_id`
   // is the current plan's and the states are as many.
   bool set_anchored(std::uint64_t plan_id, std::vector<TrajectoryState> states);
+  // A submap re-estimated by the estimator; see Revalidation for what a move changes.
+  void set_submap_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK);
 
   // One decision at `now_ns` for the vehicle's estimated state: nullopt when nothing
   // needed planning, else what was tried. The trajectory to fly is trajectory().
@@ -112,6 +120,7 @@ class Replanner {
  private:
   void select_subset();
   ReplanReason reason(std::int64_t now_ns) const;
+  bool rechecks_trajectory() const;
   // Where a plan may go: the goal, or a sub-goal with the flood's lattice path to it.
   struct Target {
     Eigen::Vector3d position;
@@ -138,6 +147,7 @@ class Replanner {
   std::int64_t last_attempt_ns_ = 0;
   bool failed_ = false;
   std::uint64_t next_plan_id_ = 1;
+  std::optional<std::uint64_t> believed_plan_;  // not re-checked (Revalidation::not_after_corrections)
 };
 
 }  // namespace canopy::planner

@@ -75,7 +75,8 @@ class SubmapSpace {
   void set_submap(std::uint64_t id, std::uint64_t anchor_state, std::uint32_t version,
                   const Eigen::Isometry3d& T_WK, const FreeSpaceGrid::DenseVoxels& voxels);
   bool has(std::uint64_t id, std::uint32_t version) const;
-  void set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK);  // unknown ids are ignored
+  // Whether the submap moved (unknown ids are ignored: false).
+  bool set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK);
   // The subset P (ids); all submaps when never called.
   void select(const std::vector<std::uint64_t>& ids);
   const std::vector<std::uint64_t>& selected() const { return selected_; }
