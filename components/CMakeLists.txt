@@ -1,5 +1,7 @@
 # One folder per component family: src/ is the algorithm core (plain C++, no
-# framework types), plugin/ the adapter registered with the host.
+# framework types), plugin/ the adapter registered with the host. A family includes only
+# its own headers, the messages' and the shared rig's (tests/CMakeLists.txt checks it).
+add_subdirectory(rig)
 add_subdirectory(example)
 add_subdirectory(sim)
 add_subdirectory(dataset)

@@ -76,6 +76,12 @@ add_test(NAME RosMsgFilesMatchIdl
           ${CMAKE_SOURCE_DIR}/idl/ros2/canopy_msgs/msg ${CMAKE_SOURCE_DIR}/idl ${canopy_msgs_idl})
 set_tests_properties(RosMsgFilesMatchIdl PROPERTIES LABELS unit)
 
+# No component family includes another family's headers (shared pieces: components/rig).
+add_test(NAME NoFamilyIncludesAnother
+  COMMAND ${CMAKE_COMMAND} -DCOMPONENTS=${CMAKE_SOURCE_DIR}/components -P
+          ${CMAKE_CURRENT_SOURCE_DIR}/family_includes_check.cmake)
+set_tests_properties(NoFamilyIncludesAnother PROPERTIES LABELS unit)
+
 canopy_add_test(sim_unit_tests unit SOURCES
   sim/forest_test.cpp
   sim/quadrotor_test.cpp

@@ -25,4 +25,4 @@ set_target_properties(canopy_estimator_vio_core PROPERTIES POSITION_INDEPENDENT_
 
 canopy_add_plugin(canopy_estimator_vislam
   SOURCES plugin/vislam_component.cpp
-  LINK canopy_estimator_vio_core canopy_dataset_core canopy_sim_core canopy::msgs)
+  LINK canopy_estimator_vio_core canopy_rig canopy::msgs)

@@ -75,10 +75,10 @@ double row_offset(const std::vector<std::uint8_t>& left, const std::vector<std::
 TEST(StereoRectifier, PutsStereoMatchesOnTheSameRow) {
   SKIP_WITHOUT_SLICE();
   const auto seq = read_euroc((kSlice / "mav0").string());
-  const StereoRectifier rectifier(seq.calibration);
-  const RectifiedStereo& r = rectifier.rectified();
+  const rig::StereoRectifier rectifier(seq.calibration);
+  const rig::RectifiedStereo& r = rectifier.rectified();
   EXPECT_NEAR(r.baseline_m, 0.110, 0.002);
-  const RectifiedStereo without_maps = rectified_stereo(seq.calibration);
+  const rig::RectifiedStereo without_maps = rig::rectified_stereo(seq.calibration);
   EXPECT_EQ(without_maps.fx, r.fx);
   EXPECT_EQ(without_maps.baseline_m, r.baseline_m);
   EXPECT_TRUE(without_maps.T_SC1.isApprox(r.T_SC1, 0));

@@ -49,8 +49,8 @@ TEST(EurocWriter, WritesWhatTheReaderAndRectifierReadBack) {
   EXPECT_TRUE(std::isnan(seq.ground_truth[0].gyro_bias.x()));  // unknown to the recorder
   EXPECT_NEAR(seq.calibration.imu.accel_random_walk, 3e-3, 1e-15);
 
-  const StereoRectifier rectifier(seq.calibration);
-  const RectifiedStereo& r = rectifier.rectified();
+  const rig::StereoRectifier rectifier(seq.calibration);
+  const rig::RectifiedStereo& r = rectifier.rectified();
   EXPECT_NEAR(r.fx, 40.0, 1e-6);
   EXPECT_NEAR(r.cy, 23.5, 1e-6);
   EXPECT_NEAR(r.baseline_m, 0.095, 1e-9);

@@ -59,7 +59,7 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
 EurocRun run_euroc(const std::string& mav0, const std::string& ground_truth_csv) {
   EurocRun run;
   run.sequence = dataset::read_euroc(mav0, ground_truth_csv);
-  const dataset::StereoRectifier rectifier(run.sequence.calibration);
+  const rig::StereoRectifier rectifier(run.sequence.calibration);
   const auto& r = rectifier.rectified();
   const auto& imu = run.sequence.calibration.imu;
   VioOptions o;

@@ -32,7 +32,7 @@ class EurocDatasetComponent final : public Component {
                                    "mav0/state_groundtruth_estimate0/data.csv when present)");
     if (path_.empty()) throw std::invalid_argument("parameter path is required: an EuRoC mav0/ folder");
     sequence_ = read_euroc(path_, ground_truth_path_);
-    rectifier_ = std::make_unique<StereoRectifier>(sequence_.calibration);
+    rectifier_ = std::make_unique<rig::StereoRectifier>(sequence_.calibration);
     stereo_ = ctx.publisher<canopy_msgs::msg::StereoFrame>("stereo", "rectified mono8 pair");
     imu_ = ctx.publisher<sensor_msgs::msg::Imu>("imu", "IMU samples in S");
     truth_ = ctx.publisher<nav_msgs::msg::Odometry>("truth", "ground truth (when the dataset has it)");
@@ -167,7 +167,7 @@ class EurocDatasetComponent final : public Component {
   Context* ctx_ = nullptr;
   std::string path_, ground_truth_path_;
   EurocSequence sequence_;
-  std::unique_ptr<StereoRectifier> rectifier_;
+  std::unique_ptr<rig::StereoRectifier> rectifier_;
   std::int64_t origin_ns_ = 0, stamp_offset_ns_ = 0;
   Time started_at_{};
   std::size_t next_imu_ = 0, next_frame_ = 0, next_truth_ = 0;

@@ -11,7 +11,6 @@
 
 #include "canopy/component.hpp"
 #include "canopy/dataset/euroc_writer.hpp"
-#include "canopy/dataset/rigid_transform.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/image_view.hpp"
@@ -19,7 +18,8 @@
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/msgs/stereo_frame.hpp"
-#include "canopy/sim/stereo_camera.hpp"
+#include "canopy/rig/forward_stereo.hpp"
+#include "canopy/rig/rigid_transform.hpp"
 
 namespace canopy::dataset {
 
@@ -32,10 +32,10 @@ class EurocRecorderComponent final : public Component {
       throw std::invalid_argument("parameter directory is required: where to write mav0/");
     const auto T_SC = ctx.param("camera.T_SC", std::vector<double>{},
                                 "camera 1 in S, 4×4 row by row ([] = the simulator's camera)");
-    T_SC_ = T_SC.empty() ? sim::StereoRig::default_T_SC1() : rigid_transform_from_rows(T_SC, "camera.T_SC");
+    T_SC_ = T_SC.empty() ? rig::forward_stereo_T_SC1() : rig::rigid_transform_from_rows(T_SC, "camera.T_SC");
     camera_rate_hz_ =
         ctx.param("camera.rate_hz", 15.0, "frame rate written to sensor.yaml [Hz]", Bounds::range(0.1, 1000));
-    ImuCalibration& imu = imu_;
+    rig::ImuCalibration& imu = imu_;
     imu.rate_hz =
         ctx.param("imu.rate_hz", 200.0, "IMU rate written to sensor.yaml [Hz]", Bounds::range(1, 10000));
     imu.gyro_noise_density =
@@ -132,8 +132,8 @@ class EurocRecorderComponent final : public Component {
   std::string directory_;
   Eigen::Isometry3d T_SC_ = Eigen::Isometry3d::Identity();
   double camera_rate_hz_ = 15;
-  ImuCalibration imu_;
-  RectifiedStereo camera_;
+  rig::ImuCalibration imu_;
+  rig::RectifiedStereo camera_;
   std::unique_ptr<EurocWriter> writer_;
   static constexpr std::size_t kPendingImu = 2000;
   std::deque<EurocImuSample> pending_imu_;

@@ -83,7 +83,7 @@ EurocSequence read_euroc(const std::string& mav0_dir, const std::string& ground_
     throw std::runtime_error(mav0_dir + ": not a folder (expected an EuRoC mav0/ with cam0, cam1, imu0)");
   }
   EurocSequence seq;
-  seq.calibration = read_euroc_calibration(mav0_dir);
+  seq.calibration = rig::read_euroc_calibration(mav0_dir);
   const auto left = images(mav0_dir + "/cam0"), right = images(mav0_dir + "/cam1");
   for (const auto& [t, path] : left) {
     const auto it = right.find(t);

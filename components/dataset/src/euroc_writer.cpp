@@ -28,7 +28,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
-std::string camera_yaml(const RectifiedStereo& c, const Eigen::Isometry3d& T_SC, double rate_hz,
+std::string camera_yaml(const rig::RectifiedStereo& c, const Eigen::Isometry3d& T_SC, double rate_hz,
                         const char* name) {
   std::ostringstream s;
   s << std::setprecision(17) << "%YAML:1.0\n# Rectified " << name << ", written by Canopy's recorder.euroc.\n"
@@ -40,7 +40,7 @@ std::string camera_yaml(const RectifiedStereo& c, const Eigen::Isometry3d& T_SC,
   return s.str();
 }
 
-std::string imu_yaml(const ImuCalibration& imu) {
+std::string imu_yaml(const rig::ImuCalibration& imu) {
   std::ostringstream s;
   s << std::setprecision(17) << "%YAML:1.0\n# Written by Canopy's recorder.euroc.\nsensor_type: imu\n"
     << "comment: IMU of the recorded run (S = body)\n\nT_BS:\n  cols: 4\n  rows: 4\n"
@@ -71,7 +71,7 @@ EurocWriter::EurocWriter(const std::string& directory, const EurocRecording& rec
     fs::create_directories(root / sub, error);
     if (error) throw std::runtime_error((root / sub).string() + ": cannot create (" + error.message() + ")");
   }
-  const RectifiedStereo& c = recording.camera;
+  const rig::RectifiedStereo& c = recording.camera;
   write_text(root / "cam0/sensor.yaml", camera_yaml(c, c.T_SC1, recording.camera_rate_hz, "camera 1 (left)"));
   write_text(root / "cam1/sensor.yaml", camera_yaml(c, c.T_SC1 * Eigen::Translation3d(c.baseline_m, 0, 0),
                                                     recording.camera_rate_hz, "camera 2 (right)"));

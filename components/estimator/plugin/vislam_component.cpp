@@ -16,8 +16,6 @@
 #include <stdexcept>
 
 #include "canopy/component.hpp"
-#include "canopy/dataset/euroc.hpp"
-#include "canopy/dataset/rigid_transform.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
@@ -27,7 +25,9 @@
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/msgs/stereo_frame.hpp"
-#include "canopy/sim/stereo_camera.hpp"
+#include "canopy/rig/euroc_calibration.hpp"
+#include "canopy/rig/forward_stereo.hpp"
+#include "canopy/rig/rigid_transform.hpp"
 
 namespace canopy::estimator {
 
@@ -106,13 +106,13 @@ class VislamComponent final : public Component {
       if (!T_SC.empty()) {
         throw std::invalid_argument("set either calibration.euroc or camera.T_SC, not both");
       }
-      const dataset::EurocCalibration calibration = dataset::read_euroc_calibration(euroc);
-      o.T_SC = dataset::rectified_stereo(calibration).T_SC1;
+      const rig::EurocCalibration calibration = rig::read_euroc_calibration(euroc);
+      o.T_SC = rig::rectified_stereo(calibration).T_SC1;
       o.imu = {calibration.imu.gyro_noise_density, calibration.imu.gyro_random_walk,
                calibration.imu.accel_noise_density, calibration.imu.accel_random_walk};
     } else {
-      o.T_SC = T_SC.empty() ? sim::StereoRig::default_T_SC1()
-                            : dataset::rigid_transform_from_rows(T_SC, "camera.T_SC");
+      o.T_SC =
+          T_SC.empty() ? rig::forward_stereo_T_SC1() : rig::rigid_transform_from_rows(T_SC, "camera.T_SC");
     }
 
     std::string error;

@@ -16,17 +16,6 @@ bool PinholeCamera::IsValid(std::string* error) const {
   return true;
 }
 
-Eigen::Isometry3d StereoRig::default_T_SC1() {
-  Eigen::Matrix3d R;  // columns: C's x, y, z axes in S
-  R << 0, 0, 1,       //
-      -1, 0, 0,       //
-      0, -1, 0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(0.10, 0.0475, 0.0);  // ahead of the body centre, left camera
-  return T;
-}
-
 Eigen::Isometry3d StereoRig::T_SC2() const { return T_SC1 * Eigen::Translation3d(baseline_m, 0, 0); }
 
 void render_view(const World& world, const PinholeCamera& camera, const Eigen::Isometry3d& T_WC,

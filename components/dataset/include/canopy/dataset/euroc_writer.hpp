@@ -15,9 +15,9 @@
 namespace canopy::dataset {
 
 struct EurocRecording {
-  RectifiedStereo camera;  // intrinsics, baseline, T_SC1
+  rig::RectifiedStereo camera;  // intrinsics, baseline, T_SC1
   double camera_rate_hz = 15;
-  ImuCalibration imu;  // noise and rate (T_BS: S is the body frame, identity)
+  rig::ImuCalibration imu;  // noise and rate (T_BS: S is the body frame, identity)
 };
 
 class EurocWriter {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "canopy/rig/forward_stereo.hpp"
 #include "canopy/sim/world.hpp"
 
 namespace canopy::sim {
@@ -25,9 +26,8 @@ struct StereoRig {
   PinholeCamera camera;
   double baseline_m = 0.095;
   // T_SC1: camera 1 in the body frame S (x forward, y left, z up); default looks forward.
-  Eigen::Isometry3d T_SC1 = default_T_SC1();
+  Eigen::Isometry3d T_SC1 = rig::forward_stereo_T_SC1();
   Eigen::Isometry3d T_SC2() const;
-  static Eigen::Isometry3d default_T_SC1();
 };
 
 struct RenderOptions {

@@ -1,9 +1,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "canopy/dataset/euroc.hpp"
+#include "canopy/rig/euroc_calibration.hpp"
 
-namespace canopy::dataset {
+namespace canopy::rig {
 
 struct StereoRectifier::Maps {
   cv::Mat left_x, left_y, right_x, right_y;
@@ -89,4 +89,4 @@ void StereoRectifier::rectify(const std::uint8_t* raw_left, const std::uint8_t* 
   cv::remap(in_right, out_right, maps_->right_x, maps_->right_y, cv::INTER_LINEAR);
 }
 
-}  // namespace canopy::dataset
+}  // namespace canopy::rig

@@ -1,8 +1,8 @@
-#include "canopy/dataset/rigid_transform.hpp"
+#include "canopy/rig/rigid_transform.hpp"
 
 #include <stdexcept>
 
-namespace canopy::dataset {
+namespace canopy::rig {
 
 Eigen::Isometry3d rigid_transform_from_rows(const std::vector<double>& rows, const std::string& parameter) {
   if (rows.size() != 16) {
@@ -26,4 +26,4 @@ Eigen::Isometry3d rigid_transform_from_rows(const std::vector<double>& rows, con
   return T;
 }
 
-}  // namespace canopy::dataset
+}  // namespace canopy::rig

@@ -1,9 +1,9 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
-#include "canopy/dataset/euroc.hpp"
+#include "canopy/rig/euroc_calibration.hpp"
 
-namespace canopy::dataset {
+namespace canopy::rig {
 
 namespace {
 
@@ -111,4 +111,4 @@ EurocCalibration read_euroc_calibration(const std::string& mav0_dir) {
   return c;
 }
 
-}  // namespace canopy::dataset
+}  // namespace canopy::rig

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-namespace canopy::dataset {
+namespace canopy::rig {
 
 // Throws std::invalid_argument naming `parameter` unless `rows` holds 16 finite numbers
 // forming a rotation, a translation and the last row 0 0 0 1.
 Eigen::Isometry3d rigid_transform_from_rows(const std::vector<double>& rows, const std::string& parameter);
 
-}  // namespace canopy::dataset
+}  // namespace canopy::rig
