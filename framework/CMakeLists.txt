@@ -14,6 +14,7 @@ add_library(canopy_framework SHARED
   src/graph_loader.cpp
   src/host.cpp
   src/job_pool.cpp
+  src/executor.cpp
   src/lockstep_executor.cpp
   src/log_output.cpp
   src/message.cpp

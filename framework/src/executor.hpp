@@ -32,6 +32,13 @@ class Executor {
   virtual Time now() const = 0;
 };
 
+// After the stop, on the calling thread (no component's own thread may run): what was
+// published before the stop, and what that publishes in turn, is delivered — e.g. a
+// mission's last status, sent with its stop request, reaches the recorder. No timer
+// fires, no job is awaited; until `deadline`, in case callbacks keep publishing to each
+// other.
+void deliver_queued(BuiltGraph& graph, WallClock::time_point deadline);
+
 std::unique_ptr<Executor> make_lockstep_executor();
 std::unique_ptr<Executor> make_threaded_executor();
 

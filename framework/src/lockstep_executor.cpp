@@ -64,7 +64,7 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
         if (ahead > WallClock::duration::zero() && stop.wait_for(ahead)) break;
       }
     }
-    deliver_queued(graph.spec.stop_timeout);
+    deliver_queued(graph, WallClock::now() + graph.spec.stop_timeout);
     ExecutionReport report;
     jobs_.clear();
     for (auto& label :
@@ -107,20 +107,6 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
       if (progressed) continue;
       if (jobs_.empty()) return;
       deliver_job_completions();
-    }
-  }
-
-  // After the stop: what was published before it (and what that publishes in turn) is
-  // still delivered — e.g. a mission's last status, sent with its stop request, reaches
-  // the recorder. No timer fires, no job is awaited, and time stands still; bounded by
-  // the stop timeout in case callbacks keep publishing to each other.
-  void deliver_queued(std::chrono::nanoseconds budget) {
-    const auto deadline = WallClock::now() + budget;
-    for (bool progressed = true; progressed && WallClock::now() < deadline;) {
-      progressed = false;
-      for (auto& runtime : graph_->components) {
-        if (runtime->run_one()) progressed = true;
-      }
     }
   }
 

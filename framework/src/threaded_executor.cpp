@@ -77,7 +77,7 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
         report.stuck.push_back(name + " (still in a callback)");
       }
     }
-    if (report.stuck.empty()) deliver_queued(deadline);
+    if (report.stuck.empty()) deliver_queued(graph, deadline);  // every component thread has ended
     for (auto& runtime : graph.components) runtime->close_queues();
     for (auto& label : pool.shutdown(std::chrono::duration_cast<std::chrono::milliseconds>(timeout))) {
       report.stuck.push_back("background job " + label);
@@ -122,20 +122,6 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
       timers_.schedule(runtime, now());
     }
     notify_clock_changed();
-  }
-
-  // After the stop, with every component thread ended: what was published before it (and
-  // what that publishes in turn) is delivered on this thread, as the lockstep executor
-  // does — e.g. a mission's last status, sent with its stop request, reaches the
-  // recorder. No timer fires; bounded by the stop timeout in case callbacks keep
-  // publishing to each other.
-  void deliver_queued(std::chrono::steady_clock::time_point deadline) {
-    for (bool progressed = true; progressed && std::chrono::steady_clock::now() < deadline;) {
-      progressed = false;
-      for (auto& runtime : graph_->components) {
-        if (runtime->run_one()) progressed = true;
-      }
-    }
   }
 
   void fire_timers() {
