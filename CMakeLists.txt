@@ -41,6 +41,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 include(framework/cmake/CanopyPlugin.cmake)
 
+add_subdirectory(framework/base)
 add_subdirectory(idl)
 add_subdirectory(framework)
 add_subdirectory(components)

@@ -1,11 +1,11 @@
-# The host library every component links, and the `canopy` executable.
+# The host library every component links, and the `canopy` executable (with the
+# transport benchmarks, which only the CLI runs).
 add_library(canopy_framework SHARED
   src/callback_times.cpp
   src/component_runtime.cpp
   src/context.cpp
   src/dds/bridge.cpp
   src/dds/dds_settings.cpp
-  src/dds/dds_transport_bench.cpp
   src/dds/participant.cpp
   src/dds/sample_taker.cpp
   src/dds/topic_tools.cpp
@@ -17,25 +17,26 @@ add_library(canopy_framework SHARED
   src/executor.cpp
   src/lockstep_executor.cpp
   src/log_output.cpp
-  src/message.cpp
   src/params.cpp
   src/plugin_loader.cpp
   src/ports.cpp
   src/registry.cpp
   src/threaded_executor.cpp
-  src/time.cpp
   src/topic.cpp
-  src/transport_bench.cpp
   src/yaml_values.cpp
 )
 add_library(canopy::framework ALIAS canopy_framework)
 target_include_directories(canopy_framework
-  PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    # Internal headers, for the framework itself, its CLI and its tests only.
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  # Internal headers: the framework itself, its CLI and its tests (canopy_framework_internals).
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(canopy_framework PRIVATE yaml-cpp fastrtps PUBLIC canopy::msgs Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(canopy_framework PROPERTIES OUTPUT_NAME canopy)
+
+# The framework with its internal headers, for its CLI and tests only (never for components).
+add_library(canopy_framework_internals INTERFACE)
+target_include_directories(canopy_framework_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(canopy_framework_internals INTERFACE canopy_framework)
 
 # Compiled into every plugin by canopy_add_plugin.
 set(CANOPY_PLUGIN_ENTRY_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/plugin_entry.cpp CACHE INTERNAL "")
@@ -49,6 +50,8 @@ add_executable(canopy
   cli/describe.cpp
   cli/launch.cpp
   cli/topic_commands.cpp
+  cli/transport_bench.cpp
+  cli/dds_transport_bench.cpp
 )
-target_link_libraries(canopy PRIVATE canopy_framework yaml-cpp fastrtps)
+target_link_libraries(canopy PRIVATE canopy_framework_internals yaml-cpp fastrtps)
 set_target_properties(canopy PROPERTIES BUILD_RPATH "$ORIGIN/../lib")

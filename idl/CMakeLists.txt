@@ -53,13 +53,14 @@ add_library(canopy_msgs SHARED
   ${generated_sources}
   ${gen}/catalog_registry.cpp
   src/image_view.cpp
+  src/depth_frame.cpp
   src/stereo_frame.cpp
+  src/transforms.cpp
   src/type_support.cpp)
 add_library(canopy::msgs ALIAS canopy_msgs)
 target_include_directories(canopy_msgs
   PUBLIC
     $<BUILD_INTERFACE:${gen}>
     $<BUILD_INTERFACE:${gen}/include>
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/framework/include>)
-target_link_libraries(canopy_msgs PUBLIC fastcdr fastrtps Eigen3::Eigen PRIVATE yaml-cpp)
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(canopy_msgs PUBLIC canopy::base fastcdr fastrtps Eigen3::Eigen PRIVATE yaml-cpp)

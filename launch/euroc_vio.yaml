@@ -16,12 +16,12 @@ components:
     owns_clock: true
     params: {path: ../shared/data/euroc_v1_01_micro/mav0,
              ground_truth: ../shared/data/euroc_v1_01_micro/gt_V1_01_easy_vicon2gt_openvins.csv}
-    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth}
+    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, tf_static: /tf_static}
 
   estimator:
     type: estimator.vislam
-    params: {calibration.euroc: ../shared/data/euroc_v1_01_micro/mav0}   # T_SC and IMU noise as dataset.euroc rectifies
-    inputs: {stereo: /cam/stereo, imu: /imu}
+    params: {calibration.euroc: ../shared/data/euroc_v1_01_micro/mav0}   # its IMU noise; the camera comes from dataset.euroc
+    inputs: {stereo: /cam/stereo, imu: /imu, tf_static: /tf_static}
     outputs: {odometry: /estimator/odometry, update: /estimator/update}
 
   recorder:

@@ -1,8 +1,9 @@
 # The autonomy stack of the forest missions, included by forest_*.yaml (which add the
 # simulator and a mission): stereo depth, the drifting stand-in estimator, keyframe-
 # anchored submaps, Informed RRT* over them, elastic trajectory anchoring, linear MPC,
-# and the flight recorder that writes what evaluation reads. Camera parameters match
-# the simulator's in the including graphs (320×240, f = 190 px, 15 Hz).
+# and the flight recorder that writes what evaluation reads. The camera comes from the
+# simulator's rig (configs/rigs/forest_stereo.yaml): intrinsics with the images, mounts
+# on /tf_static.
 # Swap a stage by changing one `type:` line (e.g. estimator.truth, depth.truth with
 # `inputs: {truth: /sim/depth}`, anchor.rigid, anchor.none, control.geometric).
 components:
@@ -18,8 +19,8 @@ components:
   estimator:
     type: estimator.drift      # the honest stand-in until estimator.vislam: truth + seeded drift + loop closures
     process: autonomy
-    params: {camera.focal_px: 190, camera.width: 320, camera.height: 240, drift_fraction: 0.01, seed: 1}
-    inputs: {truth: /sim/truth, frames: /cam/stereo}
+    params: {drift_fraction: 0.01, seed: 1}
+    inputs: {truth: /sim/truth, frames: /cam/stereo, tf_static: /tf_static}
     outputs: {odometry: /estimator/odometry, update: /estimator/update}
 
   submapper:
@@ -27,8 +28,8 @@ components:
     process: autonomy
     # Snapshots at the default 2 Hz: at 3 m/s the vehicle uses up 3 m of its 6.5 m of seen
     # free space per second, and the planner sees new free space only when it is published.
-    params: {camera.focal_px: 190, pixel_stride: 3, export_mesh: results/latest/map.ply}
-    inputs: {depth: /depth, update: /estimator/update}
+    params: {pixel_stride: 3, export_mesh: results/latest/map.ply}
+    inputs: {depth: /depth, update: /estimator/update, tf_static: /tf_static}
     outputs: {submaps: /map/submaps, poses: /map/submap_poses, status: /map/status}
 
   planner:

@@ -13,9 +13,9 @@ components:
   sim:
     type: sim.forest
     owns_clock: true
-    params: {duration_s: 200, forest.seed: 1, camera.width: 320, camera.height: 240, camera.focal_px: 190}
+    params: {duration_s: 200, forest.seed: 1, rig: configs/rigs/forest_stereo.yaml}
     inputs: {command: /control/command}
-    outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status}
+    outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status, tf_static: /tf_static}
 
   depth:
     type: depth.truth
@@ -25,14 +25,13 @@ components:
 
   estimator:
     type: estimator.truth
-    params: {camera.focal_px: 190, camera.width: 320, camera.height: 240}
-    inputs: {truth: /sim/truth, frames: /cam/stereo}
+    inputs: {truth: /sim/truth, frames: /cam/stereo, tf_static: /tf_static}
     outputs: {odometry: /estimator/odometry, update: /estimator/update}
 
   submapper:
     type: submapper.octomap
-    params: {camera.focal_px: 190, pixel_stride: 2, publish_rate_hz: 2}
-    inputs: {depth: /depth, update: /estimator/update}
+    params: {pixel_stride: 2, publish_rate_hz: 2}
+    inputs: {depth: /depth, update: /estimator/update, tf_static: /tf_static}
     outputs: {submaps: /map/submaps, poses: /map/submap_poses}
 
   planner:

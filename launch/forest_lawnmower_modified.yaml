@@ -17,9 +17,9 @@ components:
     process: sim
     owns_clock: true
     params: {duration_s: 400, forest.seed: 1, forest.trees_per_hectare: 378, seed: 1,
-             camera.width: 320, camera.height: 240, camera.focal_px: 190, export_dir: results/latest}
+             rig: configs/rigs/forest_stereo.yaml, export_dir: results/latest}
     inputs: {command: /control/command}
-    outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status}
+    outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status, tf_static: /tf_static}
 
   mission:
     type: mission.lawnmower_modified

@@ -17,17 +17,17 @@ components:
     process: sim
     owns_clock: true
     params: {duration_s: 400, forest.seed: 1, forest.trees_per_hectare: 378, seed: 1,
-             camera.width: 320, camera.height: 240, camera.focal_px: 190, export_dir: results/latest}
+             rig: configs/rigs/forest_stereo.yaml, export_dir: results/latest}
     inputs: {command: /control/command}
-    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, depth: /sim/depth, status: /sim/status}
+    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, depth: /sim/depth, status: /sim/status, tf_static: /tf_static}
 
   estimator:
-    type: estimator.vislam     # T_SC: the simulator's camera (the default); intrinsics from the frames
+    type: estimator.vislam     # intrinsics from the frames, camera 1's mount from /tf_static
     process: autonomy
     # The simulator's start (W is the simulator's world at take-off); in lockstep the
     # optimisation runs its iterations without a wall-clock budget, so runs repeat.
     params: {initial_position: [0, 0, 1.5], optimisation.max_time_s: 0}
-    inputs: {stereo: /cam/stereo, imu: /imu}
+    inputs: {stereo: /cam/stereo, imu: /imu, tf_static: /tf_static}
     outputs: {odometry: /estimator/odometry, update: /estimator/update}
 
   mission:

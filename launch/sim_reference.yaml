@@ -13,9 +13,9 @@ components:
   sim:
     type: sim.forest
     owns_clock: true
-    params: {duration_s: 5.0, forest.seed: 1}
+    params: {duration_s: 5.0, forest.seed: 1, rig: configs/rigs/forest_stereo.yaml}
     inputs: {command: /control/command}
-    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, depth: /sim/depth, status: /sim/status,
+    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, depth: /sim/depth, status: /sim/status, tf_static: /tf_static,
               clock: /clock, trees: /sim/trees}
 
   depth:
@@ -27,5 +27,5 @@ components:
   estimator:
     type: estimator.drift
     params: {drift_fraction: 0.01}
-    inputs: {truth: /sim/truth}
+    inputs: {truth: /sim/truth, frames: /cam/stereo, tf_static: /tf_static}
     outputs: {odometry: /estimator/odometry, update: /estimator/update}

@@ -17,7 +17,7 @@ endfunction()
 
 add_library(canopy_test_support STATIC test_support.cpp)
 target_include_directories(canopy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(canopy_test_support PUBLIC canopy::framework yaml-cpp GTest::gtest)
+target_link_libraries(canopy_test_support PUBLIC canopy_framework_internals yaml-cpp GTest::gtest)
 target_compile_definitions(canopy_test_support PUBLIC
   CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   CANOPY_BINARY="$<TARGET_FILE:canopy>"
@@ -59,7 +59,9 @@ canopy_add_test(example_unit_tests unit SOURCES
 
 canopy_add_test(msgs_unit_tests unit SOURCES
   msgs/cdr_check_test.cpp
+  msgs/depth_frame_test.cpp
   msgs/helpers_test.cpp
+  msgs/transforms_test.cpp
   msgs/type_support_test.cpp
   LINK canopy::msgs yaml-cpp)
 
@@ -68,6 +70,8 @@ add_dependencies(interop_tests canopy cyclone_peer)
 target_compile_definitions(interop_tests PRIVATE
   CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>"
   CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/interop/cyclonedds_localhost.xml")
+
+canopy_add_test(rig_unit_tests unit SOURCES rig/rig_file_test.cpp LINK canopy_rig)
 
 # The ROS 2 package's .msg files must match the IDL they are generated from.
 file(GLOB canopy_msgs_idl ${CMAKE_SOURCE_DIR}/idl/canopy_msgs/msg/*.idl)
@@ -83,8 +87,10 @@ add_test(NAME NoFamilyIncludesAnother
 set_tests_properties(NoFamilyIncludesAnother PROPERTIES LABELS unit)
 
 canopy_add_test(sim_unit_tests unit SOURCES
+  sim/failsafe_test.cpp
   sim/forest_test.cpp
   sim/quadrotor_test.cpp
+  sim/simulator_test.cpp
   sim/world_test.cpp
   LINK canopy_sim_core)
 
@@ -97,7 +103,7 @@ canopy_add_test(sim_integration_tests integration SOURCES sim/forest_sim_compone
 add_dependencies(sim_integration_tests canopy canopy_sim canopy_test_components)
 
 canopy_add_test(estimator_unit_tests unit SOURCES estimator/reference_estimator_test.cpp
-  LINK canopy_estimator_reference_core)
+  LINK canopy_estimator_reference_core canopy_rig)
 canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/so3_test.cpp
   estimator/imu_preintegration_test.cpp

@@ -47,6 +47,24 @@ std::string read_file(const std::string& path) {
   return content.str();
 }
 
+std::string forest_rig_file() { return CANOPY_FOREST_RIG; }
+
+std::string write_rig(const TempDir& dir, const CameraChange& camera, const std::string& name) {
+  std::string rig = read_file(forest_rig_file());
+  const auto set = [&rig](const std::string& key, const std::string& value) {
+    const auto at = rig.find(key + ":");
+    if (at == std::string::npos) throw std::runtime_error("the forest rig file has no " + key);
+    const auto begin = at + key.size() + 1, end = rig.find_first_of("#\n", begin);
+    rig.replace(begin, end - begin, " " + value + "  ");
+  };
+  set("width", std::to_string(camera.width));
+  set("height", std::to_string(camera.height));
+  set("focal_px", std::to_string(camera.focal_px));
+  set("baseline_m", std::to_string(camera.baseline_m));
+  set("rpy_deg", "[0, " + std::to_string(camera.pitch_down_deg) + ", 0]");
+  return dir.write(name, rig);
+}
+
 const detail::ComponentRegistry& test_registry() {
   static const detail::ComponentRegistry registry = [] {
     detail::ComponentRegistry r;

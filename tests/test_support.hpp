@@ -10,6 +10,10 @@
 #include "graph_builder.hpp"
 #include "registry.hpp"
 
+// Rig files as string literals, to splice into raw-string graphs: R"(rig: )" CANOPY_SMALL_RIG R"(".
+#define CANOPY_FOREST_RIG CANOPY_SOURCE_DIR "/configs/rigs/forest_stereo.yaml"
+#define CANOPY_SMALL_RIG CANOPY_SOURCE_DIR "/tests/graphs/rigs/small_stereo.yaml"  // 160×120, f = 95 px
+
 namespace canopy::test {
 
 // A fresh folder under the system temp dir, removed when the object dies.
@@ -58,5 +62,16 @@ ProcessResult run_program(const std::string& binary, const std::vector<std::stri
 int isolate_dds_domain();
 
 std::string read_file(const std::string& path);
+
+// The simulated vehicle's rig file, configs/rigs/forest_stereo.yaml (CANOPY_FOREST_RIG).
+std::string forest_rig_file();
+// A copy of it in `dir` with another camera (the IMU and body unchanged); returns its path.
+struct CameraChange {
+  int width = 320, height = 240;
+  double focal_px = 190;
+  double pitch_down_deg = 0;
+  double baseline_m = 0.095;
+};
+std::string write_rig(const TempDir& dir, const CameraChange& camera, const std::string& name = "rig.yaml");
 
 }  // namespace canopy::test

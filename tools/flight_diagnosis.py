@@ -33,6 +33,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # graphs' relative paths start here
 from report import read_tum  # noqa: E402  (rows of t, x, y, z)
 
 AFTER_CORRECTION_S = 10.0
@@ -83,6 +84,20 @@ def parameter(run_dir, type_name, name, default):
     return default
 
 
+def body_radius(run_dir):
+    """The simulated body's collision radius: body.radius_m of the run's rig file."""
+    rig = parameter(run_dir, "sim.forest", "rig", "")
+    path = rig if os.path.isabs(rig) else os.path.join(ROOT, rig)
+    try:
+        text = open(path).read()
+    except OSError as e:
+        sys.exit(f"flight_diagnosis: cannot read the run's rig file '{rig}': {e}")
+    body = re.search(r"^body:\s*\n(?:\s+.*\n)*?\s+radius_m:\s*([0-9.eE+-]+)", text, re.MULTILINE)
+    if not body:
+        sys.exit(f"flight_diagnosis: the rig file '{path}' has no body.radius_m")
+    return float(body.group(1))
+
+
 def distance(a, b):
     return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
 
@@ -120,7 +135,7 @@ def diagnose(run_dir):
     cause, detail = None, ""
     contacts = [(t, text) for t, _, who, text in events if who == "sim" and text.startswith("contact with")]
     if not completed and contacts:
-        collision_radius = parameter(run_dir, "sim.forest", "collision_radius_m", 0.25)
+        collision_radius = body_radius(run_dir)
         robot_radius = parameter(run_dir, "planner.ompl", "robot_radius_m", 0.35)
         t_c, text = contacts[0]
         point = tuple(float(v) for v in re.search(r"at \(([^)]*)\)", text).group(1).split())

@@ -145,8 +145,7 @@ def metrics_of(run, with_mesh):
                 "frames_integrated": flight["map"]["frames_integrated"]}
     mesh_path = os.path.join(run, "map.ply")
     if with_mesh and os.path.exists(mesh_path):
-        depth_range = next((i["params"].get("max_range_m") for i in stats.get("instances", [])
-                            if i["type"].startswith("submapper.")), 6.5)
+        depth_range = mapped_range(stats.get("instances", []))
         region = region_of(read_tum(truth), depth_range)
         q = canopy_eval(["mesh", "--ref", os.path.join(run, "world.ply"), "--rec", mesh_path,
                          "--region", ",".join(f"{v:.2f}" for v in region)])
@@ -155,6 +154,17 @@ def metrics_of(run, with_mesh):
         if "error" in q:
             m["map"]["error"] = q["error"]
     return m
+
+
+def mapped_range(instances):
+    """How far the map reaches: the nearer of the depth stage's range (max_depth_m) and the
+    submapper's own cap (max_range_m); 0 means no limit at that stage."""
+    limits = [i["params"].get("max_depth_m", 0) for i in instances if i["type"].startswith("depth.")]
+    limits += [i["params"].get("max_range_m", 0) for i in instances if i["type"].startswith("submapper.")]
+    limits = [v for v in limits if v and v > 0]
+    if not limits:
+        raise SystemExit("report.py: neither the depth stage nor the submapper gives the map's range")
+    return min(limits)
 
 
 def line_plot(plt, path, xs, ys, xlabel, ylabel, title, color):

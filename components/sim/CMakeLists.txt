@@ -2,6 +2,7 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_library(canopy_sim_core STATIC
+  src/failsafe.cpp
   src/forest.cpp
   src/imu.cpp
   src/quadrotor.cpp

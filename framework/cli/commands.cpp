@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "cli_common.hpp"
-#include "dds/dds_transport_bench.hpp"
+#include "dds_transport_bench.hpp"
 #include "graph_builder.hpp"
 #include "host.hpp"
 #include "signals.hpp"

@@ -19,7 +19,7 @@ void describe_type(const detail::RegisteredType& type) {
                                                          /*owns_clock=*/false));
   auto instance = entry.create();
   instance->configure(context);
-  const auto& declared = context.state();
+  const auto& declared = detail::state_of(context);
   std::cout << "  inputs:\n";
   if (declared.inputs.empty()) std::cout << "    (none)\n";
   for (const auto& in : declared.inputs) {

@@ -21,7 +21,7 @@ void ComponentRuntime::create_instance() {
   instance_ = type_.entry.create();
   if (!instance_) throw std::runtime_error("factory of type " + spec_.type + " returned null");
   instance_->configure(*context_);
-  context_->state().finish_configure(spec_.where);
+  state_of(*context_).finish_configure(spec_.where);
 }
 
 void ComponentRuntime::configure() {
@@ -29,8 +29,8 @@ void ComponentRuntime::configure() {
     create_instance();
   } catch (const std::exception& e) {
     if (!context_) throw;
-    context_->state().diagnostics.error(spec_.where, "instance '" + spec_.name + "' (type " + spec_.type +
-                                                         ") failed to configure: " + e.what());
+    state_of(*context_).diagnostics.error(spec_.where, "instance '" + spec_.name + "' (type " + spec_.type +
+                                                           ") failed to configure: " + e.what());
   }
 }
 
@@ -42,7 +42,7 @@ void ComponentRuntime::bind_input(const std::string& port, Topic& topic, std::si
   });
   topic.attach(queue.get());
   inputs_.push_back({port, std::move(queue)});
-  context_->state().bound_inputs.push_back(port);
+  state_of(*context_).bound_inputs[port] = topic.name();
 }
 
 void ComponentRuntime::bind_output(const std::string& port, Topic& topic) {
@@ -51,7 +51,7 @@ void ComponentRuntime::bind_output(const std::string& port, Topic& topic) {
 }
 
 void ComponentRuntime::rebind_outputs() {
-  for (auto& output : context_->state().outputs) {
+  for (auto& output : state_of(*context_).outputs) {
     for (const auto& [port, topic] : outputs_) {
       if (port == output.port) output.binding->bind(topic);
     }
@@ -60,7 +60,7 @@ void ComponentRuntime::rebind_outputs() {
 
 void ComponentRuntime::attach(ExecutorHooks* hooks) {
   hooks_ = hooks;
-  context_->state().services = this;
+  state_of(*context_).services = this;
 }
 
 bool ComponentRuntime::start() {
@@ -104,7 +104,7 @@ void ComponentRuntime::post_timer(std::size_t timer_index, std::uint64_t generat
   post("timer '" + name + "'", [this, timer_index, generation, pending = std::move(pending)] {
     if (pending) pending->store(false);
     if (generation != generation_) return;  // declared by an instance since restarted
-    context_->state().timers.at(timer_index).callback();
+    state_of(*context_).timers.at(timer_index).callback();
   });
 }
 
@@ -143,7 +143,7 @@ bool ComponentRuntime::run_one() {
   if (!best_input->queue->pop(envelope)) return false;
   best_input->queue->record_latency(
       std::chrono::duration<double, std::micro>(WallClock::now() - envelope.published_wall).count());
-  const auto& declared_inputs = context_->state().inputs;
+  const auto& declared_inputs = state_of(*context_).inputs;
   const auto it = std::find_if(declared_inputs.begin(), declared_inputs.end(),
                                [&](const InputDeclaration& d) { return d.port == best_input->port; });
   if (it == declared_inputs.end()) return true;  // a restarted instance no longer declares it
@@ -170,7 +170,7 @@ void ComponentRuntime::wake_waiter() {
 Time ComponentRuntime::step_clock(Time now) {
   Time next = now + last_clock_step_;
   run_guarded("clock step", std::nullopt, [&] {
-    const Time wanted = context_->state().clock_step(now);
+    const Time wanted = state_of(*context_).clock_step(now);
     if (wanted <= now) {
       throw std::runtime_error("clock step returned " + to_string(wanted) +
                                ", which is not after the current time " + to_string(now));
@@ -212,7 +212,7 @@ bool ComponentRuntime::run_guarded(const std::string& where, const std::optional
   std::string message = "instance '" + spec_.name + "' (type " + spec_.type + ") threw in " + where;
   if (envelope) {
     message += " on the message published at " + to_string(envelope->published_at);
-    const auto& inputs = context_->state().inputs;
+    const auto& inputs = state_of(*context_).inputs;
     for (const auto& input : inputs) {
       if (input.stamp == nullptr || where != "input '" + input.port + "'") continue;
       if (const auto stamp = input.stamp(envelope->message.get())) {
@@ -253,8 +253,8 @@ void ComponentRuntime::restart() {
   try {
     create_instance();
     rebind_outputs();
-    for (const auto& input : inputs_) context_->state().bound_inputs.push_back(input.port);
-    context_->state().services = this;
+    for (const auto& input : inputs_) state_of(*context_).bound_inputs[input.port] = input.queue->topic();
+    state_of(*context_).services = this;
     hooks_->restarted(*this);
     instance_->start();
   } catch (const std::exception& e) {

@@ -51,8 +51,8 @@ class ComponentRuntime : private ContextServices {
 
   // Creates and configures the instance; problems land in diagnostics().
   void configure();
-  const ContextState& declared() const { return context_->state(); }
-  const Diagnostics& diagnostics() const { return context_->state().diagnostics; }
+  const ContextState& declared() const { return state_of(*context_); }
+  const Diagnostics& diagnostics() const { return state_of(*context_).diagnostics; }
   const ComponentSpec& spec() const { return spec_; }
 
   // Wiring, after configure (the graph builder has checked names and types).

@@ -150,11 +150,15 @@ void Context::timer(std::string_view name, Duration period, std::function<void()
   s.timers.push_back({std::string(name), period, std::move(callback)});
 }
 
+detail::ContextState& detail::state_of(Context& context) { return *context.state_; }
+
 bool Context::owns_clock() const { return state_->owns_clock; }
 
-bool Context::input_bound(std::string_view port) const {
-  const auto& bound = state_->bound_inputs;
-  return std::find(bound.begin(), bound.end(), port) != bound.end();
+bool Context::input_bound(std::string_view port) const { return state_->bound_inputs.contains(port); }
+
+std::string Context::input_topic(std::string_view port) const {
+  const auto it = state_->bound_inputs.find(port);
+  return it == state_->bound_inputs.end() ? std::string() : it->second;
 }
 
 void Context::drive_clock(std::function<Time(Time)> step) {

@@ -102,7 +102,8 @@ class ContextState : public LogSink {
   std::vector<OutputDeclaration> outputs;
   std::vector<TimerDeclaration> timers;
   std::function<Time(Time)> clock_step;
-  std::vector<std::string> bound_inputs;  // filled when the graph is wired
+  std::map<std::string, std::string, std::less<>>
+      bound_inputs;  // port → topic, filled when the graph is wired
   Diagnostics diagnostics;
   ContextServices* services = nullptr;
   Logger logger{this};

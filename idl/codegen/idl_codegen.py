@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Build-time code generation from Canopy's IDL files (a small IDL subset: modules,
-@final structs, primitive/string/sequence/array/struct fields, #include).
+@final structs, primitive/string/sequence/array/struct fields, #include, and ROS 2's
+`module Type_Constants { const uint8 NAME = 1; };` beside the struct).
 
   idl_codegen.py cpp OUT_DIR IDL_ROOT FILE...     traits headers + introspection registry
   idl_codegen.py cyclone OUT_DIR IDL_ROOT FILE... the same types as ROS 2's DDS names
@@ -29,8 +30,9 @@ class Field:
 
 
 class Struct:
-    def __init__(self, package, name, fields, includes, path):
+    def __init__(self, package, name, fields, includes, path, constants=()):
         self.package, self.name, self.fields, self.includes, self.path = package, name, fields, includes, path
+        self.constants = list(constants)  # (type, name, value)
 
     @property
     def cpp(self):
@@ -46,11 +48,25 @@ def parse(path):
     includes = re.findall(r'#include\s+"([^"]+)"', text)
     body = re.sub(r"//[^\n]*", "", text)
     body = re.sub(r"#[^\n]*", "", body)
-    modules = re.findall(r"module\s+(\w+)", body)
     match = re.search(r"struct\s+(\w+)\s*\{(.*?)\};", body, re.S)
+    name = match.group(1).lstrip("_") if match else ""
+    constants = []
+    block = re.search(r"module\s+(\w+)_Constants\s*\{(.*?)\};", body, re.S)
+    if block:
+        if block.group(1) != name:
+            sys.exit(f"{path}: module {block.group(1)}_Constants does not belong to struct {name}")
+        for decl in block.group(2).split(";"):
+            decl = " ".join(decl.split())
+            if not decl:
+                continue
+            m = re.fullmatch(r"const\s+(\w+)\s+(\w+)\s*=\s*(-?\w+)", decl)
+            if not m or m.group(1) not in PRIMITIVES or m.group(1) == "string":
+                sys.exit(f"{path}: cannot parse constant '{decl}' (expected `const <primitive> NAME = value`)")
+            constants.append((m.group(1), m.group(2), m.group(3)))
+        body = body[:block.start()] + body[block.end():]
+    modules = re.findall(r"module\s+(\w+)", body)
     if not match or len(modules) != 2 or modules[1] != "msg":
         sys.exit(f"{path}: expected `module pkg {{ module msg {{ struct T {{...}}; }}; }};`")
-    name = match.group(1).lstrip("_")
     fields = []
     for line_no, decl in enumerate(match.group(2).split(";")):
         decl = " ".join(decl.split())
@@ -72,7 +88,7 @@ def parse(path):
     for f in fields:
         if f.base not in PRIMITIVES and not re.fullmatch(r"\w+::msg::\w+", f.base):
             sys.exit(f"{path}: field '{f.name}' has unsupported type '{f.base}'")
-    return Struct(modules[0], name, fields, includes, path)
+    return Struct(modules[0], name, fields, includes, path, constants)
 
 
 def write_if_changed(path, text):
@@ -150,7 +166,8 @@ MSG_TYPES = {"boolean": "bool", "octet": "byte", "char": "char", "float": "float
 def msg_file(s):
     comments = {}
     for line in open(s.path):
-        m = re.match(r"\s*[^/]*?\b(\w+)\s*(\[\d+\])?\s*;\s*//\s*(.*)", line)
+        m = (re.match(r"\s*const\s+\w+\s+(\w+)\s*=\s*[^;]+()\s*;\s*//\s*(.*)", line)
+             or re.match(r"\s*[^/]*?\b(\w+)\s*(\[\d+\])?\s*;\s*//\s*(.*)", line))
         if m:
             comments[m.group(1)] = m.group(3).strip()
     head = [l[3:].rstrip() for l in open(s.path) if l.startswith("// ")][:1]
@@ -164,6 +181,11 @@ def msg_file(s):
         suffix = "[]" if f.kind == "sequence" else (f"[{f.size}]" if f.kind == "array" else "")
         comment = f"  # {comments[f.name]}" if f.name in comments else ""
         out.append(f"{base}{suffix} {f.name}{comment}")
+    if s.constants:
+        out.append("")
+    for kind, name, value in s.constants:
+        comment = f"  # {comments[name]}" if name in comments else ""
+        out.append(f"{MSG_TYPES.get(kind, kind)} {name}={value}{comment}")
     return "\n".join(out) + "\n"
 
 

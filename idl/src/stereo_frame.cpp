@@ -43,14 +43,20 @@ sensor_msgs::msg::CameraInfo camera_info(const RectifiedPinhole& c, double tx, T
 
 }  // namespace
 
+sensor_msgs::msg::CameraInfo rectified_camera_info(const RectifiedPinhole& camera, int camera_number,
+                                                   Time stamp) {
+  return camera_number == 1 ? camera_info(camera, 0.0, stamp, "C1")
+                            : camera_info(camera, -camera.fx * camera.baseline_m, stamp, "C2");
+}
+
 canopy_msgs::msg::StereoFrame stereo_frame(std::vector<std::uint8_t> left, std::vector<std::uint8_t> right,
                                            const RectifiedPinhole& camera, Time stamp) {
   canopy_msgs::msg::StereoFrame frame;
   frame.header(header(stamp, "C1"));
   frame.left(mono8(std::move(left), camera, stamp, "C1"));
   frame.right(mono8(std::move(right), camera, stamp, "C2"));
-  frame.left_info(camera_info(camera, 0.0, stamp, "C1"));
-  frame.right_info(camera_info(camera, -camera.fx * camera.baseline_m, stamp, "C2"));
+  frame.left_info(rectified_camera_info(camera, 1, stamp));
+  frame.right_info(rectified_camera_info(camera, 2, stamp));
   return frame;
 }
 

@@ -77,9 +77,10 @@ Mission fly(int seed, int goals, const std::string& dir) {
                        << "}, inputs: {in: /sim/truth}}\n";
   const std::string command =
       std::string(CANOPY_BINARY) + " run " + graph + " --plugin-path " CANOPY_TEST_PLUGIN_DIR +
-      " --set sim.duration_s=" + std::to_string(120 * goals) +
-      " --set sim.forest.seed=" + std::to_string(seed) + " --set planner.seed=" + std::to_string(seed) +
-      " --set 'mission.waypoints=" + waypoints(seed, goals) + "' 2>&1";
+      " --set sim.rig=" CANOPY_SOURCE_DIR "/configs/rigs/forest_stereo.yaml --set sim.duration_s=" +
+      std::to_string(120 * goals) + " --set sim.forest.seed=" + std::to_string(seed) +
+      " --set planner.seed=" + std::to_string(seed) + " --set 'mission.waypoints=" + waypoints(seed, goals) +
+      "' 2>&1";
   const auto began = std::chrono::steady_clock::now();
   std::string output;
   if (FILE* pipe = popen(command.c_str(), "r")) {

@@ -23,6 +23,7 @@
 
 #include "canopy/msgs/all.hpp"
 #include "canopy/msgs/canopy_msgs/AttitudeThrust.hpp"
+#include "canopy/msgs/canopy_msgs/DepthFrame.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
 #include "canopy/msgs/canopy_msgs/Trajectory.hpp"
 #include "canopy/msgs/eigen.hpp"
@@ -159,6 +160,23 @@ class ImageSink final : public Component {
     ctx_ = &ctx;
     ctx.subscribe<sensor_msgs::msg::Image>("in", [this](const sensor_msgs::msg::Image& image) {
       ctx_->log().info("image ", ++count_, ": ", image.width(), "x", image.height(), " ", image.encoding());
+    });
+  }
+
+ private:
+  Context* ctx_ = nullptr;
+  int count_ = 0;
+};
+
+// Logs each depth frame with the camera and range it carries.
+class DepthSink final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ctx.subscribe<canopy_msgs::msg::DepthFrame>("in", [this](const canopy_msgs::msg::DepthFrame& frame) {
+      ctx_->log().info("depth ", ++count_, ": ", frame.depth().width(), "x", frame.depth().height(), " ",
+                       frame.depth().encoding(), ", f ", frame.info().k()[0], " px, range ",
+                       frame.max_range_m(), " m");
     });
   }
 
@@ -358,6 +376,7 @@ CANOPY_REGISTER_COMPONENT(canopy::testing::SlowStop, "test.slow_stop", "stop() t
 CANOPY_REGISTER_COMPONENT(canopy::testing::TextSink, "test.text_sink", "Subscribes to std::string");
 CANOPY_REGISTER_COMPONENT(canopy::testing::Stopper, "test.stopper", "Ends the run after N messages");
 CANOPY_REGISTER_COMPONENT(canopy::testing::ImageSink, "test.image_sink", "Logs the images it receives");
+CANOPY_REGISTER_COMPONENT(canopy::testing::DepthSink, "test.depth_sink", "Logs the depth frames it receives");
 CANOPY_REGISTER_COMPONENT(canopy::testing::BooleanTypesSink, "test.boolean_types_sink",
                           "Counts messages of the catalog types with boolean fields");
 CANOPY_REGISTER_COMPONENT(canopy::testing::KillSelf, "test.kill_self",

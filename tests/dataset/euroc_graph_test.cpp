@@ -44,17 +44,18 @@ TEST(EurocGraph, PlaysInRealTimeOnTheWallClock) {
     GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
   test::TempDir dir;
   const std::string mav0 = (kSlice / "mav0").string();
-  const std::string graph = dir.write(
-      "realtime.yaml",
-      "graph: euroc_realtime\nclock: system\nexecutor: threaded\ncomponents:\n"
-      "  dataset:\n    type: dataset.euroc\n    params: {path: " +
-          mav0 +
-          "}\n"
-          "    outputs: {stereo: /cam/stereo, imu: /imu}\n"
-          "  estimator:\n    type: estimator.vislam\n    params: {calibration.euroc: " +
-          mav0 +
-          "}\n"
-          "    inputs: {stereo: /cam/stereo, imu: /imu}\n    outputs: {odometry: /estimator/odometry}\n");
+  const std::string graph =
+      dir.write("realtime.yaml",
+                "graph: euroc_realtime\nclock: system\nexecutor: threaded\ncomponents:\n"
+                "  dataset:\n    type: dataset.euroc\n    params: {path: " +
+                    mav0 +
+                    "}\n"
+                    "    outputs: {stereo: /cam/stereo, imu: /imu, tf_static: /tf_static}\n"
+                    "  estimator:\n    type: estimator.vislam\n    params: {calibration.euroc: " +
+                    mav0 +
+                    "}\n"
+                    "    inputs: {stereo: /cam/stereo, imu: /imu, tf_static: /tf_static}\n"
+                    "    outputs: {odometry: /estimator/odometry}\n");
   const auto start = std::chrono::steady_clock::now();
   const auto run = test::run_canopy({"run", graph});
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

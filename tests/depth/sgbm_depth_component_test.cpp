@@ -19,22 +19,20 @@ components:
   sim:
     type: sim.forest
     owns_clock: true
-    params: {duration_s: 1, camera.width: 320, camera.height: 240, camera.focal_px: 190}
+    params: {duration_s: 1, rig: )" CANOPY_FOREST_RIG R"(}
     inputs: {command: /control/command}
-    outputs: {stereo: /cam/stereo, truth: /sim/truth}
+    outputs: {stereo: /cam/stereo, truth: /sim/truth, tf_static: /tf_static}
   depth: {type: depth.sgbm, params: {)" +
          depth_params + R"(}, inputs: {stereo: /cam/stereo}, outputs: {depth: /depth}}
   estimator:
     type: estimator.truth
-    params: {camera.focal_px: 190, camera.width: 320, camera.height: 240}
-    inputs: {truth: /sim/truth, frames: /cam/stereo}
+    inputs: {truth: /sim/truth, frames: /cam/stereo, tf_static: /tf_static}
     outputs: {update: /estimator/update}
   submapper:
     type: submapper.octomap
-    params: {camera.focal_px: 190}
-    inputs: {depth: /depth, update: /estimator/update}
+    inputs: {depth: /depth, update: /estimator/update, tf_static: /tf_static}
     outputs: {submaps: /map/submaps}
-  sink: {type: test.image_sink, inputs: {in: /depth}}
+  sink: {type: test.depth_sink, inputs: {in: /depth}}
 )";
 }
 
@@ -42,7 +40,7 @@ TEST(SgbmDepth, MapsTheSimulatorsStereoFrames) {
   test::TempDir dir;
   const auto r = test::run_canopy({"run", dir.write("sgbm.yaml", graph("num_disparities: 64"))});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("image 15: 320x240 32FC1"));
+  EXPECT_THAT(r.err, HasSubstr("depth 15: 320x240 32FC1, f 190 px, range 6.5 m"));
   // Every depth frame found the estimator state of its stamp.
   EXPECT_THAT(r.err,
               ContainsRegex("submapper: [1-9][0-9]* submaps, [0-9]+ bytes; 15 frames integrated, 0 dropped"));

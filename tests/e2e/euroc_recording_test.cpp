@@ -26,10 +26,11 @@ std::string recording_graph(const fs::path& out) {
          "  sim:\n"
          "    type: sim.forest\n"
          "    owns_clock: true\n"
-         "    params: {duration_s: 60, forest.seed: 1, seed: 1, camera.width: 320, camera.height: 240,\n"
-         "             camera.focal_px: 190}\n"
+         "    params: {duration_s: 60, forest.seed: 1, seed: 1, rig: " CANOPY_FOREST_RIG
+         "}\n"
          "    inputs: {command: /control/command}\n"
-         "    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, status: /sim/status}\n"
+         "    outputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, status: /sim/status, tf_static: "
+         "/tf_static}\n"
          "  mission:\n"
          "    type: mission.lawnmower\n"
          "    params: {length_m: 12, width_m: 0, altitude_m: 1.5, goal_timeout_s: 50}\n"
@@ -40,7 +41,7 @@ std::string recording_graph(const fs::path& out) {
          "    params: {directory: " +
          (out / "recording").string() +
          "}\n"
-         "    inputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth}\n";
+         "    inputs: {stereo: /cam/stereo, imu: /imu, truth: /sim/truth, tf_static: /tf_static}\n";
 }
 
 TEST(EurocRecording, AFlightReplaysIntoTheEstimator) {

@@ -81,5 +81,25 @@ TEST(ForestMission, FliesAndWritesTheResultsFolderTheSameWayTwice) {
   EXPECT_EQ(without_wall_clock_fields(metrics), without_wall_clock_fields(read(b / "metrics.json")));
 }
 
+// The default mission with another camera and nothing else changed: a rig file with 4×
+// the pixels, twice the focal length, a shorter baseline, pitched 10° down. The depth,
+// the map and the estimator take the camera from the messages (their log lines say what
+// they received), and the flight still completes without a collision.
+TEST(ForestMission, FliesWithAnotherRigFile) {
+  test::TempDir dir;
+  const std::string rig = test::write_rig(
+      dir, {.width = 640, .height = 480, .focal_px = 380, .pitch_down_deg = 10, .baseline_m = 0.08});
+  const auto r = fly(dir.path() / "run", {"--set", "sim.rig=" + rig});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string log = read(dir.path() / "run" / "run.log");
+  EXPECT_THAT(log, HasSubstr("submapper: integrating the depth of C1: 640×480, f 380 px, up to 6.5 m, "
+                             "optical axis in S (0.985, 0, -0.174)"));
+  EXPECT_THAT(log, HasSubstr("estimator: covisibility camera C1: 640×480, f 380 px, optical axis in S "
+                             "(0.985, 0, -0.174)"));
+  const std::string metrics = read(dir.path() / "run" / "metrics.json");
+  EXPECT_THAT(metrics, HasSubstr("\"completed\": true"));
+  EXPECT_THAT(metrics, HasSubstr("\"collisions\": 0,"));
+}
+
 }  // namespace
 }  // namespace canopy

@@ -26,7 +26,8 @@ TEST(ForestTwoProcess, FliesOverDdsInRealTime) {
   std::vector<std::string> args = {"launch", CANOPY_SOURCE_DIR "/launch/forest_two_process.yaml",
                                    "--set",  "recorder.directory=" + out.string(),
                                    "--set",  "sim.export_dir=" + out.string(),
-                                   "--set",  "submapper.export_mesh=''"};
+                                   "--set",  "submapper.export_mesh=''",
+                                   "--set",  "sim.rig=" CANOPY_FOREST_RIG};
   // The 3-goal lawnmower: along a 12 m lane, across to the next, and back along it (the
   // last goal behind the vehicle).
   for (const char* set : {"mission.length_m=12", "mission.width_m=10"}) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include "canopy/rig/rig_file.hpp"
+
 namespace canopy::estimator {
 namespace {
 
@@ -20,9 +22,16 @@ TEST(ReferenceEstimatorOptions, DefaultsAreValid) {
   EXPECT_TRUE(ReferenceEstimatorOptions{}.IsValid(&error)) << error;
 }
 
+// A 640×480 camera with f = 380 px looking forward, 10 cm ahead of S.
+ReferenceEstimatorOptions with_forward_camera() {
+  ReferenceEstimatorOptions options;
+  options.camera = CovisibilityCamera{380, 640, 480, rig::camera_mount({0.10, 0.0475, 0}, {0, 0, 0})};
+  return options;
+}
+
 // estimator.truth: estimates are the truth, keyframes every metre, consecutive keyframes covisible.
 TEST(ReferenceEstimator, TruthKeyframesAndCovisibility) {
-  ReferenceEstimator estimator(ReferenceEstimatorOptions{});
+  ReferenceEstimator estimator(with_forward_camera());
   std::size_t edges = 0;
   for (int i = 0; i <= 100; ++i) {  // 10 m along +x at 0.1 m per frame
     const auto T = pose_at(0.1 * i, 0, 0);
@@ -98,7 +107,7 @@ std::map<std::uint64_t, Eigen::Vector3d> keyframe_errors(const ReferenceEstimato
 // keyframes since are re-estimated, published as changed, and their drift relative to
 // the recognised keyframe (the drift accumulated around the loop) shrinks.
 TEST(ReferenceEstimator, LoopClosesWhereTheCameraSeesTheWayOutAgain) {
-  ReferenceEstimatorOptions options;
+  ReferenceEstimatorOptions options = with_forward_camera();
   options.drift_fraction = 0.02;
   options.yaw_drift_deg_per_m = 0.1;
   ReferenceEstimator estimator(options);
@@ -134,6 +143,26 @@ TEST(ReferenceEstimator, LoopClosesWhereTheCameraSeesTheWayOutAgain) {
   EXPECT_GT(re_estimated, 50u);  // the whole loop, out and back
   EXPECT_LT(after, 0.5 * before) << "mean loop drift of re-estimated keyframes: " << before / re_estimated
                                  << " -> " << after / re_estimated << " m";
+}
+
+// Without a camera nothing can be compared: keyframes, but no covisibility edges; a
+// camera set later (once it has arrived) gives edges from then on; an invalid one is refused.
+TEST(ReferenceEstimator, CovisibilityNeedsTheCamera) {
+  ReferenceEstimator estimator(ReferenceEstimatorOptions{});
+  std::size_t edges = 0;
+  for (int i = 0; i <= 30; ++i) {
+    edges +=
+        estimator.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero()).new_edges.size();
+  }
+  EXPECT_GE(estimator.keyframes().size(), 3u);
+  EXPECT_EQ(edges, 0u);
+  EXPECT_THROW(estimator.set_camera({0, 640, 480, Eigen::Isometry3d::Identity()}), std::invalid_argument);
+  estimator.set_camera(*with_forward_camera().camera);
+  for (int i = 31; i <= 60; ++i) {
+    edges +=
+        estimator.update(i * 66'666'667LL, pose_at(0.1 * i, 0, 0), Eigen::Vector3d::Zero()).new_edges.size();
+  }
+  EXPECT_GE(edges, 2u);
 }
 
 TEST(ReferenceEstimator, SameSeedSameDrift) {

@@ -9,6 +9,7 @@
 #include "context_state.hpp"
 #include "host.hpp"
 #include "plugin_loader.hpp"
+#include "test_support.hpp"
 
 namespace canopy::detail {
 namespace {
@@ -26,7 +27,7 @@ const ComponentRegistry& shipped_components() {
 struct Configured {
   std::unique_ptr<Context> context;
   std::unique_ptr<Component> instance;
-  const ContextState& state() const { return context->state(); }
+  const ContextState& state() const { return state_of(*context); }
 };
 
 // A tiny EuRoC recording (a few IMU samples, no frames) for dataset.euroc.
@@ -46,13 +47,14 @@ std::string tiny_euroc_recording() {
 
 // Types that cannot run without a file the user brings get one made for the suite:
 // depth.onnx a tiny model from tests/depth/make_onnx_model.py (Debian's python3-onnx);
-// the recorders a folder to write to; dataset.euroc a tiny recording.
+// the recorders a folder to write to; dataset.euroc a tiny recording; sim.forest a rig file.
 std::map<std::string, ProvidedParam> required_params(const std::string& type) {
   if (type == "recorder.flight" || type == "recorder.euroc") {
     return {
         {"directory", {YAML::Node(::testing::TempDir() + "/conformance_" + type), {"conformance", 0, 0}}}};
   }
   if (type == "dataset.euroc") return {{"path", {YAML::Node(tiny_euroc_recording()), {"conformance", 0, 0}}}};
+  if (type == "sim.forest") return {{"rig", {YAML::Node(CANOPY_SMALL_RIG), {"conformance", 0, 0}}}};
   if (type != "depth.onnx") return {};
   static const std::string model = [] {
     const std::string path = ::testing::TempDir() + "/conformance_stereo.onnx";
@@ -73,7 +75,7 @@ Configured configure_with_defaults(const RegisteredType& type) {
       "conformance", type.entry.type_name, required_params(type.entry.type_name), false));
   c.instance = type.entry.create();
   c.instance->configure(*c.context);
-  c.context->state().finish_configure({"conformance", 0, 0});
+  state_of(*c.context).finish_configure({"conformance", 0, 0});
   return c;
 }
 

@@ -102,6 +102,15 @@ TEST(DdsSettings, DefaultQosByType) {
   EXPECT_EQ(settings.qos_for("/imu", "sensor_msgs/msg/Imu").reliability, Reliability::best_effort);  // kept
 }
 
+// ROS 2's /tf_static convention: latched, so that a process started later still gets the mounts.
+TEST(DdsSettings, StaticTransformsAreLatched) {
+  const DdsSettings settings;
+  const TopicQos mounts = settings.qos_for("/tf_static", "tf2_msgs/msg/TFMessage");
+  EXPECT_EQ(mounts.durability, Durability::transient_local);
+  EXPECT_EQ(mounts.reliability, Reliability::reliable);
+  EXPECT_EQ(settings.qos_for("/tf", "tf2_msgs/msg/TFMessage").durability, Durability::volatile_);
+}
+
 // A graph type that cannot go over DDS is refused before anything runs.
 TEST(DdsBridge, CrossProcessTopicsNeedCatalogTypes) {
   test::TempDir dir;

@@ -16,7 +16,8 @@ using ::testing::HasSubstr;
 std::string flight(const test::TempDir& dir, const std::string& controller, bool with_odometry) {
   std::ostringstream yaml;
   yaml << "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
-       << "  sim: {type: sim.forest, owns_clock: true, params: {duration_s: 7, forest.trees_per_hectare: 0},"
+       << "  sim: {type: sim.forest, owns_clock: true, params: {duration_s: 7, forest.trees_per_hectare: 0,"
+       << " rig: " CANOPY_SMALL_RIG "},"
        << " inputs: {command: /control/command}, outputs: {truth: /sim/truth}}\n"
        << "  estimator: {type: estimator.truth, inputs: {truth: /sim/truth}, outputs: {odometry: "
           "/estimator/odometry}}\n"

@@ -24,9 +24,9 @@ components:
   sim:
     type: sim.forest
     owns_clock: true
-    params: {duration_s: 90, forest.seed: 3, camera.width: 160, camera.height: 120, camera.focal_px: 95}
+    params: {duration_s: 90, forest.seed: 3, rig: )" CANOPY_SMALL_RIG R"(}
     inputs: {command: /control/command}
-    outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status}
+    outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status, tf_static: /tf_static}
   depth:
     type: depth.truth
     params: {max_depth_m: 6.5, frame_stride: 3}
@@ -34,13 +34,11 @@ components:
     outputs: {depth: /depth}
   estimator:
     type: estimator.truth
-    params: {camera.focal_px: 95, camera.width: 160, camera.height: 120}
-    inputs: {truth: /sim/truth, frames: /cam/stereo}
+    inputs: {truth: /sim/truth, frames: /cam/stereo, tf_static: /tf_static}
     outputs: {odometry: /estimator/odometry, update: /estimator/update}
   submapper:
     type: submapper.octomap
-    params: {camera.focal_px: 95}
-    inputs: {depth: /depth, update: /estimator/update}
+    inputs: {depth: /depth, update: /estimator/update, tf_static: /tf_static}
     outputs: {submaps: /map/submaps, poses: /map/submap_poses}
   planner:
     type: planner.ompl
@@ -83,9 +81,8 @@ TEST(ClosedLoop, FliesThroughALoopClosureWithAnchoring) {
   test::TempDir dir;
   std::string graph = mission_graph(
       "type: mission.out_and_back\n    params: {distance_m: 10, legs: 3, spacing_m: 5}", "iterations: 1500");
-  graph.replace(graph.find("type: estimator.truth"), 21, "type: estimator.drift");
-  graph.replace(graph.find("params: {camera.focal_px: 95, camera.width"), 9,
-                "params: {drift_fraction: 0.03, ");
+  const std::string truth = "type: estimator.truth";
+  graph.replace(graph.find(truth), truth.size(), "type: estimator.drift\n    params: {drift_fraction: 0.03}");
   graph.replace(graph.find("inputs: {odometry: /estimator/odometry, trajectory: /planner/trajectory}"), 72,
                 "inputs: {reference: /control/reference}");
   // The planner checks and continues the trajectory as anchoring moved it.

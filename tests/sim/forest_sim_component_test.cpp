@@ -17,9 +17,8 @@ std::string flight_graph(const test::TempDir& dir, double duration_s) {
   yaml << "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
        << "  sim:\n    type: sim.forest\n    owns_clock: true\n"
        << "    params: {duration_s: " << duration_s
-       << ", forest.size_m: 40, camera.width: 160, camera.height: 120,"
-       << " camera.focal_px: 95, camera.pixel_noise: 2, export_dir: " << (dir.path() / "world").string()
-       << "}\n"
+       << ", forest.size_m: 40, rig: " CANOPY_SMALL_RIG ", camera.pixel_noise: 2, export_dir: "
+       << (dir.path() / "world").string() << "}\n"
        << "    inputs: {command: /control/command}\n"
        << "    outputs: {stereo: /cam/stereo, truth: /sim/truth, status: /sim/status}\n"
        << "  pilot: {type: test.attitude_pattern, outputs: {out: /control/command}}\n"
@@ -71,7 +70,8 @@ TEST(ForestSim, NoConsumersNoRendering) {
 executor: lockstep
 realtime_factor: 0
 components:
-  sim: {type: sim.forest, owns_clock: true, params: {duration_s: 60}, outputs: {stereo: /cam/stereo, imu: /imu}}
+  sim: {type: sim.forest, owns_clock: true, params: {duration_s: 60, rig: )" CANOPY_SMALL_RIG R"(},
+        outputs: {stereo: /cam/stereo, imu: /imu}}
 )");
   const auto r = test::run_canopy({"run", graph});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -91,7 +91,7 @@ components:
     type: sim.forest
     owns_clock: true
     params: {duration_s: 60, stop_on_collision: true, forest.trees_per_hectare: 1500, forest.min_spacing_m: 1.0,
-             forest.clear_radius_m: 0.5}
+             forest.clear_radius_m: 0.5, rig: )" CANOPY_SMALL_RIG R"(}
     inputs: {command: /control/command}
   pilot: {type: test.attitude_pattern, params: {pitch_deg: 15}, outputs: {out: /control/command}}
 )");
@@ -110,12 +110,12 @@ components:
   sim:
     type: sim.forest
     owns_clock: true
-    params: {duration_s: 3, camera.width: 160, camera.height: 120, camera.focal_px: 95}
+    params: {duration_s: 3, rig: )" CANOPY_SMALL_RIG R"(}
     inputs: {command: /control/command}
     outputs: {truth: /sim/truth, depth: /sim/depth}
   pilot: {type: test.attitude_pattern, outputs: {out: /control/command}}
   depth: {type: depth.truth, params: {stddev_per_m2: 0.01, max_depth_m: 6.5}, inputs: {truth: /sim/depth}, outputs: {depth: /depth}}
-  images: {type: test.image_sink, inputs: {in: /depth}}
+  images: {type: test.depth_sink, inputs: {in: /depth}}
   estimator: {type: estimator.drift, inputs: {truth: /sim/truth}, outputs: {odometry: /estimator/odometry, update: /estimator/update}}
   truth: {type: test.truth_log, params: {path: )" + (dir.path() / "estimate.txt").string() +
                                                      R"(}, inputs: {in: /estimator/odometry}}
@@ -125,15 +125,14 @@ components:
   EXPECT_THAT(r.err, ::testing::ContainsRegex("/depth +45 "));  // 15 Hz for 3 s
   EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/update +45 "));
   EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/odometry +301 "));  // the truth rate, t in [0, 3]
-  EXPECT_THAT(r.err, HasSubstr("images: image 45: 160x120 32FC1"));
+  EXPECT_THAT(r.err, HasSubstr("images: depth 45: 160x120 32FC1, f 95 px, range 6.5 m"));
   const std::string estimate = dir.read("estimate.txt");
   EXPECT_EQ(std::count(estimate.begin(), estimate.end(), '\n'), 301);
 }
 
 TEST(ForestSim, ShippedReferenceGraphRuns) {
   const auto r = test::run_canopy({"run", std::string(CANOPY_SOURCE_DIR) + "/launch/sim_reference.yaml",
-                                   "--set", "sim.duration_s=1", "--set", "sim.camera.width=160", "--set",
-                                   "sim.camera.height=120"});
+                                   "--set", "sim.duration_s=1", "--set", "sim.rig=" CANOPY_SMALL_RIG});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("dds out /estimator/odometry"));
 }

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "canopy/rig/forward_stereo.hpp"
+#include "canopy/rig/rig_file.hpp"
 #include "canopy/sim/stereo_camera.hpp"
 #include "canopy/sim/world.hpp"
 
@@ -29,7 +29,7 @@ TEST(SubmapperOptions, DefaultsAreValid) {
 TEST(CameraInSubmap, Composition) {
   const Eigen::Isometry3d T_WK = pose(1, 2, 0.5, 0.7) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX());
   const Eigen::Isometry3d T_WS = pose(-3, 4, 1.5, -1.1) * Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitY());
-  const Eigen::Isometry3d T_SC = rig::forward_stereo_T_SC1();
+  const Eigen::Isometry3d T_SC = rig::camera_mount({0.10, 0.0475, 0.0}, {0, 0, 0});
   const Eigen::Vector3d p_C(0.3, -0.2, 4.0);
   const Eigen::Vector3d p_W = T_WS * (T_SC * p_C);
   EXPECT_LT((camera_in_submap(T_WK, T_WS, T_SC) * p_C - T_WK.inverse() * p_W).norm(), 1e-12);
@@ -115,7 +115,8 @@ TEST(SubmapCollection, PoseUpdatesMoveOnlyTheirSubmap) {
   for (std::uint64_t k = 0; k < 3; ++k) {
     const Eigen::Isometry3d T_WS = pose(10.0 * k, 0, 1.5, 0);
     map.add_keyframe(k, T_WS);
-    map.integrate({40, 30, 30, 30, 19.5, 14.5, depth.data()}, T_WS, rig::forward_stereo_T_SC1());
+    map.integrate({40, 30, 30, 30, 19.5, 14.5, depth.data()}, T_WS,
+                  rig::camera_mount({0.10, 0.0475, 0.0}, {0, 0, 0}));
   }
   ASSERT_EQ(map.size(), 3u);
   EXPECT_TRUE(map.frozen(0));

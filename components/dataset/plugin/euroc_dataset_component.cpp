@@ -6,6 +6,7 @@
 //            imu (sensor_msgs/msg/Imu) in S (imu0)
 //            truth (nav_msgs/msg/Odometry): ground truth, pose of S in the ground truth's
 //            world, twist in S (when there is ground truth, over the sensor data's span)
+//            tf_static (tf2_msgs/msg/TFMessage) once, first: the rectified C1 and C2 in S
 //   Owning the clock (lockstep), it steps from sample to sample; following the graph's
 //   clock, it plays in real time. The run ends after the last sample.
 #include <algorithm>
@@ -19,6 +20,8 @@
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/msgs/stereo_frame.hpp"
+#include "canopy/msgs/tf2_msgs/TFMessage.hpp"
+#include "canopy/msgs/transforms.hpp"
 
 namespace canopy::dataset {
 
@@ -36,6 +39,7 @@ class EurocDatasetComponent final : public Component {
     stereo_ = ctx.publisher<canopy_msgs::msg::StereoFrame>("stereo", "rectified mono8 pair");
     imu_ = ctx.publisher<sensor_msgs::msg::Imu>("imu", "IMU samples in S");
     truth_ = ctx.publisher<nav_msgs::msg::Odometry>("truth", "ground truth (when the dataset has it)");
+    tf_static_ = ctx.publisher<tf2_msgs::msg::TFMessage>("tf_static", "the rectified cameras' mounts in S");
     if (ctx.owns_clock()) {
       ctx.drive_clock([this](Time now) { return step(now); });
     } else {
@@ -102,6 +106,13 @@ class EurocDatasetComponent final : public Component {
 
   // Everything up to graph time t, in time order; IMU before a frame of the same time.
   void publish_until(std::int64_t t) {
+    if (!mounts_sent_) {
+      const auto& r = rectifier_->rectified();
+      tf_static_.publish(msgs::tf_message(
+          {{"S", "C1", r.T_SC1}, {"S", "C2", r.T_SC1 * Eigen::Translation3d(r.baseline_m, 0, 0)}},
+          Time{stamp_offset_ns_}));
+      mounts_sent_ = true;
+    }
     for (;;) {
       const std::int64_t imu = next_imu_ < sequence_.imu.size()
                                    ? sequence_.imu[next_imu_].stamp_ns - origin_ns_
@@ -175,6 +186,8 @@ class EurocDatasetComponent final : public Component {
   Publisher<canopy_msgs::msg::StereoFrame> stereo_;
   Publisher<sensor_msgs::msg::Imu> imu_;
   Publisher<nav_msgs::msg::Odometry> truth_;
+  Publisher<tf2_msgs::msg::TFMessage> tf_static_;
+  bool mounts_sent_ = false;
 };
 
 }  // namespace canopy::dataset

@@ -3,10 +3,12 @@
 //   inputs:  stereo (canopy_msgs/msg/StereoFrame, rectified mono8; intrinsics and baseline
 //            from its CameraInfo), imu (sensor_msgs/msg/Imu), truth (nav_msgs/msg/Odometry,
 //            optional: pose of S in W, twist in S)
-//   The frames carry no extrinsics: camera.T_SC (the simulator's by default) and the
-//   IMU's noise (imu.*, the simulator's defaults) go into the sensor.yaml files.
+//            tf_static (tf2_msgs/msg/TFMessage): camera 1's mount in S (recording starts with it)
+//   The camera's mount, its rate and the IMU's noise (imu.*, the simulator's rig by
+//   default) go into the sensor.yaml files.
 #include <deque>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "canopy/component.hpp"
@@ -18,8 +20,8 @@
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/msgs/stereo_frame.hpp"
-#include "canopy/rig/forward_stereo.hpp"
-#include "canopy/rig/rigid_transform.hpp"
+#include "canopy/msgs/tf2_msgs/TFMessage.hpp"
+#include "canopy/msgs/transforms.hpp"
 
 namespace canopy::dataset {
 
@@ -30,9 +32,9 @@ class EurocRecorderComponent final : public Component {
     directory_ = ctx.param("directory", "", "folder to write mav0/ into (created when missing); required");
     if (directory_.empty())
       throw std::invalid_argument("parameter directory is required: where to write mav0/");
-    const auto T_SC = ctx.param("camera.T_SC", std::vector<double>{},
-                                "camera 1 in S, 4×4 row by row ([] = the simulator's camera)");
-    T_SC_ = T_SC.empty() ? rig::forward_stereo_T_SC1() : rig::rigid_transform_from_rows(T_SC, "camera.T_SC");
+    mount_timeout_s_ = ctx.param("mount_timeout_s", 5.0,
+                                 "an error when camera 1's mount has not come on tf_static by then [s]",
+                                 Bounds::range(0.01, 600));
     camera_rate_hz_ =
         ctx.param("camera.rate_hz", 15.0, "frame rate written to sensor.yaml [Hz]", Bounds::range(0.1, 1000));
     rig::ImuCalibration& imu = imu_;
@@ -59,6 +61,13 @@ class EurocRecorderComponent final : public Component {
                          .policy = QueuePolicy::block,
                          .required = false,
                          .description = "ground truth"});
+    ctx.subscribe<tf2_msgs::msg::TFMessage>(
+        "tf_static", [this](const tf2_msgs::msg::TFMessage& m) { mounts_->add(m); },
+        SubscribeOptions{.queue_depth = 10, .policy = QueuePolicy::block, .description = "camera 1's mount"});
+  }
+
+  void start() override {
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
   }
 
   void stop() override {
@@ -79,7 +88,7 @@ class EurocRecorderComponent final : public Component {
   void on_frame(const canopy_msgs::msg::StereoFrame& f) {
     try {
       const msgs::ImageView<std::uint8_t> left(f.left(), "mono8"), right(f.right(), "mono8");
-      if (!writer_) open(f);
+      if (!writer_ && !open(f)) return;
       if (static_cast<int>(left.width()) != camera_.width ||
           static_cast<int>(left.height()) != camera_.height || right.width() != left.width() ||
           right.height() != left.height()) {
@@ -95,15 +104,23 @@ class EurocRecorderComponent final : public Component {
     }
   }
 
-  void open(const canopy_msgs::msg::StereoFrame& f) {
+  // False while camera 1's mount has not come.
+  bool open(const canopy_msgs::msg::StereoFrame& f) {
+    const std::string& camera = f.header().frame_id();
+    const auto T_SC = mounts_->find("S", camera, msgs::from_msg(f.header().stamp()));
+    if (!T_SC) {
+      if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for("S", camera));
+      return false;
+    }
     std::string error;
     const msgs::RectifiedPinhole c = msgs::rectified_pinhole(f, &error);
     if (!error.empty()) throw std::invalid_argument(error);
-    camera_ = {c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.baseline_m, T_SC_};
+    camera_ = {c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.baseline_m, *T_SC};
     writer_ = std::make_unique<EurocWriter>(directory_, EurocRecording{camera_, camera_rate_hz_, imu_});
     for (const auto& s : pending_imu_)
       writer_->write_imu(s.stamp_ns, s.angular_velocity, s.linear_acceleration);
     pending_imu_.clear();
+    return true;
   }
 
   // IMU samples before the first frame are written too (static initialisation needs them).
@@ -130,7 +147,8 @@ class EurocRecorderComponent final : public Component {
 
   Context* ctx_ = nullptr;
   std::string directory_;
-  Eigen::Isometry3d T_SC_ = Eigen::Isometry3d::Identity();
+  double mount_timeout_s_ = 5;
+  std::optional<msgs::StaticTransforms> mounts_;
   double camera_rate_hz_ = 15;
   rig::ImuCalibration imu_;
   rig::RectifiedStereo camera_;

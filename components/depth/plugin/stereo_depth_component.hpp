@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "canopy/component.hpp"
+#include "canopy/msgs/canopy_msgs/DepthFrame.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
-#include "canopy/msgs/sensor_msgs/Image.hpp"
 #include "stereo_frame_view.hpp"
 
 namespace canopy::depth {
@@ -22,8 +22,8 @@ class StereoDepthComponent : public Component {
     stride_ =
         ctx.param<int>("frame_stride", 1, "match every n-th frame (a depth stage slower than the camera)",
                        Bounds::range(1, 1000));
-    out_ = ctx.publisher<sensor_msgs::msg::Image>("depth",
-                                                  "depth in metres (32FC1), NaN invalid, +Inf beyond range");
+    out_ = ctx.publisher<canopy_msgs::msg::DepthFrame>(
+        "depth", "depth in metres (32FC1) of the left camera, NaN invalid, +Inf beyond range");
     ctx.subscribe<canopy_msgs::msg::StereoFrame>(
         "stereo", [this](const canopy_msgs::msg::StereoFrame& f) { on_frame(f); },
         SubscribeOptions{.queue_depth = 2, .description = "rectified stereo pair with calibration"});
@@ -40,14 +40,14 @@ class StereoDepthComponent : public Component {
   void on_frame(const canopy_msgs::msg::StereoFrame& frame) {
     if (frames_++ % static_cast<unsigned long long>(stride_) != 0) return;
     auto timer = ctx_->time_stage("depth");
-    out_.publish(depth_image(depth_of(frame, calibration_of(frame), max_depth_m_), frame));
+    out_.publish(depth_frame(depth_of(frame, calibration_of(frame), max_depth_m_), frame, max_depth_m_));
   }
 
   Context* ctx_ = nullptr;
   double max_depth_m_ = 6.5;
   int stride_ = 1;
   unsigned long long frames_ = 0;
-  Publisher<sensor_msgs::msg::Image> out_;
+  Publisher<canopy_msgs::msg::DepthFrame> out_;
 };
 
 }  // namespace canopy::depth

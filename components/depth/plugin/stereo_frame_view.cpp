@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "canopy/msgs/depth_frame.hpp"
 #include "canopy/msgs/stereo_frame.hpp"
 
 namespace canopy::depth {
@@ -32,16 +33,11 @@ StereoCalibration calibration_of(const canopy_msgs::msg::StereoFrame& frame) {
   return {c.fx, c.baseline_m};
 }
 
-sensor_msgs::msg::Image depth_image(const std::vector<float>& depth,
-                                    const canopy_msgs::msg::StereoFrame& frame) {
-  sensor_msgs::msg::Image out;
+canopy_msgs::msg::DepthFrame depth_frame(const std::vector<float>& depth,
+                                         const canopy_msgs::msg::StereoFrame& frame, double max_range_m) {
+  canopy_msgs::msg::DepthFrame out = msgs::depth_frame(depth, frame.left_info(), max_range_m);
   out.header(frame.header());
-  out.width(frame.left().width());
-  out.height(frame.left().height());
-  out.encoding("32FC1");
-  out.step(frame.left().width() * 4);
-  out.data().resize(depth.size() * sizeof(float));
-  std::memcpy(out.data().data(), depth.data(), out.data().size());
+  out.depth().header(frame.header());
   return out;
 }
 

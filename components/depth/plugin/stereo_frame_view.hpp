@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "canopy/depth/stereo_matcher.hpp"
+#include "canopy/msgs/canopy_msgs/DepthFrame.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
 #include "canopy/msgs/sensor_msgs/Image.hpp"
 
@@ -20,8 +21,8 @@ struct StereoCalibration {
 // when the calibration is missing (≤ 0 or not finite).
 StereoCalibration calibration_of(const canopy_msgs::msg::StereoFrame& frame);
 
-// 32FC1 metres of the left camera, with the frame's header.
-sensor_msgs::msg::Image depth_image(const std::vector<float>& depth,
-                                    const canopy_msgs::msg::StereoFrame& frame);
+// 32FC1 metres of the left camera, with the frame's header and left_info.
+canopy_msgs::msg::DepthFrame depth_frame(const std::vector<float>& depth,
+                                         const canopy_msgs::msg::StereoFrame& frame, double max_range_m);
 
 }  // namespace canopy::depth

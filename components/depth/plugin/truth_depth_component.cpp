@@ -1,13 +1,14 @@
 // depth.truth — the simulator's ground-truth depth as the depth estimate, with an
 // optional error model (σ_z = k·z²) and range cut. A stand-in for depth.sgbm.
-//   inputs:  truth (sensor_msgs/msg/Image, 32FC1 metres, e.g. /sim/depth)
-//   outputs: depth (sensor_msgs/msg/Image, 32FC1 metres, NaN invalid), same stamp
+//   inputs:  truth (canopy_msgs/msg/DepthFrame, 32FC1 metres, e.g. /sim/depth)
+//   outputs: depth (canopy_msgs/msg/DepthFrame, 32FC1 metres, NaN invalid), same stamp and
+//            camera, its range the nearer of the truth's and max_depth_m
 #include <cstring>
 
 #include "canopy/component.hpp"
 #include "canopy/depth/depth_model.hpp"
+#include "canopy/msgs/canopy_msgs/DepthFrame.hpp"
 #include "canopy/msgs/image_view.hpp"
-#include "canopy/msgs/sensor_msgs/Image.hpp"
 
 namespace canopy::depth {
 
@@ -22,19 +23,25 @@ class TruthDepthComponent final : public Component {
     frame_stride_ =
         ctx.param<int>("frame_stride", 1, "publish every n-th frame (a depth network slower than the camera)",
                        Bounds::range(1, 1000));
-    out_ = ctx.publisher<sensor_msgs::msg::Image>("depth", "depth in metres (32FC1)");
-    ctx.subscribe<sensor_msgs::msg::Image>(
-        "truth", [this](const sensor_msgs::msg::Image& image) { on_depth(image); },
+    out_ = ctx.publisher<canopy_msgs::msg::DepthFrame>("depth", "depth in metres (32FC1)");
+    ctx.subscribe<canopy_msgs::msg::DepthFrame>(
+        "truth", [this](const canopy_msgs::msg::DepthFrame& frame) { on_depth(frame); },
         SubscribeOptions{.queue_depth = 2, .description = "ground-truth depth (32FC1)"});
   }
 
   void start() override { rng_.seed(seed_); }
 
  private:
-  void on_depth(const sensor_msgs::msg::Image& truth) {
+  void on_depth(const canopy_msgs::msg::DepthFrame& frame) {
+    const sensor_msgs::msg::Image& truth = frame.depth();
     const msgs::ImageView<float> view(truth, "32FC1");  // throws with the reason on a malformed image
     if (frames_++ % frame_stride_ != 0) return;
-    sensor_msgs::msg::Image out;
+    canopy_msgs::msg::DepthFrame depth;
+    depth.header(frame.header());
+    depth.info(frame.info());
+    const double cut = options_.max_depth_m, range = frame.max_range_m();
+    depth.max_range_m(cut > 0 && (range == 0 || cut < range) ? cut : range);
+    sensor_msgs::msg::Image& out = depth.depth();
     out.header(truth.header());
     out.width(view.width());
     out.height(view.height());
@@ -46,7 +53,7 @@ class TruthDepthComponent final : public Component {
       std::memcpy(pixels + static_cast<std::size_t>(r) * view.width(), view.row(r).data(), view.width() * 4);
     }
     apply_depth_model({pixels, static_cast<std::size_t>(view.width()) * view.height()}, options_, rng_);
-    out_.publish(std::move(out));
+    out_.publish(std::move(depth));
   }
 
   DepthModelOptions options_;
@@ -54,7 +61,7 @@ class TruthDepthComponent final : public Component {
   int frame_stride_ = 1;
   std::uint64_t frames_ = 0;
   std::mt19937_64 rng_;
-  Publisher<sensor_msgs::msg::Image> out_;
+  Publisher<canopy_msgs::msg::DepthFrame> out_;
 };
 
 }  // namespace canopy::depth

@@ -5,7 +5,10 @@
 // Both are stand-ins for estimator.vislam that never look at images.
 //   inputs:  truth (nav_msgs/msg/Odometry, from sim.forest: pose of S in W, twist in S)
 //            frames (canopy_msgs/msg/StereoFrame, optional): when bound, one update per frame
-//            stamped exactly like it (truth interpolated), as a real estimator does
+//            stamped exactly like it (truth interpolated), as a real estimator does; its
+//            left_info is the camera covisibility and loop closures compare
+//            tf_static (tf2_msgs/msg/TFMessage, with frames): the camera's mount in S
+//   Without frames there are no covisibility edges and no loop closures.
 //   outputs: odometry (nav_msgs/msg/Odometry) at the truth rate: the current estimate
 //            update (canopy_msgs/msg/EstimatorUpdate) per frame, or at update_rate_hz without
 //            frames: latest and changed states, new covisibility edges, loop-closure flag
@@ -20,6 +23,9 @@
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/stamp.hpp"
+#include "canopy/msgs/stereo_frame.hpp"
+#include "canopy/msgs/tf2_msgs/TFMessage.hpp"
+#include "canopy/msgs/transforms.hpp"
 
 namespace canopy::estimator {
 
@@ -48,10 +54,6 @@ class ReferenceEstimatorComponent : public Component {
                                       Bounds::range(0.01, 100));
     o.keyframe_rotation_deg =
         ctx.param("keyframe_rotation_deg", 15.0, "…or this rotation [deg]", Bounds::range(0.1, 180));
-    o.camera_focal_px = ctx.param("camera.focal_px", 380.0, "camera focal length for covisibility [px]",
-                                  Bounds::range(10, 10000));
-    o.camera_width = ctx.param("camera.width", 640.0, "image width [px]", Bounds::range(16, 4096));
-    o.camera_height = ctx.param("camera.height", 480.0, "image height [px]", Bounds::range(16, 4096));
     o.covisibility_range_m =
         ctx.param("covisibility_range_m", 8.0, "farthest shared point [m]", Bounds::range(0.5, 100));
     if (drift_) {
@@ -68,6 +70,9 @@ class ReferenceEstimatorComponent : public Component {
       o.seed = static_cast<std::uint64_t>(
           ctx.param<std::int64_t>("seed", 1, "seed of the drift", Bounds::at_least(0)));
     }
+    mount_timeout_s_ = ctx.param("mount_timeout_s", 5.0,
+                                 "an error when the camera's mount has not come on tf_static by then [s]",
+                                 Bounds::range(0.01, 600));
     const double rate = ctx.param("update_rate_hz", 15.0, "estimator updates per second (the frame rate)",
                                   Bounds::range(0.1, 1000));
     update_period_ns_ = period_of_rate(rate).count();
@@ -82,11 +87,25 @@ class ReferenceEstimatorComponent : public Component {
                          .policy = QueuePolicy::block,
                          .required = false,
                          .description = "camera frames: their stamps are the update times"});
+    ctx.subscribe<tf2_msgs::msg::TFMessage>(
+        "tf_static",
+        [this](const tf2_msgs::msg::TFMessage& m) {
+          mounts_->add(m);
+          if (camera_) set_camera_when_mounted(*camera_);
+          emit_frame_updates();
+        },
+        SubscribeOptions{.queue_depth = 10,
+                         .policy = QueuePolicy::block,
+                         .required = false,
+                         .description = "the camera's mount (with frames)"});
   }
 
   void start() override {
     estimator_.emplace(options_);
     frames_bound_ = ctx_->input_bound("frames");
+    if (frames_bound_ && !ctx_->input_bound("tf_static"))
+      throw std::invalid_argument("input frames needs input tf_static too: the camera's mount in S");
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
   }
   void stop() override {
     if (!estimator_) return;
@@ -102,15 +121,48 @@ class ReferenceEstimatorComponent : public Component {
     Eigen::Vector3d v_W;
   };
 
+  struct FrameCamera {
+    std::string frame_id;
+    double focal_px = 0;
+    int width = 0, height = 0;
+    std::int64_t stamp = 0;
+  };
+
   void on_frame(const canopy_msgs::msg::StereoFrame& frame) {
-    pending_frames_.push_back(msgs::from_msg(frame.header().stamp()).ns);
+    const std::int64_t stamp = msgs::from_msg(frame.header().stamp()).ns;
+    pending_frames_.push_back(stamp);
+    if (!camera_known_) {
+      std::string error;
+      const msgs::RectifiedPinhole c = msgs::rectified_pinhole(frame, &error);
+      if (!error.empty()) throw std::invalid_argument("stereo frame without calibration: " + error);
+      camera_ = FrameCamera{frame.header().frame_id(), c.fx, c.width, c.height, stamp};
+      set_camera_when_mounted(*camera_);
+    }
     emit_frame_updates();
+  }
+
+  // Frames wait until their camera's mount has come (the estimator needs it from the first keyframe).
+  void set_camera_when_mounted(const FrameCamera& c) {
+    if (camera_known_) return;
+    const auto T_SC = mounts_->find("S", c.frame_id, Time{c.stamp});
+    if (!T_SC) {
+      if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for("S", c.frame_id));
+      return;
+    }
+    estimator_->set_camera({c.focal_px, c.width, c.height, *T_SC});
+    camera_known_ = true;
+    const Eigen::Vector3d axis = T_SC->linear().col(2);
+    const auto rounded = [](double v) { return std::round(v * 1000) / 1000 + 0.0; };  // + 0.0: no "-0"
+    ctx_->log().info("covisibility camera ", c.frame_id, ": ", c.width, "×", c.height, ", f ", c.focal_px,
+                     " px, optical axis in S (", rounded(axis.x()), ", ", rounded(axis.y()), ", ",
+                     rounded(axis.z()), ")");
   }
 
   // Frames whose time the truth has passed: the update at exactly their stamp,
   // interpolated in the recent truth (frames arrive after the truth of their time when
   // rendering or the network delays them).
   void emit_frame_updates() {
+    if (!camera_known_) return;
     while (!pending_frames_.empty() && !truth_.empty() && pending_frames_.front() <= truth_.back().stamp) {
       const std::int64_t stamp = pending_frames_.front();
       pending_frames_.pop_front();
@@ -183,7 +235,7 @@ class ReferenceEstimatorComponent : public Component {
     }
     m.loop_closure(u.loop_closure);
     m.tracking_quality(1.0f);
-    m.status(1);  // tracking
+    m.status(canopy_msgs::msg::EstimatorUpdate_Constants::STATUS_TRACKING);
     update_.publish(std::move(m));
   }
 
@@ -194,6 +246,10 @@ class ReferenceEstimatorComponent : public Component {
   std::int64_t update_period_ns_ = 66'666'667;
   std::int64_t next_update_ns_ = 0;
   bool frames_bound_ = false;
+  double mount_timeout_s_ = 5;
+  std::optional<msgs::StaticTransforms> mounts_;
+  std::optional<FrameCamera> camera_;  // of the first frame, until its mount is known
+  bool camera_known_ = false;
   std::deque<std::int64_t> pending_frames_;
   static constexpr std::int64_t kTruthKept_ns = 2'000'000'000;  // frames later than this get no update
   std::deque<TruthSample> truth_;

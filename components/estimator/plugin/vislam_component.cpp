@@ -2,13 +2,13 @@
 //                    canopy/estimator/vio/visual_inertial_odometry.hpp). mode: vio.
 //   inputs:  stereo (canopy_msgs/msg/StereoFrame, rectified mono8; intrinsics and baseline
 //            from its CameraInfo P matrices), imu (sensor_msgs/msg/Imu, in S)
+//            tf_static (tf2_msgs/msg/TFMessage): camera 1's mount in S (frames wait for it)
 //   outputs: odometry (nav_msgs/msg/Odometry) per IMU sample: the latest optimised state
 //            propagated with the IMU (pose of S in W, twist in S)
 //            update (canopy_msgs/msg/EstimatorUpdate) per frame: latest and changed states,
 //            keyframe flags, covisibility, tracking quality and status
-//   The camera's pose on the body, T_SC, is a parameter (the simulator's by default), or
-//   comes with the IMU noise from an EuRoC calibration folder (calibration.euroc: mav0/),
-//   rectified exactly as dataset.euroc rectifies the images.
+//   The IMU noise densities are parameters, or come from an EuRoC calibration folder
+//   (calibration.euroc: mav0/).
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -25,9 +25,9 @@
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/msgs/stereo_frame.hpp"
+#include "canopy/msgs/tf2_msgs/TFMessage.hpp"
+#include "canopy/msgs/transforms.hpp"
 #include "canopy/rig/euroc_calibration.hpp"
-#include "canopy/rig/forward_stereo.hpp"
-#include "canopy/rig/rigid_transform.hpp"
 
 namespace canopy::estimator {
 
@@ -47,6 +47,19 @@ canopy_msgs::msg::StateEstimate state_message(const VioState& s) {
   return m;
 }
 
+std::uint8_t status_constant(TrackingStatus status) {
+  namespace constants = canopy_msgs::msg::EstimatorUpdate_Constants;
+  switch (status) {
+    case TrackingStatus::kInitialising:
+      return constants::STATUS_INITIALISING;
+    case TrackingStatus::kTracking:
+      return constants::STATUS_TRACKING;
+    case TrackingStatus::kLost:
+      return constants::STATUS_LOST;
+  }
+  return constants::STATUS_LOST;
+}
+
 }  // namespace
 
 class VislamComponent final : public Component {
@@ -56,12 +69,11 @@ class VislamComponent final : public Component {
     ctx.param("mode", "vio", "vio: odometry without loop closure (the only mode so far)",
               Bounds::one_of({"vio"}));
     VioOptions& o = options_;
-    const std::string euroc =
-        ctx.param("calibration.euroc", "",
-                  "EuRoC mav0/ folder: T_SC (rectified) and IMU noise from its sensor.yaml "
-                  "files ('' = use camera.T_SC and imu.*)");
-    const auto T_SC = ctx.param("camera.T_SC", std::vector<double>{},
-                                "camera 1 in S, 4×4 row by row ([] = the simulator's camera)");
+    const std::string euroc = ctx.param(
+        "calibration.euroc", "", "EuRoC mav0/ folder: IMU noise from its imu0/sensor.yaml ('' = imu.*)");
+    mount_timeout_s_ = ctx.param("mount_timeout_s", 5.0,
+                                 "an error when camera 1's mount has not come on tf_static by then [s]",
+                                 Bounds::range(0.01, 600));
     const auto start = ctx.param("initial_position", std::vector<double>{0, 0, 0},
                                  "the first state's position in W [m] (VIO cannot observe it: e.g. the "
                                  "simulator's start)");
@@ -103,16 +115,9 @@ class VislamComponent final : public Component {
                   "wall-clock budget of one optimisation [s] (0: iterations only, repeatable in lockstep)",
                   Bounds::range(0, 10));
     if (!euroc.empty()) {
-      if (!T_SC.empty()) {
-        throw std::invalid_argument("set either calibration.euroc or camera.T_SC, not both");
-      }
       const rig::EurocCalibration calibration = rig::read_euroc_calibration(euroc);
-      o.T_SC = rig::rectified_stereo(calibration).T_SC1;
       o.imu = {calibration.imu.gyro_noise_density, calibration.imu.gyro_random_walk,
                calibration.imu.accel_noise_density, calibration.imu.accel_random_walk};
-    } else {
-      o.T_SC =
-          T_SC.empty() ? rig::forward_stereo_T_SC1() : rig::rigid_transform_from_rows(T_SC, "camera.T_SC");
     }
 
     std::string error;
@@ -129,6 +134,13 @@ class VislamComponent final : public Component {
         "stereo", [this](const std::shared_ptr<const canopy_msgs::msg::StereoFrame>& f) { on_frame(f); },
         SubscribeOptions{
             .queue_depth = 4, .policy = QueuePolicy::block, .description = "rectified mono8 stereo"});
+    ctx.subscribe<tf2_msgs::msg::TFMessage>(
+        "tf_static", [this](const tf2_msgs::msg::TFMessage& m) { mounts_->add(m); },
+        SubscribeOptions{.queue_depth = 10, .policy = QueuePolicy::block, .description = "camera 1's mount"});
+  }
+
+  void start() override {
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
   }
 
   void stop() override {
@@ -185,6 +197,13 @@ class VislamComponent final : public Component {
   }
 
   bool create_estimator(const canopy_msgs::msg::StereoFrame& frame) {
+    const std::string& camera = frame.header().frame_id();
+    const auto T_SC = mounts_->find("S", camera, msgs::from_msg(frame.header().stamp()));
+    if (!T_SC) {
+      if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for("S", camera));
+      return false;
+    }
+    options_.T_SC = *T_SC;
     std::string error;
     const msgs::RectifiedPinhole c = msgs::rectified_pinhole(frame, &error);
     options_.camera = {c.fx, c.fy, c.cx, c.cy, c.baseline_m, c.width, c.height};
@@ -260,7 +279,7 @@ class VislamComponent final : public Component {
     }
     m.loop_closure(false);
     m.tracking_quality(u.tracking_quality);
-    m.status(static_cast<std::uint8_t>(u.status));
+    m.status(status_constant(u.status));
     update_.publish(std::move(m));
   }
 
@@ -278,6 +297,8 @@ class VislamComponent final : public Component {
   Context* ctx_ = nullptr;
   VioOptions options_;
   std::unique_ptr<VisualInertialOdometry> vio_;
+  double mount_timeout_s_ = 5;
+  std::optional<msgs::StaticTransforms> mounts_;
   std::deque<ImuMeasurement> early_imu_;
   std::shared_ptr<const canopy_msgs::msg::StereoFrame> pending_;
   std::uint64_t frames_rejected_ = 0, frames_superseded_ = 0;

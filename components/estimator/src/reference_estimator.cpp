@@ -12,8 +12,7 @@ bool ReferenceEstimatorOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(keyframe_distance_m > 0 && keyframe_rotation_deg > 0)) return fail("keyframe thresholds must be > 0");
-  if (!(camera_focal_px > 0 && camera_width > 0 && camera_height > 0))
-    return fail("camera must have size and focal");
+  if (camera && !camera->IsValid(error)) return false;
   if (!(covisibility_range_m > 0)) return fail("covisibility_range_m must be > 0");
   if (!(drift_fraction >= 0 && yaw_drift_deg_per_m >= 0)) return fail("drift rates must be >= 0");
   if (!(loop_radius_m > 0) || loop_min_keyframes < 2)
@@ -21,13 +20,19 @@ bool ReferenceEstimatorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-Eigen::Isometry3d ReferenceEstimatorOptions::default_T_SC() {
-  Eigen::Matrix3d R;  // camera looks along body x; x right, y down
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(0.10, 0.0475, 0.0);
-  return T;
+bool CovisibilityCamera::IsValid(std::string* error) const {
+  if (focal_px > 0 && width > 0 && height > 0 && T_SC.matrix().allFinite()) return true;
+  if (error != nullptr) {
+    *error = "CovisibilityCamera: needs focal_px, width, height > 0 and a finite T_SC, got focal_px " +
+             std::to_string(focal_px) + ", " + std::to_string(width) + "×" + std::to_string(height);
+  }
+  return false;
+}
+
+void ReferenceEstimator::set_camera(const CovisibilityCamera& camera) {
+  std::string error;
+  if (!camera.IsValid(&error)) throw std::invalid_argument(error);
+  options_.camera = camera;
 }
 
 ReferenceEstimator::ReferenceEstimator(const ReferenceEstimatorOptions& options)
@@ -82,11 +87,13 @@ void ReferenceEstimator::accumulate_drift(double step_m, const Eigen::Vector3d& 
 }
 
 std::uint32_t ReferenceEstimator::shared_view(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
-  const Eigen::Isometry3d T_WCa = a * options_.T_SC, T_CbW = (b * options_.T_SC).inverse();
+  if (!options_.camera) return 0;
+  const CovisibilityCamera& camera = *options_.camera;
+  const Eigen::Isometry3d T_WCa = a * camera.T_SC, T_CbW = (b * camera.T_SC).inverse();
   // Cameras facing more than 90° apart see the trunks from different sides: nothing to match.
-  const Eigen::Vector3d axis_a = T_WCa.linear().col(2), axis_b = (b * options_.T_SC).linear().col(2);
+  const Eigen::Vector3d axis_a = T_WCa.linear().col(2), axis_b = (b * camera.T_SC).linear().col(2);
   if (axis_a.dot(axis_b) <= 0) return 0;
-  const double f = options_.camera_focal_px, w = options_.camera_width, h = options_.camera_height;
+  const double f = camera.focal_px, w = camera.width, h = camera.height;
   std::uint32_t shared = 0;
   for (int i = 0; i < 8; ++i) {
     for (int j = 0; j < 6; ++j) {

@@ -1,13 +1,17 @@
 // sim.forest — the simulated forest, quadrotor and sensors that close the loop.
-//   inputs:  command (canopy_msgs/msg/AttitudeThrust, optional; hovers until the first one)
-//   outputs: stereo (canopy_msgs/msg/StereoFrame) at camera.rate_hz, rectified mono8 pair
-//            imu (sensor_msgs/msg/Imu) at imu.rate_hz, in S
+//   inputs:  command (canopy_msgs/msg/AttitudeThrust, optional; hovers until the first one,
+//            brakes to a hover when they stop for command_timeout_s)
+//   outputs: stereo (canopy_msgs/msg/StereoFrame) at the rig's camera rate, rectified mono8 pair
+//            imu (sensor_msgs/msg/Imu) at the rig's IMU rate, in S
 //            truth (nav_msgs/msg/Odometry) at truth_rate_hz: pose of S in W, twist in S
-//            depth (sensor_msgs/msg/Image, 32FC1, metres, +Inf = nothing in range) of camera 1, per frame
+//            depth (canopy_msgs/msg/DepthFrame: 32FC1 metres, +Inf = nothing in range) of camera 1,
+//                  per frame
+//            tf_static (tf2_msgs/msg/TFMessage) once, at the start: the mounts of C1 and C2 in S
 //            status (canopy_msgs/msg/SimStatus) at 10 Hz and on every new contact
 //            clock (rosgraph_msgs/msg/Clock) at every step
 //            trees (visualization_msgs/msg/MarkerArray) once, at the start
-// Frames are rendered only while someone subscribes to stereo or depth.
+// The camera, its mount, the IMU's rate and noise and the body's radius come from the
+// rig file (parameter rig). Frames are rendered only while someone subscribes to stereo or depth.
 // With owns_clock: true it drives the sim clock (lockstep: bit-for-bit repeatable);
 // otherwise it follows the graph's clock from a timer.
 #include <cmath>
@@ -16,6 +20,7 @@
 
 #include "canopy/component.hpp"
 #include "canopy/msgs/canopy_msgs/AttitudeThrust.hpp"
+#include "canopy/msgs/canopy_msgs/DepthFrame.hpp"
 #include "canopy/msgs/canopy_msgs/SimStatus.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
 #include "canopy/msgs/eigen.hpp"
@@ -23,7 +28,9 @@
 #include "canopy/msgs/rosgraph_msgs/Clock.hpp"
 #include "canopy/msgs/sensor_msgs/Imu.hpp"
 #include "canopy/msgs/stamp.hpp"
+#include "canopy/msgs/tf2_msgs/TFMessage.hpp"
 #include "canopy/msgs/visualization_msgs/MarkerArray.hpp"
+#include "canopy/rig/rig_file.hpp"
 #include "canopy/sim/simulator.hpp"
 #include "sim_messages.hpp"
 
@@ -56,30 +63,17 @@ class ForestSimComponent final : public Component {
         ctx.param("start.yaw_deg", 0.0, "start heading [deg]", Bounds::range(-360, 360)) * M_PI / 180;
     o.forest.start_x_m = o.start_position.x();
     o.forest.start_y_m = o.start_position.y();
-    o.camera.camera.width = ctx.param<int>("camera.width", 640, "image width [px]", Bounds::range(16, 4096));
-    o.camera.camera.height =
-        ctx.param<int>("camera.height", 480, "image height [px]", Bounds::range(16, 4096));
-    o.camera.camera.fx = o.camera.camera.fy =
-        ctx.param("camera.focal_px", 380.0, "focal length [px]", Bounds::range(10, 10000));
-    o.camera.camera.cx = (o.camera.camera.width - 1) / 2.0;
-    o.camera.camera.cy = (o.camera.camera.height - 1) / 2.0;
-    o.camera.baseline_m =
-        ctx.param("camera.baseline_m", 0.095, "stereo baseline [m]", Bounds::range(0.01, 2));
-    o.camera_rate_hz = ctx.param("camera.rate_hz", 15.0, "stereo frame rate [Hz]", Bounds::range(0.1, 200));
+    rig_file_ = ctx.param("rig", "",
+                          "the vehicle's rig file: camera, mounts, IMU noise, body radius (e.g. "
+                          "configs/rigs/forest_stereo.yaml)");
+    if (rig_file_.empty())
+      throw std::invalid_argument(
+          "parameter rig is required: a rig file such as configs/rigs/forest_stereo.yaml");
+    apply_rig(rig::read_rig_file(rig_file_));
     o.render.pixel_noise_stddev =
         ctx.param("camera.pixel_noise", 0.0, "Gaussian pixel noise [grey levels]", Bounds::range(0, 50));
     o.render.max_range_m =
         ctx.param("camera.max_range_m", 60.0, "farthest rendered surface [m]", Bounds::range(1, 1000));
-    o.imu_rate_hz = ctx.param("imu.rate_hz", 200.0, "IMU rate [Hz]", Bounds::range(10, 2000));
-    o.imu.gyro_noise_density = ctx.param("imu.gyro_noise_density", o.imu.gyro_noise_density,
-                                         "gyroscope white noise [rad/s/sqrt(Hz)]", Bounds::at_least(0));
-    o.imu.gyro_random_walk = ctx.param("imu.gyro_random_walk", o.imu.gyro_random_walk,
-                                       "gyroscope bias random walk [rad/s^2/sqrt(Hz)]", Bounds::at_least(0));
-    o.imu.accel_noise_density = ctx.param("imu.accel_noise_density", o.imu.accel_noise_density,
-                                          "accelerometer white noise [m/s^2/sqrt(Hz)]", Bounds::at_least(0));
-    o.imu.accel_random_walk =
-        ctx.param("imu.accel_random_walk", o.imu.accel_random_walk,
-                  "accelerometer bias random walk [m/s^3/sqrt(Hz)]", Bounds::at_least(0));
     o.imu.extra_gyro_noise_density =
         ctx.param("imu.extra_gyro_noise_density", 0.0, "unmodelled extra gyroscope noise [rad/s/sqrt(Hz)]",
                   Bounds::at_least(0));
@@ -96,8 +90,10 @@ class ForestSimComponent final : public Component {
     o.physics_rate_hz =
         ctx.param("physics_rate_hz", 1000.0, "integration rate [Hz]", Bounds::range(500, 20000));
     o.truth_rate_hz = ctx.param("truth_rate_hz", 100.0, "ground-truth rate [Hz]", Bounds::range(1, 2000));
-    o.collision_radius_m = ctx.param("collision_radius_m", 0.25, "radius of the drone's collision sphere [m]",
-                                     Bounds::range(0.01, 5));
+    o.command_timeout_s = ctx.param("command_timeout_s", o.command_timeout_s,
+                                    "without a command this long the flight controller brakes to a hover "
+                                    "(PX4's offboard-loss failsafe) [s] (0: keep the last command)",
+                                    Bounds::range(0, 60));
     o.seed = static_cast<std::uint64_t>(
         ctx.param<std::int64_t>("seed", 1, "seed of IMU and pixel noise", Bounds::at_least(0)));
     o.render.texture_seed = o.forest.seed;
@@ -113,7 +109,8 @@ class ForestSimComponent final : public Component {
     stereo_ = ctx.publisher<canopy_msgs::msg::StereoFrame>("stereo", "rectified stereo pair");
     imu_ = ctx.publisher<sensor_msgs::msg::Imu>("imu", "IMU in S");
     truth_ = ctx.publisher<nav_msgs::msg::Odometry>("truth", "ground truth: pose of S in W, twist in S");
-    depth_ = ctx.publisher<sensor_msgs::msg::Image>("depth", "ground-truth depth of camera 1 (32FC1)");
+    depth_ = ctx.publisher<canopy_msgs::msg::DepthFrame>("depth", "ground-truth depth of camera 1 (32FC1)");
+    tf_static_ = ctx.publisher<tf2_msgs::msg::TFMessage>("tf_static", "the rig's mounts: C1, C2 in S, once");
     status_ = ctx.publisher<canopy_msgs::msg::SimStatus>("status", "collisions");
     clock_ = ctx.publisher<rosgraph_msgs::msg::Clock>("clock", "sim time");
     trees_ = ctx.publisher<visualization_msgs::msg::MarkerArray>("trees", "trunks as cylinder markers");
@@ -166,6 +163,7 @@ class ForestSimComponent final : public Component {
   void publish(const SimulatorEvents& e) {
     const Time stamp{stamp_offset_ns_ + e.time_ns};
     if (!trees_sent_) {
+      tf_static_.publish(rig_transforms(options_.camera, stamp));
       trees_.publish(tree_markers(simulator_->world().forest(), stamp));
       trees_sent_ = true;
     }
@@ -173,6 +171,9 @@ class ForestSimComponent final : public Component {
     if (e.imu) imu_.publish(imu_message(*e.imu, options_.imu, options_.imu_rate_hz, stamp));
     if (e.truth) truth_.publish(odometry_message(*e.truth, stamp));
     if (e.new_contact || e.time_ns % 100'000'000 == 0) status_.publish(status_message(*simulator_, stamp));
+    if (e.failsafe_began)
+      ctx_->log().warn("no command for ", options_.command_timeout_s,
+                       " s: the flight controller brakes to a hover until commands come again");
     if (e.new_contact) {
       ctx_->log().warn("contact with ", e.new_contact->with, " at (", e.new_contact->position.transpose(),
                        ")");
@@ -187,10 +188,28 @@ class ForestSimComponent final : public Component {
             return render_stereo(*world, rig, pose, render, seed * 1'000'003 + frame);
           },
           [this, stamp](StereoImages images) {
-            depth_.publish(depth_message(images, options_.camera.camera, stamp));
+            depth_.publish(depth_message(images, options_.camera, options_.render.max_range_m, stamp));
             stereo_.publish(stereo_message(std::move(images), options_.camera, stamp));
           });
     }
+  }
+
+  void apply_rig(const rig::Rig& rig) {
+    SimulatorOptions& o = options_;
+    o.camera.camera.width = rig.stereo.width;
+    o.camera.camera.height = rig.stereo.height;
+    o.camera.camera.fx = o.camera.camera.fy = rig.stereo.focal_px;
+    o.camera.camera.cx = (rig.stereo.width - 1) / 2.0;
+    o.camera.camera.cy = (rig.stereo.height - 1) / 2.0;
+    o.camera.baseline_m = rig.stereo.baseline_m;
+    o.camera.T_SC1 = rig.stereo.T_SC1;
+    o.camera_rate_hz = rig.stereo.rate_hz;
+    o.imu_rate_hz = rig.imu.rate_hz;
+    o.imu.gyro_noise_density = rig.imu.gyro_noise_density;
+    o.imu.gyro_random_walk = rig.imu.gyro_random_walk;
+    o.imu.accel_noise_density = rig.imu.accel_noise_density;
+    o.imu.accel_random_walk = rig.imu.accel_random_walk;
+    o.collision_radius_m = rig.body_radius_m;
   }
 
   void export_world() {
@@ -209,12 +228,14 @@ class ForestSimComponent final : public Component {
   bool stop_on_collision_ = false;
   bool trees_sent_ = false;
   std::string export_dir_;
+  std::string rig_file_;
   std::int64_t stamp_offset_ns_ = 0;
   Time started_at_;
   Publisher<canopy_msgs::msg::StereoFrame> stereo_;
   Publisher<sensor_msgs::msg::Imu> imu_;
   Publisher<nav_msgs::msg::Odometry> truth_;
-  Publisher<sensor_msgs::msg::Image> depth_;
+  Publisher<canopy_msgs::msg::DepthFrame> depth_;
+  Publisher<tf2_msgs::msg::TFMessage> tf_static_;
   Publisher<canopy_msgs::msg::SimStatus> status_;
   Publisher<rosgraph_msgs::msg::Clock> clock_;
   Publisher<visualization_msgs::msg::MarkerArray> trees_;

@@ -2,9 +2,11 @@
 
 #include <cstring>
 
+#include "canopy/msgs/depth_frame.hpp"
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/msgs/stereo_frame.hpp"
+#include "canopy/msgs/transforms.hpp"
 
 namespace canopy::sim {
 
@@ -91,16 +93,17 @@ canopy_msgs::msg::SimStatus status_message(const Simulator& simulator, Time stam
   return status;
 }
 
-sensor_msgs::msg::Image depth_message(const StereoImages& images, const PinholeCamera& camera, Time stamp) {
-  sensor_msgs::msg::Image image;
-  image.header(header(stamp, "C1"));
-  image.width(static_cast<std::uint32_t>(camera.width));
-  image.height(static_cast<std::uint32_t>(camera.height));
-  image.encoding("32FC1");
-  image.step(static_cast<std::uint32_t>(camera.width * 4));
-  image.data().resize(images.depth.size() * sizeof(float));
-  std::memcpy(image.data().data(), images.depth.data(), image.data().size());
-  return image;
+canopy_msgs::msg::DepthFrame depth_message(const StereoImages& images, const StereoRig& rig,
+                                           double max_range_m, Time stamp) {
+  const PinholeCamera& c = rig.camera;
+  return msgs::depth_frame(
+      images.depth,
+      msgs::rectified_camera_info({c.width, c.height, c.fx, c.fy, c.cx, c.cy, rig.baseline_m}, 1, stamp),
+      max_range_m);
+}
+
+tf2_msgs::msg::TFMessage rig_transforms(const StereoRig& rig, Time stamp) {
+  return msgs::tf_message({{"S", "C1", rig.T_SC1}, {"S", "C2", rig.T_SC2()}}, stamp);
 }
 
 canopy_msgs::msg::StereoFrame stereo_message(StereoImages images, const StereoRig& rig, Time stamp) {

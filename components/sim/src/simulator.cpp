@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "canopy/sim/failsafe.hpp"
+
 namespace canopy::sim {
 
 bool SimulatorOptions::IsValid(std::string* error) const {
@@ -18,6 +20,7 @@ bool SimulatorOptions::IsValid(std::string* error) const {
   if (!(imu_rate_hz > 0 && truth_rate_hz > 0 && camera_rate_hz > 0)) return fail("sensor rates must be > 0");
   if (!(collision_radius_m > 0)) return fail("collision_radius_m must be > 0");
   if (!(camera.baseline_m > 0)) return fail("camera baseline must be > 0");
+  if (!(command_timeout_s >= 0)) return fail("command_timeout_s must be >= 0 (0: never)");
   return true;
 }
 
@@ -57,15 +60,29 @@ std::int64_t Simulator::next_event_ns() const {
   return next;
 }
 
+void Simulator::set_command(const AttitudeThrustCommand& command) {
+  command_ = command;
+  last_command_ns_ = now_ns_;
+  failsafe_ = false;
+}
+
 SimulatorEvents Simulator::advance_to(std::int64_t time_ns) {
   if (time_ns < now_ns_) throw std::invalid_argument("Simulator::advance_to: time goes backwards");
   const std::int64_t physics_step = period_ns(options_.physics_rate_hz);
+  const auto timeout_ns = static_cast<std::int64_t>(options_.command_timeout_s * 1e9);
+  SimulatorEvents events;
   while (now_ns_ < time_ns) {
+    if (!failsafe_ && timeout_ns > 0 && last_command_ns_ && now_ns_ - *last_command_ns_ > timeout_ns) {
+      failsafe_ = true;
+      failsafe_heading_rad_ = heading_of(vehicle_.state().attitude);
+      events.failsafe_began = true;
+    }
     const std::int64_t dt = std::min(physics_step, time_ns - now_ns_);
-    vehicle_.step(command_, static_cast<double>(dt) * 1e-9);
+    vehicle_.step(
+        failsafe_ ? braking_command(vehicle_.state(), options_.vehicle, failsafe_heading_rad_) : command_,
+        static_cast<double>(dt) * 1e-9);
     now_ns_ += dt;
   }
-  SimulatorEvents events;
   events.time_ns = now_ns_;
   const auto contact = world_->sphere_contact(vehicle_.state().position, options_.collision_radius_m);
   if (contact && !in_contact_) {

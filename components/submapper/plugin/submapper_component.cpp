@@ -1,5 +1,7 @@
 // submapper.octomap — keyframe-anchored OctoMap submaps (Section III-E of the paper).
-//   inputs:  depth  (sensor_msgs/msg/Image, 32FC1 metres, NaN invalid)
+//   inputs:  depth  (canopy_msgs/msg/DepthFrame, 32FC1 metres, NaN invalid): the camera's
+//                   intrinsics and the depth's range come with each frame
+//            tf_static (tf2_msgs/msg/TFMessage): the depth camera's mount in the body frame
 //            update (canopy_msgs/msg/EstimatorUpdate): keyframes and re-estimated states
 //   outputs: submaps (canopy_msgs/msg/Submap): the active submap at publish_rate_hz when it
 //            changed, each frozen submap once; octree as octomap_msgs binary data
@@ -11,22 +13,29 @@
 // At stop it can write the merged mesh of all submaps (export_mesh), each placed by
 // its keyframe's latest pose.
 // A depth frame is integrated with the estimator state of exactly its stamp; frames
-// wait for that state and are dropped (counted, logged) after state_timeout_s.
+// wait for that state and are dropped (counted, logged) after state_timeout_s, and
+// wait for their camera's mount (an error after mount_timeout_s).
+#include <cmath>
 #include <deque>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 
 #include <cstring>
 #include "canopy/component.hpp"
+#include "canopy/msgs/canopy_msgs/DepthFrame.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/MapStatus.hpp"
 #include "canopy/msgs/canopy_msgs/Submap.hpp"
 #include "canopy/msgs/canopy_msgs/SubmapPoses.hpp"
+#include "canopy/msgs/depth_frame.hpp"
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/image_view.hpp"
-#include "canopy/msgs/sensor_msgs/Image.hpp"
 #include "canopy/msgs/sensor_msgs/PointCloud2.hpp"
 #include "canopy/msgs/stamp.hpp"
+#include "canopy/msgs/tf2_msgs/TFMessage.hpp"
+#include "canopy/msgs/transforms.hpp"
 #include "canopy/submapper/submap_collection.hpp"
 
 namespace canopy::submapper {
@@ -36,21 +45,18 @@ class SubmapperComponent final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     options_.resolution_m = ctx.param("resolution_m", 0.1, "voxel size [m]", Bounds::range(0.01, 2));
-    options_.max_range_m =
-        ctx.param("max_range_m", 6.5, "farthest depth integrated [m]", Bounds::range(0.1, 100));
+    const double cap = ctx.param("max_range_m", 0.0,
+                                 "integrate no farther than this [m] (0: as far as each depth frame's range)",
+                                 Bounds::range(0, 100));
+    options_.max_range_m = cap > 0 ? cap : std::numeric_limits<double>::infinity();
     options_.pixel_stride =
         ctx.param<int>("pixel_stride", 1, "integrate every n-th pixel", Bounds::range(1, 64));
     options_.keyframes_per_submap = ctx.param<int>(
         "keyframes_per_submap", 10, "a new submap every n keyframes", Bounds::range(1, 100000));
-    focal_px_ =
-        ctx.param("camera.focal_px", 380.0, "depth camera focal length [px] (centre: the image centre)",
-                  Bounds::range(1, 10000));
-    const auto t = ctx.param("camera.t_SC", std::vector<double>{0.10, 0.0475, 0.0},
-                             "camera position in the body frame S [m] (looking along S's x axis)");
-    if (t.size() != 3)
-      throw std::invalid_argument("parameter camera.t_SC needs 3 values, got " + std::to_string(t.size()));
-    T_SC_.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-    T_SC_.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    mount_timeout_s_ =
+        ctx.param("mount_timeout_s", 5.0,
+                  "an error when a depth frame's camera mount has not come on tf_static by then [s]",
+                  Bounds::range(0.01, 600));
     state_timeout_ns_ = static_cast<std::int64_t>(
         ctx.param("state_timeout_s", 1.0, "drop a depth frame whose state has not come by then [s]",
                   Bounds::range(0.01, 60)) *
@@ -66,9 +72,16 @@ class SubmapperComponent final : public Component {
     cloud_out_ = ctx.publisher<sensor_msgs::msg::PointCloud2>(
         "cloud", "occupied voxel centres in W (x, y, z float32)");
     status_out_ = ctx.publisher<canopy_msgs::msg::MapStatus>("status", "memory and frame counts");
-    ctx.subscribe<sensor_msgs::msg::Image>(
-        "depth", [this](const std::shared_ptr<const sensor_msgs::msg::Image>& d) { on_depth(d); },
-        SubscribeOptions{.queue_depth = 10, .description = "depth frames (32FC1)"});
+    ctx.subscribe<canopy_msgs::msg::DepthFrame>(
+        "depth", [this](const std::shared_ptr<const canopy_msgs::msg::DepthFrame>& d) { on_depth(d); },
+        SubscribeOptions{.queue_depth = 10, .description = "depth frames (32FC1) with their camera"});
+    ctx.subscribe<tf2_msgs::msg::TFMessage>(
+        "tf_static",
+        [this](const tf2_msgs::msg::TFMessage& m) {
+          mounts_->add(m);
+          integrate_pending();
+        },
+        SubscribeOptions{.queue_depth = 10, .policy = QueuePolicy::block, .description = "sensor mounts"});
     ctx.subscribe<canopy_msgs::msg::EstimatorUpdate>(
         "update", [this](const canopy_msgs::msg::EstimatorUpdate& u) { on_update(u); },
         SubscribeOptions{
@@ -76,7 +89,10 @@ class SubmapperComponent final : public Component {
     ctx.timer("publish", period_of_rate(rate), [this] { publish_active(); });
   }
 
-  void start() override { map_.emplace(options_); }
+  void start() override {
+    map_.emplace(options_);
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
+  }
 
   void stop() override {
     if (map_ && !export_mesh_.empty()) write_mesh();
@@ -87,8 +103,11 @@ class SubmapperComponent final : public Component {
   }
 
  private:
-  void on_depth(const std::shared_ptr<const sensor_msgs::msg::Image>& depth) {
-    const msgs::ImageView<float> view(*depth, "32FC1");  // throws, with the reason, on a malformed image
+  void on_depth(const std::shared_ptr<const canopy_msgs::msg::DepthFrame>& depth) {
+    const msgs::ImageView<float> view(depth->depth(), "32FC1");  // throws, with the reason, when malformed
+    std::string error;
+    msgs::depth_intrinsics(*depth, &error);
+    if (!error.empty()) throw std::invalid_argument("depth frame without a usable camera: " + error);
     pending_.push_back(depth);
     integrate_pending();
   }
@@ -121,18 +140,32 @@ class SubmapperComponent final : public Component {
     while (!pending_.empty()) {
       const auto& depth = pending_.front();
       const std::int64_t stamp = msgs::from_msg(depth->header().stamp()).ns;
+      const std::string& camera = depth->header().frame_id();
+      // The wait for the mount runs on the newest frame's time.
+      const auto T_SC = mounts_->find(body_frame_, camera, msgs::from_msg(pending_.back()->header().stamp()));
+      if (!T_SC) {
+        if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for(body_frame_, camera));
+        return;
+      }
       const auto state = states_.find(stamp);
       if (state != states_.end() && map_->size() > 0) {
-        const msgs::ImageView<float> view(*depth, "32FC1");
+        const msgs::ImageView<float> view(depth->depth(), "32FC1");
+        const msgs::PinholeIntrinsics c = msgs::depth_intrinsics(*depth, nullptr);
         const DepthImage image{
-            static_cast<int>(view.width()), static_cast<int>(view.height()), focal_px_,         focal_px_,
-            (view.width() - 1) / 2.0,       (view.height() - 1) / 2.0,       view.row(0).data()};
-        if (depth->step() == depth->width() * 4) {
+            c.width, c.height, c.fx, c.fy, c.cx, c.cy, view.row(0).data(), depth->max_range_m()};
+        if (integrated_ == 0) {
+          const Eigen::Vector3d axis = T_SC->linear().col(2);
+          ctx_->log().info("integrating the depth of ", camera, ": ", c.width, "×", c.height, ", f ", c.fx,
+                           " px, up to ", std::min(depth->max_range_m(), options_.max_range_m),
+                           " m, optical axis in S (", rounded(axis.x()), ", ", rounded(axis.y()), ", ",
+                           rounded(axis.z()), ")");
+        }
+        if (depth->depth().step() == depth->depth().width() * 4) {
           auto timer = ctx_->time_stage("integration");
-          map_->integrate(image, state->second, T_SC_);
+          map_->integrate(image, state->second, *T_SC);
           ++integrated_;
         } else {
-          ctx_->log().warn("skipped a depth frame with padded rows (step ", depth->step(), ")");
+          ctx_->log().warn("skipped a depth frame with padded rows (step ", depth->depth().step(), ")");
         }
       } else if (newest_state - stamp <= state_timeout_ns_ || states_.empty()) {
         return;  // its state may still come
@@ -143,6 +176,8 @@ class SubmapperComponent final : public Component {
       pending_.pop_front();
     }
   }
+
+  static double rounded(double v) { return std::round(v * 1000) / 1000 + 0.0; }  // + 0.0: no "-0"
 
   canopy_msgs::msg::Submap submap_message(std::size_t i, const builtin_interfaces::msg::Time& stamp) const {
     canopy_msgs::msg::Submap m;
@@ -253,12 +288,13 @@ class SubmapperComponent final : public Component {
   Context* ctx_ = nullptr;
   std::string export_mesh_;
   SubmapperOptions options_;
-  double focal_px_ = 380;
-  Eigen::Isometry3d T_SC_ = Eigen::Isometry3d::Identity();
+  const std::string body_frame_ = "S";  // the estimator's states are poses of S
+  double mount_timeout_s_ = 5;
+  std::optional<msgs::StaticTransforms> mounts_;
   std::int64_t state_timeout_ns_ = 1'000'000'000;
   std::optional<SubmapCollection> map_;
   std::map<std::int64_t, Eigen::Isometry3d> states_;  // recent estimator states by stamp
-  std::deque<std::shared_ptr<const sensor_msgs::msg::Image>> pending_;
+  std::deque<std::shared_ptr<const canopy_msgs::msg::DepthFrame>> pending_;
   std::optional<std::uint64_t> last_keyframe_;
   std::map<std::size_t, std::uint32_t> published_version_;
   std::uint64_t integrated_ = 0, dropped_ = 0;

@@ -93,6 +93,13 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
   if (image.depth == nullptr || image.width <= 0 || image.height <= 0 || !(image.fx > 0) || !(image.fy > 0)) {
     throw std::invalid_argument("SubmapCollection::integrate: empty image or non-positive focal length");
   }
+  const double range =
+      image.max_range_m > 0 ? std::min(image.max_range_m, options_.max_range_m) : options_.max_range_m;
+  if (!std::isfinite(range)) {
+    throw std::invalid_argument(
+        "SubmapCollection::integrate: the depth has no range and the collection's max_range_m is not finite: "
+        "rays with no return cannot be cleared");
+  }
   Submap& submap = *submaps_.back();
   const Eigen::Isometry3d T_KC = camera_in_submap(submap.T_WK, T_WS, T_SC);
   const Eigen::Matrix3d R = T_KC.rotation();
@@ -105,7 +112,7 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
       if (!(z > 0)) continue;  // NaN (no measurement) too
       // Farther than the range (+Inf: nothing in range): the ray is free up to the range;
       // OctoMap truncates beams longer than max_range and marks no end point.
-      if (z > options_.max_range_m) z = static_cast<float>(2 * options_.max_range_m);
+      if (z > range) z = static_cast<float>(2 * range);
       const Eigen::Vector3d p_C((u - image.cx) / image.fx * z, (v - image.cy) / image.fy * z, z);
       const Eigen::Vector3d p_K = R * p_C + t;
       cloud.push_back(static_cast<float>(p_K.x()), static_cast<float>(p_K.y()), static_cast<float>(p_K.z()));
@@ -114,7 +121,7 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
   submap.tree.insertPointCloud(
       cloud,
       octomap::point3d(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z())),
-      options_.max_range_m, false, options_.discretize);
+      range, false, options_.discretize);
   ++submap.version;
   return {cloud.size(), submaps_.size() - 1};
 }

@@ -20,15 +20,17 @@
 
 namespace canopy {
 
+class Context;
+
 namespace detail {
 class ContextState;
+// The framework's side of a Context (declared with ContextState, internal).
+ContextState& state_of(Context& context);
 using ErasedCallback = std::function<void(const std::shared_ptr<const void>&)>;
 using ErasedStamp = std::optional<Time> (*)(const void*);
 // A background job returns the continuation to run on the component's own thread.
 using ErasedJob = std::function<std::function<void()>()>;
 }  // namespace detail
-
-class Context;
 
 // Measures one stage of a component's work (wall time from construction to
 // destruction); it appears as "stage 'NAME'" beside the callbacks in the run's timing
@@ -99,6 +101,8 @@ class Context {
   // True when the graph binds input `port` to a topic (known from start() on; optional
   // inputs may be left unbound).
   bool input_bound(std::string_view port) const;
+  // The topic bound to input `port` ("" when unbound), for messages that name it.
+  std::string input_topic(std::string_view port) const;
 
   // True when the graph marks this instance `owns_clock: true`.
   bool owns_clock() const;
@@ -143,9 +147,9 @@ class Context {
   // parts of one call into its core).
   void record_stage_time(const std::string& stage, double seconds);
 
-  detail::ContextState& state() { return *state_; }
-
  private:
+  friend detail::ContextState& detail::state_of(Context& context);
+
   ParamValue declare_param(ParamSpec spec);
   detail::OutputPort* declare_output(std::string_view port, std::string type, std::string_view description);
   void declare_input(std::string_view port, std::string type, SubscribeOptions options,

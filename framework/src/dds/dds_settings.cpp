@@ -37,7 +37,9 @@ TopicQos default_qos_for_type(const std::string& type) {
 }
 
 TopicQos DdsSettings::qos_for(const std::string& topic, const std::string& type) const {
-  TopicQos q = default_qos_for_type(type);
+  // ROS 2's convention for static mounts: latched, so that a late reader still gets them.
+  TopicQos q = topic == "/tf_static" ? TopicQos{Reliability::reliable, 100, Durability::transient_local}
+                                     : default_qos_for_type(type);
   if (const auto it = qos.find(topic); it != qos.end()) {
     q.reliability = it->second.reliability.value_or(q.reliability);
     q.depth = it->second.depth.value_or(q.depth);

@@ -21,6 +21,10 @@ struct RectifiedPinhole {
 canopy_msgs::msg::StereoFrame stereo_frame(std::vector<std::uint8_t> left, std::vector<std::uint8_t> right,
                                            const RectifiedPinhole& camera, Time stamp);
 
+// The CameraInfo of camera 1 ("C1", Tx = 0) or camera 2 ("C2", Tx = −fx·baseline).
+sensor_msgs::msg::CameraInfo rectified_camera_info(const RectifiedPinhole& camera, int camera_number,
+                                                   Time stamp);
+
 // The intrinsics from left_info.p, the baseline −right_info.p[3] / right_info.p[0] and the
 // left image's size; "" in `error` when they are usable (fx, fy, baseline > 0, finite).
 RectifiedPinhole rectified_pinhole(const canopy_msgs::msg::StereoFrame& frame, std::string* error);

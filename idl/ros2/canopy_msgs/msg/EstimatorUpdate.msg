@@ -7,4 +7,8 @@ StateEstimate[] changed_states  # states whose estimate changed, incl. latest
 CovisibilityEdge[] covisibility  # keyframe covisibility edges (all, or changed)
 bool loop_closure  # true when this update closed a loop
 float32 tracking_quality  # 0 (lost) .. 1 (good): fraction of expected tracks
-uint8 status  # 0 initialising, 1 tracking, 2 lost
+uint8 status  # one of the STATUS_ constants
+
+uint8 STATUS_INITIALISING=0  # no estimate yet
+uint8 STATUS_TRACKING=1  # tracking: the estimate is good
+uint8 STATUS_LOST=2  # tracking lost: propagating with the IMU

@@ -13,6 +13,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -39,13 +40,21 @@ struct EstimateUpdate {
   bool loop_closure = false;
 };
 
+// The camera whose views covisibility and loop closures compare.
+struct CovisibilityCamera {
+  double focal_px = 0;
+  int width = 0, height = 0;                               // [px], principal point at the centre
+  Eigen::Isometry3d T_SC = Eigen::Isometry3d::Identity();  // the camera in S
+  bool IsValid(std::string* error) const;
+};
+
 struct ReferenceEstimatorOptions {
   double keyframe_distance_m = 1.0;   // a new keyframe after this much translation…
   double keyframe_rotation_deg = 15;  // …or this much rotation since the last one
   // Covisibility: samples on a grid of image rays × depths in one keyframe's view,
   // counted when the other keyframe's camera sees them too (and faces within 90°).
-  double camera_focal_px = 380, camera_width = 640, camera_height = 480;
-  Eigen::Isometry3d T_SC = default_T_SC();
+  // None: no covisibility edges and no loop closures until set_camera.
+  std::optional<CovisibilityCamera> camera;
   double covisibility_range_m = 8.0;
   std::uint32_t min_shared = 8;  // of 8 × 6 × 4 = 192 samples
   // Drift (0 = none, i.e. estimator.truth).
@@ -56,12 +65,15 @@ struct ReferenceEstimatorOptions {
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;
-  static Eigen::Isometry3d default_T_SC();
 };
 
 class ReferenceEstimator {
  public:
   explicit ReferenceEstimator(const ReferenceEstimatorOptions& options);
+
+  // The camera from now on (e.g. once its intrinsics and mount have arrived); throws
+  // std::invalid_argument when it is not valid.
+  void set_camera(const CovisibilityCamera& camera);
 
   // At a frame time, with the true state: the update to publish.
   EstimateUpdate update(std::int64_t stamp_ns, const Eigen::Isometry3d& true_T_WS,

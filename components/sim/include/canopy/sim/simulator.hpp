@@ -28,6 +28,9 @@ struct SimulatorOptions {
   double truth_rate_hz = 100.0;
   double camera_rate_hz = 15.0;
   double collision_radius_m = 0.25;
+  // Without a new command for this long (after the first), the flight controller brakes
+  // to a hover (failsafe.hpp); 0: it holds the last command forever.
+  double command_timeout_s = 0.5;
   Eigen::Vector3d start_position = Eigen::Vector3d(0, 0, 1.5);
   double start_yaw_rad = 0.0;
   std::uint64_t seed = 1;  // IMU noise and pixel noise (the forest has its own seed)
@@ -46,6 +49,7 @@ struct SimulatorEvents {
   std::optional<Eigen::Isometry3d> camera_pose;  // T_WS to render a stereo frame from
   std::uint64_t camera_frame = 0;                // frame counter (render seed)
   std::optional<ContactEvent> new_contact;
+  bool failsafe_began = false;  // the commands stopped: braking to a hover from now on
 };
 
 class Simulator {
@@ -56,7 +60,9 @@ class Simulator {
   // returns what happens at that time.
   SimulatorEvents advance_to(std::int64_t time_ns);
   std::int64_t next_event_ns() const;
-  void set_command(const AttitudeThrustCommand& command) { command_ = command; }
+  void set_command(const AttitudeThrustCommand& command);
+  // True while the failsafe brakes (no command for command_timeout_s).
+  bool in_failsafe() const { return failsafe_; }
 
   const World& world() const { return *world_; }
   std::shared_ptr<const World> shared_world() const { return world_; }
@@ -75,6 +81,9 @@ class Simulator {
   Quadrotor vehicle_;
   ImuModel imu_;
   AttitudeThrustCommand command_;
+  std::optional<std::int64_t> last_command_ns_;  // none before the first command
+  bool failsafe_ = false;
+  double failsafe_heading_rad_ = 0;  // held while braking
   std::int64_t now_ns_ = 0;
   std::uint64_t imu_count_ = 0, truth_count_ = 0, camera_count_ = 0;
   std::uint32_t collisions_ = 0;

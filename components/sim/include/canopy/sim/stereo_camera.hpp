@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "canopy/rig/forward_stereo.hpp"
+#include "canopy/rig/rig_file.hpp"
 #include "canopy/sim/world.hpp"
 
 namespace canopy::sim {
@@ -25,8 +25,9 @@ struct PinholeCamera {
 struct StereoRig {
   PinholeCamera camera;
   double baseline_m = 0.095;
-  // T_SC1: camera 1 in the body frame S (x forward, y left, z up); default looks forward.
-  Eigen::Isometry3d T_SC1 = rig::forward_stereo_T_SC1();
+  // T_SC1: camera 1 in the body frame S (x forward, y left, z up). The default looks
+  // forward from S's origin; a vehicle's mount comes from its rig file.
+  Eigen::Isometry3d T_SC1 = rig::camera_mount(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   Eigen::Isometry3d T_SC2() const;
 };
 

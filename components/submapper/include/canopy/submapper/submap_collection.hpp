@@ -19,7 +19,7 @@ namespace canopy::submapper {
 
 struct SubmapperOptions {
   double resolution_m = 0.1;
-  double max_range_m = 6.5;       // the paper's mapping range; farther depth is not integrated
+  double max_range_m = 6.5;       // the farthest depth integrated, whatever the image's own range
   int pixel_stride = 1;           // integrate every n-th pixel in both directions
   bool discretize = true;         // OctoMap's insertPointCloud(..., discretize): one ray per end voxel
   int keyframes_per_submap = 10;  // a new submap every n keyframes; the previous one is frozen
@@ -28,11 +28,13 @@ struct SubmapperOptions {
 
 // A depth image as it comes from the depth component: metres along the optical axis
 // of a pinhole camera (C: x right, y down, z forward); NaN or <= 0 means invalid;
-// farther than max_range_m (+Inf: nothing in range, REP 117) clears the ray up to the range.
+// farther than the range (+Inf: nothing in range, REP 117) clears the ray up to the range:
+// the nearer of the image's max_range_m and the collection's.
 struct DepthImage {
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
   const float* depth = nullptr;  // row-major, width × height; NOT owned
+  double max_range_m = 0;        // the range its depth covers (0: unknown, the collection's)
 };
 
 struct IntegrationReport {

@@ -61,7 +61,7 @@ struct VioOptions {
   bool SettingsValid(std::string* error) const;  // all but the camera (known from the first frame)
 };
 
-enum class TrackingStatus { kInitialising = 0, kTracking = 1, kLost = 2 };
+enum class TrackingStatus { kInitialising, kTracking, kLost };
 
 struct VioState {
   std::uint64_t id = 0;

@@ -1,4 +1,4 @@
-#include "dds/dds_transport_bench.hpp"
+#include "dds_transport_bench.hpp"
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <algorithm>

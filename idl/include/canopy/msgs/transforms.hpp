@@ -1,0 +1,51 @@
+// Rigid transforms between named frames as tf2_msgs/TFMessage carries them (the ROS 2
+// /tf_static convention: one message with every static mount, transient-local).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "canopy/time.hpp"
+#include "tf2_msgs/msg/TFMessage.h"
+
+namespace canopy::msgs {
+
+struct FrameTransform {
+  std::string parent, child;
+  Eigen::Isometry3d T_parent_child = Eigen::Isometry3d::Identity();  // the child frame in the parent frame
+};
+
+tf2_msgs::msg::TFMessage tf_message(const std::vector<FrameTransform>& transforms, Time stamp);
+
+// The pose of `child` in `parent` when `message` holds that transform or its inverse.
+std::optional<Eigen::Isometry3d> find_transform(const tf2_msgs::msg::TFMessage& message,
+                                                const std::string& parent, const std::string& child);
+
+// The static mounts a consumer has received (every /tf_static message, accumulated), for
+// data that may arrive before them: `find` answers nullopt while it waits and throws
+// once it has waited longer than the timeout, naming the transform and the topic.
+class StaticTransforms {
+ public:
+  StaticTransforms(std::string topic, Duration timeout) : topic_(std::move(topic)), timeout_(timeout) {}
+
+  void add(const tf2_msgs::msg::TFMessage& message);
+  // `now`: the time of the data that needs the transform (the timeout runs from the first miss).
+  std::optional<Eigen::Isometry3d> find(const std::string& parent, const std::string& child, Time now);
+  // True on the first miss only: the moment to log that the consumer waits.
+  bool began_waiting() const { return misses_ == 1; }
+  // "waiting for the mount of CHILD in PARENT on TOPIC", for that log line.
+  std::string waiting_for(const std::string& parent, const std::string& child) const {
+    return "waiting for the mount of " + child + " in " + parent + " on " + topic_;
+  }
+
+ private:
+  std::string topic_;
+  Duration timeout_;
+  std::vector<FrameTransform> known_;
+  std::optional<Time> first_miss_;
+  std::size_t misses_ = 0;
+};
+
+}  // namespace canopy::msgs

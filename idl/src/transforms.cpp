@@ -1,0 +1,60 @@
+#include "canopy/msgs/transforms.hpp"
+
+#include <stdexcept>
+
+#include "canopy/msgs/eigen.hpp"
+#include "canopy/msgs/stamp.hpp"
+
+namespace canopy::msgs {
+
+tf2_msgs::msg::TFMessage tf_message(const std::vector<FrameTransform>& transforms, Time stamp) {
+  tf2_msgs::msg::TFMessage message;
+  for (const FrameTransform& t : transforms) {
+    geometry_msgs::msg::TransformStamped m;
+    m.header().stamp(to_msg(stamp));
+    m.header().frame_id(t.parent);
+    m.child_frame_id(t.child);
+    m.transform(to_transform(t.T_parent_child));
+    message.transforms().push_back(std::move(m));
+  }
+  return message;
+}
+
+std::optional<Eigen::Isometry3d> find_transform(const tf2_msgs::msg::TFMessage& message,
+                                                const std::string& parent, const std::string& child) {
+  for (const auto& t : message.transforms()) {
+    const Eigen::Isometry3d T = to_eigen(t.transform());
+    if (!T.matrix().allFinite()) continue;
+    if (t.header().frame_id() == parent && t.child_frame_id() == child) return T;
+    if (t.header().frame_id() == child && t.child_frame_id() == parent) return T.inverse();
+  }
+  return std::nullopt;
+}
+
+void StaticTransforms::add(const tf2_msgs::msg::TFMessage& message) {
+  for (const auto& t : message.transforms()) {
+    const Eigen::Isometry3d T = to_eigen(t.transform());
+    if (!T.matrix().allFinite()) continue;
+    std::erase_if(known_, [&](const FrameTransform& k) { return k.child == t.child_frame_id(); });
+    known_.push_back({t.header().frame_id(), t.child_frame_id(), T});
+  }
+}
+
+std::optional<Eigen::Isometry3d> StaticTransforms::find(const std::string& parent, const std::string& child,
+                                                        Time now) {
+  for (const FrameTransform& k : known_) {
+    if (k.parent == parent && k.child == child) return k.T_parent_child;
+    if (k.parent == child && k.child == parent) return k.T_parent_child.inverse();
+  }
+  ++misses_;
+  if (!first_miss_) first_miss_ = now;
+  if (now - *first_miss_ > timeout_) {
+    throw std::runtime_error("no transform " + parent + " → " + child + " on topic '" +
+                             (topic_.empty() ? std::string("(unbound)") : topic_) + "' after waiting " +
+                             std::to_string(timeout_.count() / 1'000'000) +
+                             " ms: bind the rig's /tf_static (published by sim.forest or dataset.euroc)");
+  }
+  return std::nullopt;
+}
+
+}  // namespace canopy::msgs

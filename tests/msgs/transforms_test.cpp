@@ -1,0 +1,59 @@
+#include "canopy/msgs/transforms.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace canopy::msgs {
+namespace {
+
+Eigen::Isometry3d mount() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.1, 0.05, -0.02);
+  return T;
+}
+
+TEST(TfMessage, FindsATransformAndItsInverse) {
+  const auto message = tf_message({{"S", "C1", mount()}}, Time{5});
+  ASSERT_EQ(message.transforms().size(), 1u);
+  EXPECT_EQ(message.transforms()[0].header().frame_id(), "S");
+  EXPECT_EQ(message.transforms()[0].child_frame_id(), "C1");
+  EXPECT_TRUE(find_transform(message, "S", "C1")->isApprox(mount(), 1e-12));
+  EXPECT_TRUE(find_transform(message, "C1", "S")->isApprox(mount().inverse(), 1e-12));
+  EXPECT_FALSE(find_transform(message, "S", "C2"));
+}
+
+TEST(StaticTransforms, AccumulatesMessagesAndANewerMountReplacesTheOlder) {
+  StaticTransforms known("/tf_static", std::chrono::seconds(5));
+  known.add(tf_message({{"S", "C1", Eigen::Isometry3d::Identity()}}, Time{0}));
+  known.add(tf_message({{"S", "C2", mount()}}, Time{0}));
+  known.add(tf_message({{"S", "C1", mount()}}, Time{0}));
+  EXPECT_TRUE(known.find("S", "C1", Time{0})->isApprox(mount(), 1e-12));
+  EXPECT_TRUE(known.find("S", "C2", Time{0})->isApprox(mount(), 1e-12));
+}
+
+TEST(StaticTransforms, WaitsThenNamesTheMissingTransformAndTopic) {
+  StaticTransforms known("/tf_static", std::chrono::seconds(5));
+  EXPECT_FALSE(known.find("S", "C1", Time{1'000'000'000}));
+  EXPECT_TRUE(known.began_waiting());
+  EXPECT_FALSE(known.find("S", "C1", Time{6'000'000'000}));  // 5 s after the first miss: still waiting
+  EXPECT_FALSE(known.began_waiting());
+  try {
+    known.find("S", "C1", Time{6'000'000'001});
+    FAIL() << "no error after the timeout";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(),
+                ::testing::HasSubstr("no transform S → C1 on topic '/tf_static' after waiting 5000 ms"));
+  }
+}
+
+TEST(StaticTransforms, IgnoresNonFiniteTransforms) {
+  Eigen::Isometry3d bad = mount();
+  bad.translation().x() = std::nan("");
+  StaticTransforms known("/tf_static", std::chrono::seconds(1));
+  known.add(tf_message({{"S", "C1", bad}}, Time{0}));
+  EXPECT_FALSE(known.find("S", "C1", Time{0}));
+}
+
+}  // namespace
+}  // namespace canopy::msgs
