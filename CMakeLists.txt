@@ -40,6 +40,7 @@ find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 include(framework/cmake/CanopyPlugin.cmake)
+include(framework/cmake/CanopyFamily.cmake)
 
 add_subdirectory(framework/base)
 add_subdirectory(idl)

@@ -16,6 +16,18 @@ TEST(Readme, ComponentExampleIsTheCompiledFile) {
       << "README.md must contain readme_example_component.cpp verbatim";
 }
 
+// The guide's family declaration is the example family's, as it builds.
+TEST(Readme, FamilyTemplateIsTheExampleFamilysCMake) {
+  const auto readme = test::read_file(std::string(CANOPY_SOURCE_DIR) + "/README.md");
+  const auto cmake = test::read_file(std::string(CANOPY_SOURCE_DIR) + "/components/example/CMakeLists.txt");
+  const auto begin = cmake.find("canopy_add_component_family(example");
+  ASSERT_NE(begin, std::string::npos);
+  const std::string call = cmake.substr(begin, cmake.find(")\n", begin) + 2 - begin);
+  EXPECT_NE(readme.find("```cmake\n" + call + "```"), std::string::npos)
+      << "README.md must show components/example/CMakeLists.txt's call verbatim:\n"
+      << call;
+}
+
 TEST(Readme, ExampleComponentRuns) {
   test::TempDir dir;
   const auto graph = dir.write("scale.yaml", R"(clock: sim
