@@ -65,12 +65,13 @@ std::string read_file(const std::string& path);
 
 // The simulated vehicle's rig file, configs/rigs/forest_stereo.yaml (CANOPY_FOREST_RIG).
 std::string forest_rig_file();
-// A copy of it in `dir` with another camera (the IMU and body unchanged); returns its path.
+// A copy of it in `dir` with another camera (the IMU and body unchanged; give every
+// field: the forest rig's own values live only in its file); returns its path.
 struct CameraChange {
-  int width = 320, height = 240;
-  double focal_px = 190;
+  int width = 0, height = 0;
+  double focal_px = 0;
   double pitch_down_deg = 0;
-  double baseline_m = 0.095;
+  double baseline_m = 0;
 };
 std::string write_rig(const TempDir& dir, const CameraChange& camera, const std::string& name = "rig.yaml");
 
