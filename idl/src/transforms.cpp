@@ -1,5 +1,7 @@
 #include "canopy/msgs/transforms.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "canopy/msgs/eigen.hpp"
@@ -20,15 +22,12 @@ tf2_msgs::msg::TFMessage tf_message(const std::vector<FrameTransform>& transform
   return message;
 }
 
-std::optional<Eigen::Isometry3d> find_transform(const tf2_msgs::msg::TFMessage& message,
-                                                const std::string& parent, const std::string& child) {
-  for (const auto& t : message.transforms()) {
-    const Eigen::Isometry3d T = to_eigen(t.transform());
-    if (!T.matrix().allFinite()) continue;
-    if (t.header().frame_id() == parent && t.child_frame_id() == child) return T;
-    if (t.header().frame_id() == child && t.child_frame_id() == parent) return T.inverse();
-  }
-  return std::nullopt;
+std::string optical_axis_text(const Eigen::Isometry3d& T_parent_camera) {
+  const Eigen::Vector3d axis = T_parent_camera.linear().col(2);
+  std::ostringstream text;
+  const auto rounded = [](double v) { return std::round(v * 1000) / 1000 + 0.0; };  // + 0.0: no "-0"
+  text << "(" << rounded(axis.x()) << ", " << rounded(axis.y()) << ", " << rounded(axis.z()) << ")";
+  return text.str();
 }
 
 void StaticTransforms::add(const tf2_msgs::msg::TFMessage& message) {

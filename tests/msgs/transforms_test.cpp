@@ -13,14 +13,25 @@ Eigen::Isometry3d mount() {
   return T;
 }
 
-TEST(TfMessage, FindsATransformAndItsInverse) {
+TEST(StaticTransforms, FindsATransformAndItsInverse) {
   const auto message = tf_message({{"S", "C1", mount()}}, Time{5});
   ASSERT_EQ(message.transforms().size(), 1u);
   EXPECT_EQ(message.transforms()[0].header().frame_id(), "S");
   EXPECT_EQ(message.transforms()[0].child_frame_id(), "C1");
-  EXPECT_TRUE(find_transform(message, "S", "C1")->isApprox(mount(), 1e-12));
-  EXPECT_TRUE(find_transform(message, "C1", "S")->isApprox(mount().inverse(), 1e-12));
-  EXPECT_FALSE(find_transform(message, "S", "C2"));
+  StaticTransforms known("/tf_static", std::chrono::seconds(5));
+  known.add(message);
+  EXPECT_TRUE(known.find("S", "C1", Time{0})->isApprox(mount(), 1e-12));
+  EXPECT_TRUE(known.find("C1", "S", Time{0})->isApprox(mount().inverse(), 1e-12));
+  EXPECT_FALSE(known.find("S", "C2", Time{0}));
+}
+
+TEST(OpticalAxisText, RoundsToThreeDecimalsWithoutNegativeZero) {
+  EXPECT_EQ(optical_axis_text(mount()), "(0.389, 0, 0.921)");
+  Eigen::Isometry3d level = Eigen::Isometry3d::Identity();
+  level.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  EXPECT_EQ(optical_axis_text(level), "(1, 0, 0)");
+  level.linear() = level.linear() * Eigen::AngleAxisd(-1e-9, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_EQ(optical_axis_text(level), "(1, 0, 0)");  // -1e-9 rounds to 0, printed without a sign
 }
 
 TEST(StaticTransforms, AccumulatesMessagesAndANewerMountReplacesTheOlder) {

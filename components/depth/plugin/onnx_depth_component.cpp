@@ -2,8 +2,8 @@
 // canopy/depth/learned_stereo.hpp). The model is loaded and checked in configure, so
 // `canopy check` already reports a missing, unreadable or incompatible model.
 //   inputs:  stereo (canopy_msgs/msg/StereoFrame): rectified pair with its calibration
-//   outputs: depth  (canopy_msgs/msg/DepthFrame, 32FC1 metres with left_info; NaN invalid, +Inf beyond
-//   max_depth_m)
+//   outputs: depth  (canopy_msgs/msg/DepthFrame: 32FC1 metres with left_info; NaN invalid,
+//            +Inf beyond max_depth_m)
 #include <cmath>
 #include <limits>
 #include <optional>

@@ -1,8 +1,8 @@
 // depth.sgbm — stereo depth by OpenCV's semi-global block matching.
 //   inputs:  stereo (canopy_msgs/msg/StereoFrame): rectified mono8 (or bgr8) pair with its
 //            calibration (fx from left_info.p[0], baseline from -right_info.p[3] / p[0])
-//   outputs: depth  (canopy_msgs/msg/DepthFrame, 32FC1 metres with left_info; NaN invalid, +Inf beyond
-//   max_depth_m),
+//   outputs: depth  (canopy_msgs/msg/DepthFrame: 32FC1 metres with left_info; NaN invalid,
+//            +Inf beyond max_depth_m),
 //            with the stereo frame's stamp
 #include <optional>
 

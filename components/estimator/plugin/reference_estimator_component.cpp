@@ -151,11 +151,8 @@ class ReferenceEstimatorComponent : public Component {
     }
     estimator_->set_camera({c.focal_px, c.width, c.height, *T_SC});
     camera_known_ = true;
-    const Eigen::Vector3d axis = T_SC->linear().col(2);
-    const auto rounded = [](double v) { return std::round(v * 1000) / 1000 + 0.0; };  // + 0.0: no "-0"
     ctx_->log().info("covisibility camera ", c.frame_id, ": ", c.width, "×", c.height, ", f ", c.focal_px,
-                     " px, optical axis in S (", rounded(axis.x()), ", ", rounded(axis.y()), ", ",
-                     rounded(axis.z()), ")");
+                     " px, optical axis in S ", msgs::optical_axis_text(*T_SC));
   }
 
   // Frames whose time the truth has passed: the update at exactly their stamp,

@@ -19,6 +19,12 @@ std_msgs::msg::Header header(Time stamp, const char* frame) {
   return h;
 }
 
+// The rendered pair is rectified by construction: its pinhole intrinsics and baseline.
+msgs::RectifiedPinhole rectified_pinhole(const StereoRig& rig) {
+  const PinholeCamera& c = rig.camera;
+  return {c.width, c.height, c.fx, c.fy, c.cx, c.cy, rig.baseline_m};
+}
+
 }  // namespace
 
 visualization_msgs::msg::MarkerArray tree_markers(const Forest& forest, Time stamp) {
@@ -95,11 +101,8 @@ canopy_msgs::msg::SimStatus status_message(const Simulator& simulator, Time stam
 
 canopy_msgs::msg::DepthFrame depth_message(const StereoImages& images, const StereoRig& rig,
                                            double max_range_m, Time stamp) {
-  const PinholeCamera& c = rig.camera;
-  return msgs::depth_frame(
-      images.depth,
-      msgs::rectified_camera_info({c.width, c.height, c.fx, c.fy, c.cx, c.cy, rig.baseline_m}, 1, stamp),
-      max_range_m);
+  return msgs::depth_frame(images.depth, msgs::rectified_camera_info(rectified_pinhole(rig), 1, stamp),
+                           max_range_m);
 }
 
 tf2_msgs::msg::TFMessage rig_transforms(const StereoRig& rig, Time stamp) {
@@ -107,9 +110,7 @@ tf2_msgs::msg::TFMessage rig_transforms(const StereoRig& rig, Time stamp) {
 }
 
 canopy_msgs::msg::StereoFrame stereo_message(StereoImages images, const StereoRig& rig, Time stamp) {
-  const PinholeCamera& c = rig.camera;
-  return msgs::stereo_frame(std::move(images.left), std::move(images.right),
-                            {c.width, c.height, c.fx, c.fy, c.cx, c.cy, rig.baseline_m}, stamp);
+  return msgs::stereo_frame(std::move(images.left), std::move(images.right), rectified_pinhole(rig), stamp);
 }
 
 }  // namespace canopy::sim

@@ -15,7 +15,6 @@
 // A depth frame is integrated with the estimator state of exactly its stamp; frames
 // wait for that state and are dropped (counted, logged) after state_timeout_s, and
 // wait for their camera's mount (an error after mount_timeout_s).
-#include <cmath>
 #include <deque>
 #include <fstream>
 #include <limits>
@@ -153,17 +152,17 @@ class SubmapperComponent final : public Component {
         const msgs::PinholeIntrinsics c = msgs::depth_intrinsics(*depth, nullptr);
         const DepthImage image{
             c.width, c.height, c.fx, c.fy, c.cx, c.cy, view.row(0).data(), depth->max_range_m()};
-        if (integrated_ == 0) {
-          const Eigen::Vector3d axis = T_SC->linear().col(2);
-          ctx_->log().info("integrating the depth of ", camera, ": ", c.width, "×", c.height, ", f ", c.fx,
-                           " px, up to ", std::min(depth->max_range_m(), options_.max_range_m),
-                           " m, optical axis in S (", rounded(axis.x()), ", ", rounded(axis.y()), ", ",
-                           rounded(axis.z()), ")");
-        }
         if (depth->depth().step() == depth->depth().width() * 4) {
-          auto timer = ctx_->time_stage("integration");
-          map_->integrate(image, state->second, *T_SC);
-          ++integrated_;
+          IntegrationReport report;
+          {
+            auto timer = ctx_->time_stage("integration");
+            report = map_->integrate(image, state->second, *T_SC);
+          }
+          if (integrated_++ == 0) {
+            ctx_->log().info("integrating the depth of ", camera, ": ", c.width, "×", c.height, ", f ", c.fx,
+                             " px, up to ", report.range_m, " m, optical axis in S ",
+                             msgs::optical_axis_text(*T_SC));
+          }
         } else {
           ctx_->log().warn("skipped a depth frame with padded rows (step ", depth->depth().step(), ")");
         }
@@ -176,8 +175,6 @@ class SubmapperComponent final : public Component {
       pending_.pop_front();
     }
   }
-
-  static double rounded(double v) { return std::round(v * 1000) / 1000 + 0.0; }  // + 0.0: no "-0"
 
   canopy_msgs::msg::Submap submap_message(std::size_t i, const builtin_interfaces::msg::Time& stamp) const {
     canopy_msgs::msg::Submap m;

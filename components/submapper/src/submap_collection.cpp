@@ -123,7 +123,7 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
       octomap::point3d(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z())),
       range, false, options_.discretize);
   ++submap.version;
-  return {cloud.size(), submaps_.size() - 1};
+  return {cloud.size(), submaps_.size() - 1, range};
 }
 
 std::size_t SubmapCollection::size() const { return submaps_.size(); }

@@ -19,9 +19,9 @@ struct FrameTransform {
 
 tf2_msgs::msg::TFMessage tf_message(const std::vector<FrameTransform>& transforms, Time stamp);
 
-// The pose of `child` in `parent` when `message` holds that transform or its inverse.
-std::optional<Eigen::Isometry3d> find_transform(const tf2_msgs::msg::TFMessage& message,
-                                                const std::string& parent, const std::string& child);
+// A camera mount's optical axis (its z) in the parent frame, to 3 decimals: "(0.985, 0, -0.174)",
+// for log lines that say which camera a component received.
+std::string optical_axis_text(const Eigen::Isometry3d& T_parent_camera);
 
 // The static mounts a consumer has received (every /tf_static message, accumulated), for
 // data that may arrive before them: `find` answers nullopt while it waits and throws

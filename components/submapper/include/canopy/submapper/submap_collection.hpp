@@ -40,6 +40,7 @@ struct DepthImage {
 struct IntegrationReport {
   std::size_t points = 0;  // depth pixels integrated (valid; beyond the range: free rays)
   std::size_t submap = 0;  // index of the submap they went into
+  double range_m = 0;      // the range integrated to: the image's or the collection's, the nearer
 };
 
 // A triangle soup (each triangle its own three vertices), in W.
