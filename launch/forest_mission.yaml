@@ -25,6 +25,7 @@ components:
   mission:
     type: mission.lawnmower
     process: autonomy
-    params: {length_m: 30, width_m: 20, lane_spacing_m: 10, altitude_m: 1.5, goal_timeout_s: 90}
+    params: {length_m: 30, width_m: 20, lane_spacing_m: 10, altitude_m: 1.5, goal_timeout_s: 90,
+             pass_radius_m: 3}      # lane ends are flown through (the last goal: within 1 m)
     inputs: {odometry: /estimator/odometry, sim_status: /sim/status}
     outputs: {goal: /mission/goal, status: /mission/status}

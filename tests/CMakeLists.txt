@@ -71,7 +71,8 @@ target_compile_definitions(interop_tests PRIVATE
   CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>"
   CYCLONE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/interop/cyclonedds_localhost.xml")
 
-canopy_add_test(rig_unit_tests unit SOURCES rig/rig_file_test.cpp LINK canopy_rig)
+canopy_add_test(rig_unit_tests unit SOURCES rig/rig_file_test.cpp rig/euroc_calibration_test.cpp
+  LINK canopy_rig)
 
 # The ROS 2 package's .msg files must match the IDL they are generated from.
 file(GLOB canopy_msgs_idl ${CMAKE_SOURCE_DIR}/idl/canopy_msgs/msg/*.idl)

@@ -11,7 +11,7 @@ add_library(canopy_sim_core STATIC
   src/texture.cpp
   src/world.cpp)
 target_include_directories(canopy_sim_core PUBLIC include)
-target_link_libraries(canopy_sim_core PUBLIC Eigen3::Eigen canopy_rig)
+target_link_libraries(canopy_sim_core PUBLIC Eigen3::Eigen canopy::base canopy_rig)
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(canopy-world tools/canopy_world.cpp)

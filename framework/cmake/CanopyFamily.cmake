@@ -1,6 +1,6 @@
 # canopy_add_component_family(NAME
 #     CORE src/….cpp …                 the algorithm core: plain C++, headers in include/
-#     [CORE_LINK …]                     its public dependencies (Eigen always)
+#     [CORE_LINK …]                     its public dependencies (Eigen and canopy::base always)
 #     [CORE_PRIVATE_LINK …]             dependencies its headers do not show (OMPL, OctoMap, …)
 #     [CORE_PRIVATE_INCLUDES …]         their include folders (as system headers)
 #     PLUGIN plugin/…_component.cpp …   the thin adapters registered with the host
@@ -21,6 +21,7 @@ function(canopy_add_component_family name)
   if(ARG_CORE_PRIVATE_INCLUDES)
     target_include_directories(canopy_${name}_core SYSTEM PRIVATE ${ARG_CORE_PRIVATE_INCLUDES})
   endif()
-  target_link_libraries(canopy_${name}_core PUBLIC Eigen3::Eigen ${ARG_CORE_LINK} PRIVATE ${ARG_CORE_PRIVATE_LINK})
+  # canopy::base for the options structs' field lists (canopy/fields.hpp, header-only).
+  target_link_libraries(canopy_${name}_core PUBLIC Eigen3::Eigen canopy::base ${ARG_CORE_LINK} PRIVATE ${ARG_CORE_PRIVATE_LINK})
   canopy_add_plugin(canopy_${name} SOURCES ${ARG_PLUGIN} LINK canopy_${name}_core canopy::msgs ${ARG_PLUGIN_LINK})
 endfunction()

@@ -74,19 +74,27 @@ std::string to_string(const ParamValue& value) {
 }
 
 std::string describe(const Bounds& bounds) {
+  std::vector<std::string> parts;
   if (!bounds.allowed.empty()) {
     std::string out = "one of: ";
     for (std::size_t i = 0; i < bounds.allowed.size(); ++i) {
       out += (i > 0 ? ", " : "") + bounds.allowed[i];
     }
-    return out;
+    parts.push_back(out);
   }
   if (bounds.min && bounds.max) {
-    return "in [" + format_number(*bounds.min) + ", " + format_number(*bounds.max) + "]";
+    parts.push_back("in [" + format_number(*bounds.min) + ", " + format_number(*bounds.max) + "]");
+  } else if (bounds.min) {
+    parts.push_back(">= " + format_number(*bounds.min));
+  } else if (bounds.max) {
+    parts.push_back("<= " + format_number(*bounds.max));
   }
-  if (bounds.min) return ">= " + format_number(*bounds.min);
-  if (bounds.max) return "<= " + format_number(*bounds.max);
-  return {};
+  if (bounds.length > 0) parts.push_back("of " + std::to_string(bounds.length) + " elements");
+  if (bounds.length_multiple > 0)
+    parts.push_back("of a multiple of " + std::to_string(bounds.length_multiple) + " elements");
+  std::string out;
+  for (const auto& part : parts) out += (out.empty() ? "" : ", ") + part;
+  return out;
 }
 
 std::string check_bounds(const ParamValue& value, const Bounds& bounds) {
@@ -100,6 +108,12 @@ std::string check_bounds(const ParamValue& value, const Bounds& bounds) {
         } else if constexpr (std::is_same_v<V, std::string>) {
           return check_text(v, bounds);
         } else {
+          if (bounds.length > 0 && v.size() != bounds.length)
+            return "must have " + std::to_string(bounds.length) + " elements, got " +
+                   std::to_string(v.size());
+          if (bounds.length_multiple > 0 && (v.empty() || v.size() % bounds.length_multiple != 0))
+            return "must have a positive multiple of " + std::to_string(bounds.length_multiple) +
+                   " elements, got " + std::to_string(v.size());
           for (std::size_t i = 0; i < v.size(); ++i) {
             std::string why;
             if constexpr (std::is_same_v<typename V::value_type, std::string>) {

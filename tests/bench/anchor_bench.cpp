@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include "bench_statistics.hpp"
 #include "canopy/anchor/trajectory_anchor.hpp"
@@ -19,7 +20,7 @@ Eigen::Isometry3d pose(double x, double y, double yaw) {
   return T;
 }
 
-void run(Strategy strategy, const char* name, int neighbours) {
+void run(Strategy strategy, int neighbours) {
   constexpr int kStates = 500, kAnchors = 200;
   std::vector<EstimatedState> estimates;
   for (int k = 0; k < kAnchors; ++k)
@@ -57,13 +58,13 @@ void run(Strategy strategy, const char* name, int neighbours) {
   std::printf(
       "{\"bench\":\"anchoring\",\"strategy\":\"%s\",\"states\":%d,\"anchors\":%d,\"S\":%d,\"p50_us\":%.2f,"
       "\"p99_us\":%.2f}\n",
-      name, kStates, kAnchors, neighbours, canopy::bench::percentile(us, 0.5),
-      canopy::bench::percentile(us, 0.99));
+      std::string(canopy::name_of(strategy)).c_str(), kStates, kAnchors, neighbours,
+      canopy::bench::percentile(us, 0.5), canopy::bench::percentile(us, 0.99));
 }
 
 }  // namespace
 
 int main() {
-  for (const int s : {1, 2, 4, 8}) run(Strategy::elastic, "elastic", s);
-  run(Strategy::rigid, "rigid", 4);
+  for (const int s : {1, 2, 4, 8}) run(Strategy::elastic, s);
+  run(Strategy::rigid, 4);
 }

@@ -129,8 +129,8 @@ TEST(EurocDataset, NamesWhatIsMissingOrMalformed) {
   EXPECT_THAT([&] { read_euroc(mav0.string()); },
               ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("imu0/data.csv:3: column 4 ('x')")));
   std::ofstream(mav0 / "cam1" / "sensor.yaml") << "%YAML:1.0\ncamera_model: pinhole\n";
-  EXPECT_THAT([&] { read_euroc(mav0.string()); },
-              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("cam1/sensor.yaml: distortion_model")));
+  EXPECT_THAT([&] { read_euroc(mav0.string()); }, ::testing::ThrowsMessage<std::runtime_error>(HasSubstr(
+                                                      "cam1/sensor.yaml:2:1: distortion_model: missing")));
   EXPECT_THAT([&] { load_mono8((mav0 / "missing.png").string(), 752, 480); },
               ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("missing.png: missing")));
 }

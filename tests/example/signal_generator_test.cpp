@@ -17,7 +17,7 @@ TEST(SignalOptions, ReportsViolatedConstraint) {
   options.noise_stddev = -1;
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_EQ(error, "SignalOptions::noise_stddev must be >= 0");
+  EXPECT_EQ(error, "SignalOptions: noise_stddev must be >= 0, got -1");
   EXPECT_THROW(SignalGenerator{options}, std::invalid_argument);
 }
 

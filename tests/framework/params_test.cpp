@@ -5,6 +5,11 @@
 namespace canopy {
 namespace {
 
+enum class Mode { vio, slam };
+constexpr std::array<EnumName<Mode>, 2> enum_names(Mode) {
+  return {{{Mode::vio, "vio"}, {Mode::slam, "slam"}}};
+}
+
 // Numeric bounds apply to scalars and to every element of a list.
 TEST(CheckBounds, NumbersAndLists) {
   EXPECT_EQ(check_bounds(ParamValue{5.0}, Bounds::range(0, 10)), "");
@@ -13,6 +18,32 @@ TEST(CheckBounds, NumbersAndLists) {
   EXPECT_EQ(check_bounds(ParamValue{std::vector<double>{1, 2, 30}}, Bounds::range(0, 10)),
             "element 2 must be in [0, 10], got 30");
   EXPECT_EQ(check_bounds(ParamValue{true}, Bounds::range(0, 1)), "");
+}
+
+// Fixed-size lists: an exact length, or a multiple of one (x, y, z triples).
+TEST(CheckBounds, ListLengths) {
+  const Bounds three{.length = 3};
+  EXPECT_EQ(check_bounds(ParamValue{std::vector<double>{1, 2, 3}}, three), "");
+  EXPECT_EQ(check_bounds(ParamValue{std::vector<double>{1, 2}}, three), "must have 3 elements, got 2");
+  const Bounds triples{.length_multiple = 3};
+  EXPECT_EQ(check_bounds(ParamValue{std::vector<double>{1, 2, 3, 4, 5, 6}}, triples), "");
+  EXPECT_EQ(check_bounds(ParamValue{std::vector<double>{}}, triples),
+            "must have a positive multiple of 3 elements, got 0");
+  EXPECT_EQ(describe(Bounds{.min = -1, .max = 1, .length = 3}), "in [-1, 1], of 3 elements");
+}
+
+// A fixed-size vector parameter is a list of its length; an enum parameter is one of
+// its names.
+TEST(ParamValue, FixedVectorsAndEnums) {
+  using Vector = std::array<double, 3>;
+  EXPECT_EQ(detail::param_type_for<Vector>(), ParamType::real_list);
+  EXPECT_EQ(detail::implied_bounds<Vector>({}).length, 3u);
+  EXPECT_EQ(to_string(detail::to_param_value(Vector{1, 2, 3})), "[1, 2, 3]");
+  EXPECT_EQ(detail::from_param_value<Vector>(ParamValue{std::vector<double>{4, 5, 6}}), (Vector{4, 5, 6}));
+  EXPECT_EQ(detail::param_type_for<Mode>(), ParamType::text);
+  EXPECT_EQ(detail::implied_bounds<Mode>({}).allowed, (std::vector<std::string>{"vio", "slam"}));
+  EXPECT_EQ(to_string(detail::to_param_value(Mode::slam)), "\"slam\"");
+  EXPECT_EQ(detail::from_param_value<Mode>(ParamValue{std::string("vio")}), Mode::vio);
 }
 
 // Text parameters may be restricted to a set of values.

@@ -67,6 +67,21 @@ TEST(MissionTracker, ReachesGoalsInOrderWithinTolerance) {
   EXPECT_EQ(t.update(4, {0, 0, 0}, 5).state, MissionState::completed);  // ended stays ended
 }
 
+TEST(MissionTracker, GoalsBeforeTheLastArePassedWithinThePassRadius) {
+  MissionOptions o;
+  o.pass_radius_m = 3;
+  MissionTracker t({{10, 0, 1.5}, {10, 10, 1.5}}, o);
+  t.update(0, {0, 0, 1.5}, 0);
+  EXPECT_FALSE(t.update(1, {6.5, 0, 1.5}, 0).goal_changed);  // 3.5 m away
+  auto p = t.update(2, {7.5, 0.2, 1.5}, 0);                  // 2.5 m: passed, on to the last
+  EXPECT_TRUE(p.goal_changed);
+  EXPECT_EQ(p.reached, 1u);
+  EXPECT_EQ(t.update(3, {10, 7.5, 1.5}, 0).state, MissionState::running);  // the last needs tolerance_m
+  EXPECT_EQ(t.update(4, {10, 9.2, 1.5}, 0).state, MissionState::completed);
+  o.pass_radius_m = -1;
+  EXPECT_THROW(MissionTracker({{1, 0, 0}}, o), std::invalid_argument);
+}
+
 TEST(MissionTracker, ACollisionFailsTheMission) {
   MissionTracker t({{10, 0, 1.5}}, {});
   t.update(0, {0, 0, 1.5}, 0);
@@ -87,7 +102,7 @@ TEST(MissionTracker, TimeoutsSkipOrFail) {
   p = skip.update(12, {20, 0, 1.5}, 0);
   EXPECT_EQ(p.state, MissionState::failed);
   EXPECT_EQ(p.message, "1 of 2 goals reached, 1 timed out");
-  o.skip_on_timeout = false;
+  o.on_timeout = OnTimeout::fail;
   MissionTracker strict({{10, 0, 1.5}, {20, 0, 1.5}}, o);
   strict.update(0, {0, 0, 1.5}, 0);
   EXPECT_EQ(strict.update(11, {0, 0, 1.5}, 0).state, MissionState::failed);

@@ -21,7 +21,7 @@ TEST(LinearMpcOptions, DefaultsAreValid) {
   LinearMpcOptions bad;
   bad.weight_thrust = 0;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "LinearMpcOptions: input weights must be > 0 (the QP must be convex)");
+  EXPECT_EQ(error, "LinearMpcOptions: weight.thrust must be > 0 (the QP must be convex), got 0");
 }
 
 // The exact discretisation equals a fine numerical integration of the same model.

@@ -144,7 +144,9 @@ TEST(ClosedLoop, BadParametersAreClearErrors) {
       {"check",
        dir.write("b.yaml", mission_graph("type: mission.waypoints\n    params: {waypoints: [1, 2]}", ""))});
   EXPECT_NE(waypoints.exit_code, 0);
-  EXPECT_THAT(waypoints.err, HasSubstr("waypoints needs x, y, z triples"));
+  EXPECT_THAT(waypoints.err, ::testing::ContainsRegex("b.yaml:[0-9]+:[0-9]+: error: parameter 'waypoints' of "
+                                                      "instance 'mission' \\(type mission.waypoints\\) must "
+                                                      "have a positive multiple of 3 elements, got 2"));
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ TEST_P(PlannerByName, FindsTheGapInTheWall) {
   const SubmapSpace space = walled_space(false);
   const Vector3d start(2, 2, 1.5), goal(18, 2, 1.5);
   const PathResult result = plan_path(space, start, goal, fast(GetParam()));
-  ASSERT_TRUE(result.ok()) << to_string(result.outcome);
+  ASSERT_TRUE(result.ok()) << name_of(result.outcome);
   EXPECT_EQ(result.path.front(), start);
   EXPECT_EQ(result.path.back(), goal);
   bool through_gap = false;

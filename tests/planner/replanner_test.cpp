@@ -93,6 +93,32 @@ TEST(Replanner, GoalInUnknownSpaceGoesToTheClosestKnownFreeSubgoal) {
   EXPECT_GT(planner.trajectory()->target.x(), 21.0);
 }
 
+// Known space in an L round the side (a lawnmower's previous lane) comes nearest to the
+// goal, but only by a long detour: the sub-goal is the direct step towards the goal.
+TEST(Replanner, ASubgoalBehindALongDetourIsNotChosen) {
+  Replanner planner(fast_options());
+  FreeSpaceGrid::DenseVoxels l_shape =
+      test::dense_box({0, -10, 0}, {130, 120, 30}, 0.1, [](const Vector3d&) { return false; });
+  std::size_t i = 0;
+  for (int z = 0; z < 30; ++z)
+    for (int y = -10; y < 120; ++y)
+      for (int x = 0; x < 130; ++x, ++i) {
+        const double cx = (x + 0.5) * 0.1, cy = (y + 0.5) * 0.1;
+        const bool leg = cx < 3 && cy < 12;  // from the start at (1, 10) down to y = 0
+        const bool lane = cy < 2;            // and along y = 0 to x = 13
+        if (!leg && !lane) l_shape.voxels[i] = FreeSpaceGrid::Voxel::unknown;
+      }
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), l_shape);
+  planner.set_goal({15, 10, 1.5});
+  const auto report = planner.step(0, {1, 10, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  ASSERT_TRUE(report->accepted);
+  const Vector3d target = planner.trajectory()->target;
+  EXPECT_LT(target.x(), 3.0) << target.transpose();  // in the leg, towards the goal
+  EXPECT_GT(target.y(), 8.0) << target.transpose();
+  EXPECT_LT((target - Vector3d(15, 10, 1.5)).norm(), 14.0 - 1.0);  // and closer by min_progress_m
+}
+
 // Flying through sub-goals: the continuation is planned before the trajectory starts
 // braking to rest at its sub-goal, and it starts at the vehicle's speed.
 TEST(Replanner, ContinuesASubgoalTrajectoryBeforeItBrakes) {
@@ -198,7 +224,7 @@ TEST(Replanner, NotAfterCorrectionsBelievesOnlyTheTrajectoryACorrectionMovedTheM
     ASSERT_FALSE(planner.trajectory_valid(kSecond / 10));
     const auto report = planner.step(kSecond / 5, {1.1, 0, 1.5}, Vector3d::Zero(), 0);
     if (mode == Revalidation::always) {
-      ASSERT_TRUE(report.has_value()) << to_string(mode);
+      ASSERT_TRUE(report.has_value()) << name_of(mode);
       EXPECT_EQ(report->reason, ReplanReason::invalid);
       continue;
     }

@@ -102,9 +102,9 @@ TEST(SubmapSpace, ADriftedOlderSubmapOpensNoWayThroughATrunk) {
   const Vector3d a(0, 0, 1.5), b(10, 0, 1.5);
   for (const ConflictRule rule : kRules) {
     SubmapSpace space = older_and_newer_trunk(rule, {5, 0.8}, {5, 0});
-    EXPECT_EQ(space.segment_valid(a, b), rule == ConflictRule::any) << to_string(rule);
+    EXPECT_EQ(space.segment_valid(a, b), rule == ConflictRule::any) << name_of(rule);
     space.select({0});
-    EXPECT_FALSE(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5})) << to_string(rule);
+    EXPECT_FALSE(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5})) << name_of(rule);
   }
 }
 
@@ -117,10 +117,9 @@ TEST(SubmapSpace, ADriftedOlderSubmapBlocksNothingTheNewestSawFree) {
   for (const ConflictRule rule : kRules) {
     SubmapSpace space = older_and_newer_trunk(rule, {5, 0}, {5, 0.8});
     space.set_vehicle(vehicle);
-    EXPECT_EQ(space.segment_valid(a, b), rule != ConflictRule::vote) << to_string(rule);
-    EXPECT_EQ(space.point_valid(vehicle), rule != ConflictRule::vote) << to_string(rule);
-    EXPECT_EQ(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5}), rule == ConflictRule::any)
-        << to_string(rule);
+    EXPECT_EQ(space.segment_valid(a, b), rule != ConflictRule::vote) << name_of(rule);
+    EXPECT_EQ(space.point_valid(vehicle), rule != ConflictRule::vote) << name_of(rule);
+    EXPECT_EQ(space.segment_valid({0, 0.8, 1.5}, {10, 0.8, 1.5}), rule == ConflictRule::any) << name_of(rule);
   }
 }
 
@@ -156,7 +155,7 @@ TEST(SubmapSpace, ASpuriousObstacleInAnOlderSubmapIsOverruled) {
     space.set_submap(1, 20, 1, Eigen::Isometry3d::Identity(), box(false));
     EXPECT_EQ(space.point_valid({5, 0, 1.5}), rule == ConflictRule::newest) << "one against one";
     space.set_submap(2, 40, 1, Eigen::Isometry3d::Identity(), box(false));
-    EXPECT_TRUE(space.point_valid({5, 0, 1.5})) << to_string(rule);
+    EXPECT_TRUE(space.point_valid({5, 0, 1.5})) << name_of(rule);
   }
 }
 
@@ -251,8 +250,8 @@ TEST(SubmapSpace, VehicleZoneAvoidsOnlyObservedObstacles) {
 }
 
 TEST(ConflictRule, NamesRoundTrip) {
-  for (const ConflictRule rule : kRules) EXPECT_EQ(conflict_rule_from(to_string(rule)), rule);
-  EXPECT_FALSE(conflict_rule_from("union").has_value());
+  for (const ConflictRule rule : kRules) EXPECT_EQ(enum_from_name<ConflictRule>(name_of(rule)), rule);
+  EXPECT_FALSE(enum_from_name<ConflictRule>("union").has_value());
 }
 
 TEST(SubmapSpaceOptions, Validation) {

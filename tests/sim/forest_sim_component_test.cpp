@@ -45,6 +45,31 @@ Flight fly(double duration_s) {
   return f;
 }
 
+// A 3-vector parameter of the wrong length, or with text in it, is an error at its
+// file:line:column, before anything runs.
+TEST(ForestSim, ABadThreeVectorParameterIsNamedWithItsLine) {
+  test::TempDir dir;
+  auto check = [&](const std::string& wind) {
+    return test::run_canopy(
+        {"check", dir.write("wind.yaml",
+                            "clock: sim\ncomponents:\n  sim:\n    type: sim.forest\n    owns_clock: true\n"
+                            "    params: {rig: " CANOPY_SMALL_RIG ", vehicle.wind_mps: " +
+                                wind + "}\n")});
+  };
+  const auto short_list = check("[1, 2]");
+  EXPECT_NE(short_list.exit_code, 0);
+  EXPECT_THAT(short_list.err, ::testing::ContainsRegex(
+                                  "wind.yaml:6:[0-9]+: error: parameter 'vehicle.wind_mps' of instance 'sim' "
+                                  "\\(type sim.forest\\) must have 3 elements, got 2"));
+  EXPECT_THAT(short_list.err,
+              HasSubstr("expected double[] in [-100, 100], of 3 elements: wind velocity in W"));
+  EXPECT_THAT(
+      check("[1, east, 0]").err,
+      ::testing::ContainsRegex("wind.yaml:6:[0-9]+: error: parameter 'vehicle.wind_mps' .*: element 1 "
+                               "is not a number: 'east'"));
+  EXPECT_EQ(check("[1, 2, 0]").exit_code, 0);
+}
+
 // Two seeded lockstep flights give identical ground truth and identical images.
 TEST(ForestSim, LockstepFlightIsRepeatable) {
   const Flight a = fly(2.0), b = fly(2.0);

@@ -15,7 +15,9 @@ TEST(QuadrotorParams, DefaultsAreValid) {
   QuadrotorParams weak;
   weak.max_thrust_n = 10;
   EXPECT_FALSE(weak.IsValid(&error));
-  EXPECT_EQ(error, "QuadrotorParams: max_thrust_n must exceed the weight (it could not hover)");
+  EXPECT_EQ(error,
+            "QuadrotorParams: max_thrust_n must exceed the weight m·g (it could not hover), got 10 N for m·g "
+            "= 14.715 N");
 }
 
 QuadrotorState hovering_at(double z, const Quadrotor* reference = nullptr) {

@@ -28,10 +28,7 @@ class AnchorComponent final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     options_.strategy = kStrategy;
-    if constexpr (kStrategy == Strategy::elastic) {
-      options_.neighbours = ctx.param<int>(
-          "neighbours", 4, "S: estimator states each reference state is tied to", Bounds::range(1, 64));
-    }
+    if constexpr (kStrategy == Strategy::elastic) ctx.params(options_);
     const int recent = ctx.param<int>(
         "recent_frames", 50, "frames kept besides keyframes as anchor candidates", Bounds::range(0, 100000));
     states_ = EstimatorStates(static_cast<std::size_t>(recent));

@@ -39,14 +39,9 @@ std::vector<std::uint64_t> EstimatorStates::candidates() const {
 }
 
 bool AnchorOptions::IsValid(std::string* error) const {
-  if (neighbours < 1) {
-    if (error != nullptr) *error = "AnchorOptions: neighbours (S) must be >= 1";
-    return false;
-  }
-  if (!(min_distance_m > 0)) {
-    if (error != nullptr) *error = "AnchorOptions: min_distance_m must be > 0";
-    return false;
-  }
+  if (neighbours < 1) return invalid(error, "AnchorOptions: neighbours (S) must be >= 1, got ", neighbours);
+  if (!(min_distance_m > 0))
+    return invalid(error, "AnchorOptions: min_distance_m must be > 0, got ", min_distance_m);
   return true;
 }
 

@@ -74,15 +74,10 @@ class VislamComponent final : public Component {
     mount_timeout_s_ = ctx.param("mount_timeout_s", 5.0,
                                  "an error when camera 1's mount has not come on tf_static by then [s]",
                                  Bounds::range(0.01, 600));
-    const auto start = ctx.param("initial_position", std::vector<double>{0, 0, 0},
-                                 "the first state's position in W [m] (VIO cannot observe it: e.g. the "
-                                 "simulator's start)");
-    if (start.size() != 3 || !std::isfinite(start[0]) || !std::isfinite(start[1]) ||
-        !std::isfinite(start[2])) {
-      throw std::invalid_argument("parameter initial_position needs 3 finite numbers (x, y, z), got " +
-                                  std::to_string(start.size()));
-    }
-    o.initial_position = Eigen::Vector3d(start[0], start[1], start[2]);
+    o.initial_position = ctx.param("initial_position", Eigen::Vector3d(0, 0, 0),
+                                   "the first state's position in W [m] (VIO cannot observe it: e.g. the "
+                                   "simulator's start)",
+                                   Bounds::range(-1e6, 1e6));
     o.imu.gyro_noise_density =
         ctx.param("imu.gyro_noise_density", o.imu.gyro_noise_density, "[rad/s/√Hz]", Bounds::range(1e-9, 1));
     o.imu.gyro_random_walk =

@@ -14,19 +14,12 @@ class SignalComponent final : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    SignalOptions options;
-    options.amplitude = ctx.param("amplitude", 1.0, "sine amplitude", Bounds::at_least(0));
-    options.frequency_hz = ctx.param("frequency_hz", 1.0, "sine frequency [Hz]", Bounds::at_least(0));
-    options.offset = ctx.param("offset", 0.0, "constant added to the signal");
-    options.noise_stddev = ctx.param("noise_stddev", 0.0, "Gaussian noise std-dev", Bounds::at_least(0));
-    options.seed =
-        static_cast<std::uint64_t>(ctx.param<std::int64_t>("seed", 1, "noise seed", Bounds::at_least(0)));
+    ctx.params(options_);
     const double rate_hz = ctx.param("rate_hz", 100.0, "samples per second", Bounds::range(0.001, 1e6));
     duration_s_ =
         ctx.param("duration_s", 0.0, "clock owner only: end the run after this much sim time (0 = never)",
                   Bounds::at_least(0));
     period_ = period_of_rate(rate_hz);
-    options_ = options;
     out_ = ctx.publisher<SampleMessage>("out", "the signal");
     if (ctx.owns_clock()) {
       ctx.drive_clock([this](Time now) { return step(now); });

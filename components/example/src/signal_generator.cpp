@@ -7,14 +7,12 @@
 namespace canopy::example {
 
 bool SignalOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = what;
-    return false;
-  };
-  if (!(amplitude >= 0)) return fail("SignalOptions::amplitude must be >= 0");
-  if (!(frequency_hz >= 0)) return fail("SignalOptions::frequency_hz must be >= 0");
-  if (!(noise_stddev >= 0)) return fail("SignalOptions::noise_stddev must be >= 0");
-  if (!std::isfinite(offset)) return fail("SignalOptions::offset must be finite");
+  if (!(amplitude >= 0)) return invalid(error, "SignalOptions: amplitude must be >= 0, got ", amplitude);
+  if (!(frequency_hz >= 0))
+    return invalid(error, "SignalOptions: frequency_hz must be >= 0, got ", frequency_hz);
+  if (!(noise_stddev >= 0))
+    return invalid(error, "SignalOptions: noise_stddev must be >= 0, got ", noise_stddev);
+  if (!std::isfinite(offset)) return invalid(error, "SignalOptions: offset must be finite, got ", offset);
   return true;
 }
 

@@ -26,14 +26,7 @@ class MissionComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    options_.tolerance_m =
-        ctx.param("tolerance_m", 1.0, "a goal is reached within this distance [m]", Bounds::range(0.01, 100));
-    options_.goal_timeout_s =
-        ctx.param("goal_timeout_s", 120.0, "time allowed per goal [s]", Bounds::range(0.1, 1e6));
-    options_.skip_on_timeout = ctx.param("on_timeout", "skip",
-                                         "after a timeout: go on (the mission fails at the end) "
-                                         "or fail now",
-                                         Bounds::one_of({"skip", "fail"})) == "skip";
+    ctx.params(options_);
     stop_at_end_ = ctx.param("stop_at_end", true, "stop the run when the mission ends");
     const double rate = ctx.param("rate_hz", 5.0, "check progress this often [Hz]", Bounds::range(0.1, 1000));
     republish_ns_ =
@@ -130,12 +123,9 @@ class MissionComponent : public Component {
 
 class WaypointsMission final : public MissionComponent {
   std::vector<Eigen::Vector3d> declare_goals(Context& ctx) override {
-    const auto xyz = ctx.param("waypoints", std::vector<double>{10, 0, 1.5},
-                               "goals in W as a flat list x, y, z, x, y, z, … [m]");
-    if (xyz.empty() || xyz.size() % 3 != 0) {
-      throw std::invalid_argument("parameter waypoints needs x, y, z triples (a multiple of 3 values), got " +
-                                  std::to_string(xyz.size()) + " values");
-    }
+    const auto xyz =
+        ctx.param("waypoints", std::vector<double>{10, 0, 1.5},
+                  "goals in W as a flat list x, y, z, x, y, z, … [m]", Bounds{.length_multiple = 3});
     std::vector<Eigen::Vector3d> goals;
     for (std::size_t i = 0; i < xyz.size(); i += 3) goals.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
     return goals;
@@ -144,12 +134,7 @@ class WaypointsMission final : public MissionComponent {
 
 LawnmowerOptions lawnmower_params(Context& ctx) {
   LawnmowerOptions o;
-  o.origin_x_m = ctx.param("origin.x", 0.0, "first lane's start x in W [m]");
-  o.origin_y_m = ctx.param("origin.y", 0.0, "first lane's start y in W [m]");
-  o.length_m = ctx.param("length_m", 40.0, "lane length along x [m]", Bounds::range(0.1, 1e5));
-  o.width_m = ctx.param("width_m", 20.0, "area width across the lanes (y) [m]", Bounds::range(0, 1e5));
-  o.lane_spacing_m = ctx.param("lane_spacing_m", 10.0, "distance between lanes [m]", Bounds::range(0.1, 1e5));
-  o.altitude_m = ctx.param("altitude_m", 1.5, "flight altitude in W [m]");
+  ctx.params(o);
   return o;
 }
 
@@ -168,14 +153,7 @@ class ModifiedLawnmowerMission final : public MissionComponent {
 class OutAndBackMission final : public MissionComponent {
   std::vector<Eigen::Vector3d> declare_goals(Context& ctx) override {
     OutAndBackOptions o;
-    o.origin_x_m = ctx.param("origin.x", 0.0, "start x in W [m]");
-    o.origin_y_m = ctx.param("origin.y", 0.0, "start y in W [m]");
-    o.distance_m = ctx.param("distance_m", 80.0, "how far out [m]", Bounds::range(0.1, 1e5));
-    o.heading_rad = ctx.param("heading_rad", 0.0, "direction of 'out' in W [rad]");
-    o.altitude_m = ctx.param("altitude_m", 1.5, "flight altitude in W [m]");
-    o.legs = ctx.param<int>("legs", 3, "out, back, out, …", Bounds::range(1, 1000));
-    o.spacing_m = ctx.param("spacing_m", 20.0, "intermediate goals at most this far apart [m]",
-                            Bounds::range(0.1, 1e5));
+    ctx.params(o);
     return out_and_back(o);
   }
 };

@@ -7,21 +7,14 @@
 
 namespace canopy::mission {
 
-namespace {
-
-bool fail(std::string* error, const std::string& what) {
-  if (error != nullptr) *error = what;
-  return false;
-}
-
-}  // namespace
-
 bool LawnmowerOptions::IsValid(std::string* error) const {
-  if (!(length_m > 0) || !(width_m >= 0))
-    return fail(error, "LawnmowerOptions: length_m must be > 0, width_m >= 0");
-  if (!(lane_spacing_m > 0)) return fail(error, "LawnmowerOptions: lane_spacing_m must be > 0");
+  if (!(length_m > 0)) return invalid(error, "LawnmowerOptions: length_m must be > 0, got ", length_m);
+  if (!(width_m >= 0)) return invalid(error, "LawnmowerOptions: width_m must be >= 0, got ", width_m);
+  if (!(lane_spacing_m > 0))
+    return invalid(error, "LawnmowerOptions: lane_spacing_m must be > 0, got ", lane_spacing_m);
   if (!std::isfinite(origin_x_m) || !std::isfinite(origin_y_m) || !std::isfinite(altitude_m))
-    return fail(error, "LawnmowerOptions: origin and altitude must be finite");
+    return invalid(error, "LawnmowerOptions: origin and altitude must be finite, got (", origin_x_m, ", ",
+                   origin_y_m, ") and ", altitude_m);
   return true;
 }
 
@@ -55,12 +48,13 @@ std::vector<Eigen::Vector3d> lawnmower_modified(const LawnmowerOptions& o) {
 }
 
 bool OutAndBackOptions::IsValid(std::string* error) const {
-  if (!(distance_m > 0)) return fail(error, "OutAndBackOptions: distance_m must be > 0");
-  if (legs < 1) return fail(error, "OutAndBackOptions: legs must be >= 1");
-  if (!(spacing_m > 0)) return fail(error, "OutAndBackOptions: spacing_m must be > 0");
+  if (!(distance_m > 0)) return invalid(error, "OutAndBackOptions: distance_m must be > 0, got ", distance_m);
+  if (legs < 1) return invalid(error, "OutAndBackOptions: legs must be >= 1, got ", legs);
+  if (!(spacing_m > 0)) return invalid(error, "OutAndBackOptions: spacing_m must be > 0, got ", spacing_m);
   if (!std::isfinite(origin_x_m) || !std::isfinite(origin_y_m) || !std::isfinite(altitude_m) ||
       !std::isfinite(heading_rad))
-    return fail(error, "OutAndBackOptions: origin, heading and altitude must be finite");
+    return invalid(error, "OutAndBackOptions: origin, heading and altitude must be finite, got (", origin_x_m,
+                   ", ", origin_y_m, "), ", heading_rad, " and ", altitude_m);
   return true;
 }
 
@@ -83,8 +77,11 @@ std::vector<Eigen::Vector3d> out_and_back(const OutAndBackOptions& o) {
 }
 
 bool MissionOptions::IsValid(std::string* error) const {
-  if (!(tolerance_m > 0)) return fail(error, "MissionOptions: tolerance_m must be > 0");
-  if (!(goal_timeout_s > 0)) return fail(error, "MissionOptions: goal_timeout_s must be > 0");
+  if (!(tolerance_m > 0)) return invalid(error, "MissionOptions: tolerance_m must be > 0, got ", tolerance_m);
+  if (!(pass_radius_m >= 0))
+    return invalid(error, "MissionOptions: pass_radius_m must be >= 0, got ", pass_radius_m);
+  if (!(goal_timeout_s > 0))
+    return invalid(error, "MissionOptions: goal_timeout_s must be > 0, got ", goal_timeout_s);
   return true;
 }
 
@@ -136,7 +133,9 @@ MissionProgress MissionTracker::update(double now_s, const Eigen::Vector3d& posi
     goal_since_s_ = now_s;
     return progress(true, "goal 0");
   }
-  if (position.allFinite() && (position - goals_[index_]).norm() <= options_.tolerance_m) {
+  const bool last = index_ + 1 == goals_.size();
+  const double radius = last ? options_.tolerance_m : std::max(options_.pass_radius_m, options_.tolerance_m);
+  if (position.allFinite() && (position - goals_[index_]).norm() <= radius) {
     ++reached_;
     const std::string message = "goal " + std::to_string(index_) + " reached";
     next_goal(now_s);
@@ -144,7 +143,7 @@ MissionProgress MissionTracker::update(double now_s, const Eigen::Vector3d& posi
   }
   if (now_s - goal_since_s_ > options_.goal_timeout_s) {
     const std::string message = "goal " + std::to_string(index_) + " timed out";
-    if (!options_.skip_on_timeout) {
+    if (options_.on_timeout == OnTimeout::fail) {
       state_ = MissionState::failed;
       end_message_ = message + " after " + std::to_string(options_.goal_timeout_s) + " s";
       return progress(false, {});

@@ -65,51 +65,13 @@ class ControllerComponent : public Component {
 
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    mass_ = ctx.param("mass_kg", 1.5, "vehicle mass [kg]", Bounds::range(0.05, 50));
-    const double max_tilt =
-        ctx.param("max_tilt_deg", 25.0, "largest commanded roll/pitch [deg]", Bounds::range(1, 60));
-    const double min_thrust =
-        ctx.param("min_thrust_n", 2.0, "smallest commanded thrust [N]", Bounds::at_least(0));
-    const double max_thrust =
-        ctx.param("max_thrust_n", 30.0, "largest commanded thrust [N]", Bounds::at_least(0.1));
     if (use_mpc_) {
-      LinearMpcOptions& o = mpc_options_;
-      o.mass_kg = mass_;
-      o.max_tilt_deg = max_tilt;
-      o.min_thrust_n = min_thrust;
-      o.max_thrust_n = max_thrust;
-      o.horizon = ctx.param<int>("horizon", o.horizon, "prediction steps", Bounds::range(1, 200));
-      o.step_s = ctx.param("step_s", o.step_s, "prediction step Ts [s]", Bounds::range(0.005, 1));
-      o.drag_per_s = ctx.param("drag_per_s", o.drag_per_s, "linear drag / mass [1/s]", Bounds::range(0, 10));
-      o.attitude_time_constant_s = ctx.param("attitude_time_constant_s", o.attitude_time_constant_s,
-                                             "first-order attitude response τ [s]", Bounds::range(0.01, 2));
-      o.weight_position =
-          ctx.param("weight.position", o.weight_position, "horizontal position error", Bounds::at_least(0));
-      o.weight_velocity =
-          ctx.param("weight.velocity", o.weight_velocity, "horizontal velocity error", Bounds::at_least(0));
-      o.weight_attitude = ctx.param("weight.attitude", o.weight_attitude, "tilt away from its reference",
-                                    Bounds::at_least(0));
-      o.weight_tilt_input = ctx.param("weight.tilt_input", o.weight_tilt_input,
-                                      "tilt input away from feed-forward", Bounds::at_least(1e-6));
-      o.weight_height = ctx.param("weight.height", o.weight_height, "height error", Bounds::at_least(0));
-      o.weight_climb =
-          ctx.param("weight.climb", o.weight_climb, "vertical velocity error", Bounds::at_least(0));
-      o.weight_thrust = ctx.param("weight.thrust", o.weight_thrust, "thrust away from feed-forward",
-                                  Bounds::at_least(1e-6));
-      o.max_speed_mps = ctx.param(
-          "max_speed_mps", 3.0, "speed limit of the governed reference [m/s] (the planner's v_max; 0: none)",
-          Bounds::at_least(0));
-      o.max_accel_mps2 = ctx.param("max_accel_mps2", o.max_accel_mps2,
-                                   "how fast the speed limit's pursuit of a jumped reference turns [m/s^2]",
-                                   Bounds::range(0.01, 30));
+      mpc_options_.max_speed_mps = 3.0;  // the planner's v_max: the MPC governs its reference to it
+      ctx.params(mpc_options_);
+      hover_thrust_n_ = mpc_options_.mass_kg * mpc_options_.gravity_mps2;
     } else {
-      GeometricControllerOptions& o = geometric_options_;
-      o.mass_kg = mass_;
-      o.max_tilt_deg = max_tilt;
-      o.min_thrust_n = min_thrust;
-      o.max_thrust_n = max_thrust;
-      o.position_gain = ctx.param("position_gain", o.position_gain, "kp [1/s^2]", Bounds::range(0.01, 100));
-      o.velocity_gain = ctx.param("velocity_gain", o.velocity_gain, "kv [1/s]", Bounds::range(0.01, 100));
+      ctx.params(geometric_options_);
+      hover_thrust_n_ = geometric_options_.mass_kg * geometric_options_.gravity_mps2;
     }
     stale_after_ns_ = static_cast<std::int64_t>(ctx.param("stale_after_s", 0.2,
                                                           "odometry older than this is not trusted [s]",
@@ -186,7 +148,7 @@ class ControllerComponent : public Component {
       // Level at the last known yaw, hover thrust: the safest thing without a state.
       const double yaw = state_ ? hold_point(*state_).yaw : 0.0;
       out.attitude(msgs::to_quaternion(Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))));
-      out.thrust(mass_ * 9.81);
+      out.thrust(hover_thrust_n_);
       command_.publish(std::move(out));
       return;
     }
@@ -209,7 +171,7 @@ class ControllerComponent : public Component {
 
   const bool use_mpc_;
   Context* ctx_ = nullptr;
-  double mass_ = 1.5;
+  double hover_thrust_n_ = 1.5 * 9.81;
   LinearMpcOptions mpc_options_;
   GeometricControllerOptions geometric_options_;
   std::optional<LinearMpc> mpc_;

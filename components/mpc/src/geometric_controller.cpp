@@ -5,12 +5,18 @@
 namespace canopy::mpc {
 
 bool GeometricControllerOptions::IsValid(std::string* error) const {
-  if (!(mass_kg > 0 && gravity_mps2 > 0 && position_gain > 0 && velocity_gain > 0 && max_tilt_deg > 0 &&
-        max_tilt_deg < 80 && max_thrust_n > mass_kg * gravity_mps2 && min_thrust_n >= 0)) {
-    if (error != nullptr)
-      *error = "GeometricControllerOptions: gains, mass > 0, tilt in (0, 80), thrust above hover";
-    return false;
-  }
+  const auto fail = [error](const char* what, auto... values) {
+    return invalid(error, "GeometricControllerOptions: ", what, ", got ", values...);
+  };
+  if (!(mass_kg > 0)) return fail("mass_kg must be > 0", mass_kg);
+  if (!(gravity_mps2 > 0)) return fail("gravity_mps2 must be > 0", gravity_mps2);
+  if (!(position_gain > 0)) return fail("position_gain must be > 0", position_gain);
+  if (!(velocity_gain > 0)) return fail("velocity_gain must be > 0", velocity_gain);
+  if (!(max_tilt_deg > 0 && max_tilt_deg < 80)) return fail("max_tilt_deg must be in (0, 80)", max_tilt_deg);
+  if (!(min_thrust_n >= 0)) return fail("min_thrust_n must be >= 0", min_thrust_n);
+  if (!(max_thrust_n > mass_kg * gravity_mps2))
+    return fail("max_thrust_n must be above the hover thrust m·g", max_thrust_n,
+                " N for m·g = ", mass_kg * gravity_mps2, " N");
   return true;
 }
 

@@ -11,28 +11,33 @@
 namespace canopy::mpc {
 
 bool LinearMpcOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = std::string("LinearMpcOptions: ") + what;
-    return false;
+  const auto fail = [error](const char* what, auto... values) {
+    return invalid(error, "LinearMpcOptions: ", what, ", got ", values...);
   };
-  if (horizon < 1 || !(step_s > 0)) return fail("horizon >= 1 and step_s > 0 required");
-  if (!(mass_kg > 0 && gravity_mps2 > 0 && drag_per_s >= 0))
-    return fail("mass, gravity > 0 and drag >= 0 required");
-  if (!(attitude_time_constant_s > 0 && attitude_gain > 0))
-    return fail("attitude response must have τ > 0, k > 0");
-  if (!(max_tilt_deg > 0 && max_tilt_deg < 80)) return fail("max_tilt_deg must be in (0, 80)");
-  if (!(min_thrust_n >= 0 && max_thrust_n > mass_kg * gravity_mps2 &&
-        min_thrust_n < mass_kg * gravity_mps2)) {
-    return fail("thrust limits must bracket the hover thrust m·g");
-  }
-  if (!(weight_position >= 0 && weight_velocity >= 0 && weight_attitude >= 0 && weight_height >= 0 &&
-        weight_climb >= 0)) {
-    return fail("state weights must be >= 0");
-  }
-  if (!(weight_tilt_input > 0 && weight_thrust > 0))
-    return fail("input weights must be > 0 (the QP must be convex)");
-  if (!(max_speed_mps >= 0)) return fail("max_speed_mps must be >= 0 (0: no limit)");
-  if (!(max_accel_mps2 > 0)) return fail("max_accel_mps2 must be > 0");
+  if (horizon < 1) return fail("horizon must be >= 1", horizon);
+  if (!(step_s > 0)) return fail("step_s must be > 0", step_s);
+  if (!(mass_kg > 0)) return fail("mass_kg must be > 0", mass_kg);
+  if (!(gravity_mps2 > 0)) return fail("gravity_mps2 must be > 0", gravity_mps2);
+  if (!(drag_per_s >= 0)) return fail("drag_per_s must be >= 0", drag_per_s);
+  if (!(attitude_time_constant_s > 0))
+    return fail("attitude_time_constant_s must be > 0", attitude_time_constant_s);
+  if (!(attitude_gain > 0)) return fail("attitude_gain must be > 0", attitude_gain);
+  if (!(max_tilt_deg > 0 && max_tilt_deg < 80)) return fail("max_tilt_deg must be in (0, 80)", max_tilt_deg);
+  const double hover_n = mass_kg * gravity_mps2;
+  if (!(min_thrust_n >= 0 && max_thrust_n > hover_n && min_thrust_n < hover_n))
+    return fail("min_thrust_n and max_thrust_n must bracket the hover thrust m·g", min_thrust_n, " and ",
+                max_thrust_n, " N for m·g = ", hover_n, " N");
+  for (const auto& [name, weight] : {std::pair{"weight.position", weight_position},
+                                     {"weight.velocity", weight_velocity},
+                                     {"weight.attitude", weight_attitude},
+                                     {"weight.height", weight_height},
+                                     {"weight.climb", weight_climb}})
+    if (!(weight >= 0)) return invalid(error, "LinearMpcOptions: ", name, " must be >= 0, got ", weight);
+  if (!(weight_tilt_input > 0))
+    return fail("weight.tilt_input must be > 0 (the QP must be convex)", weight_tilt_input);
+  if (!(weight_thrust > 0)) return fail("weight.thrust must be > 0 (the QP must be convex)", weight_thrust);
+  if (!(max_speed_mps >= 0)) return fail("max_speed_mps must be >= 0 (0: no limit)", max_speed_mps);
+  if (!(max_accel_mps2 > 0)) return fail("max_accel_mps2 must be > 0", max_accel_mps2);
   return true;
 }
 

@@ -40,59 +40,7 @@ class PlannerComponent final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ReplannerOptions& o = options_;
-    o.space.robot_radius_m =
-        ctx.param("robot_radius_m", 0.35, "collision radius the plan keeps free [m]", Bounds::range(0.01, 5));
-    o.space.check_step_m =
-        ctx.param("check_step_m", 0.05, "sample spacing of segment checks [m]", Bounds::range(0.005, 1));
-    o.space.vehicle_zone_m =
-        ctx.param("vehicle_zone_m", 1.0, "around the vehicle only observed occupied space is avoided [m]",
-                  Bounds::range(0, 5));
-    o.space.conflict_rule = *conflict_rule_from(ctx.param(
-        "conflict_rule", "newest",
-        "where submaps of P disagree: the newest that observed the ball decides (newest), free in more "
-        "than saw an obstacle (vote), free in any (any, the paper's)",
-        Bounds::one_of({"newest", "vote", "any"})));
-    std::vector<std::string> names(available_planners().begin(), available_planners().end());
-    o.path.planner = ctx.param("planner", "InformedRRTstar", "OMPL geometric planner", Bounds::one_of(names));
-    o.path.time_limit_s =
-        ctx.param("time_limit_s", 0.5, "planning time per attempt [s]", Bounds::range(1e-3, 60));
-    o.path.iterations = ctx.param<int>(
-        "iterations", 0, "> 0: stop after this many planner iterations instead (deterministic runs)",
-        Bounds::range(0, 100000000));
-    o.path.range_m =
-        ctx.param("range_m", 0.0, "longest tree extension [m] (0: OMPL's default)", Bounds::at_least(0));
-    o.path.simplify = ctx.param("simplify", true, "shorten and smooth the path (OMPL's PathSimplifier)");
-    o.path.altitude_min_m = ctx.param("altitude.min_m", 0.5, "lowest planned altitude in W [m]");
-    o.path.altitude_max_m = ctx.param("altitude.max_m", 4.0, "highest planned altitude in W [m]");
-    o.trajectory.v_max = ctx.param("v_max", 3.0, "speed limit [m/s]", Bounds::range(0.01, 30));
-    // 3 m/s² leaves the controller's 25° tilt (4.6 m/s²) room for drag and for tracking.
-    o.trajectory.a_max = ctx.param("a_max", 3.0, "acceleration limit [m/s^2]", Bounds::range(0.01, 30));
-    o.trajectory.dt_s = ctx.param("dt_s", 0.05, "trajectory sample spacing [s]", Bounds::range(0.001, 1));
-    o.trajectory.yaw_rate_max =
-        ctx.param("yaw_rate_max", 1.5, "fastest yaw turn of the reference [rad/s]", Bounds::range(0.01, 20));
-    o.trajectory.corner_blend_m = ctx.param(
-        "corner_blend_m", 1.5, "longest blend on either side of a path corner [m] (0: corners sharp)",
-        Bounds::range(0, 10));
-    o.trajectory.corner_deviation_m = ctx.param(
-        "corner_deviation_m", 0.05,
-        "corners no valid blend rounds are taken as by a circle passing this close [m] (0: stop at them)",
-        Bounds::range(0, 1));
-    o.max_covisibility_edges = ctx.param<int>(
-        "max_covisibility_edges", 15, "subset P: keyframes this many edges away", Bounds::range(0, 100000));
-    o.replan_period_s =
-        ctx.param("replan_period_s", 2.0, "try a better plan this often [s]", Bounds::range(0.01, 1e6));
-    o.retry_period_s = ctx.param("retry_period_s", 0.5, "after a failure, try again this often [s]",
-                                 Bounds::range(0.01, 1e6));
-    o.subgoal_remaining_s =
-        ctx.param("subgoal_remaining_s", 1.5,
-                  "replan a sub-goal trajectory this long before it brakes to rest [s]", Bounds::at_least(0));
-    o.min_progress_m = ctx.param("min_progress_m", 1.0,
-                                 "a sub-goal must get this much closer to the goal [m]", Bounds::at_least(0));
-    o.revalidate = *revalidation_from(
-        ctx.param("revalidate", std::string(to_string(o.revalidate)),
-                  "re-check the trajectory against the current submaps: always, or for ablations "
-                  "not_after_corrections (anchoring alone keeps it safe) or never",
-                  Bounds::one_of({"always", "not_after_corrections", "never"})));
+    ctx.params(o);
     seed_ = static_cast<std::uint32_t>(
         ctx.param<int>("seed", 1, "OMPL's random seed", Bounds::range(1, 2147483647)));
     const double rate =
@@ -220,7 +168,7 @@ class PlannerComponent final : public Component {
     if (report->outcome != PlanOutcome::solved) ++failures_;
     publish_status(*report, now);
     const auto& planned = replanner_->trajectory();
-    ctx_->log().debug("plan (", to_string(report->reason), "): ", to_string(report->outcome), ", accepted ",
+    ctx_->log().debug("plan (", name_of(report->reason), "): ", name_of(report->outcome), ", accepted ",
                       report->accepted, ", from ", position_.transpose(), " to ",
                       (planned ? planned->target : Eigen::Vector3d::Zero()).transpose(),
                       report->to_subgoal ? " (sub-goal)" : "", ", ", report->length_m, " m, ",
@@ -230,11 +178,11 @@ class PlannerComponent final : public Component {
     if (report->outcome != PlanOutcome::solved && (failures_ <= 3 || failures_ % 50 == 0)) {
       if (report->turned_to_look) {
         ctx_->log().warn(
-            "planning (", to_string(report->reason),
+            "planning (", name_of(report->reason),
             "): nothing reachable in known free space is closer to the goal; turning towards it (", failures_,
             " failures so far)");
       } else {
-        ctx_->log().warn("planning (", to_string(report->reason), ") failed: ", to_string(report->outcome),
+        ctx_->log().warn("planning (", name_of(report->reason), ") failed: ", name_of(report->outcome),
                          "; hovering (", failures_, " failures so far)");
       }
     }
@@ -246,8 +194,8 @@ class PlannerComponent final : public Component {
     s.header().stamp(msgs::to_msg(now));
     s.header().frame_id("W");
     s.plan_id(replanner_->trajectory() ? replanner_->trajectory()->plan_id : 0);
-    s.reason(to_string(r.reason));
-    s.outcome(to_string(r.outcome));
+    s.reason(std::string(name_of(r.reason)));
+    s.outcome(std::string(name_of(r.outcome)));
     s.accepted(r.accepted);
     s.to_subgoal(r.to_subgoal);
     s.turned_to_look(r.turned_to_look);

@@ -115,20 +115,20 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
 }  // namespace
 
 bool PathPlannerOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    if (error != nullptr) *error = "PathPlannerOptions: " + what;
-    return false;
-  };
   if (!factories().contains(planner)) {
     std::string names;
     for (const auto& name : available_planners()) names += (names.empty() ? "" : ", ") + name;
-    return fail("unknown planner '" + planner + "' (available: " + names + ")");
+    return invalid(error, "PathPlannerOptions: unknown planner '", planner, "' (available: ", names, ")");
   }
-  if (!(time_limit_s > 0)) return fail("time_limit_s must be > 0");
-  if (iterations < 0) return fail("iterations must be >= 0");
-  if (!(range_m >= 0)) return fail("range_m must be >= 0");
-  if (!(altitude_max_m > altitude_min_m)) return fail("altitude_max_m must be > altitude_min_m");
-  if (!(goal_tolerance_m > 0)) return fail("goal_tolerance_m must be > 0");
+  if (!(time_limit_s > 0))
+    return invalid(error, "PathPlannerOptions: time_limit_s must be > 0, got ", time_limit_s);
+  if (iterations < 0) return invalid(error, "PathPlannerOptions: iterations must be >= 0, got ", iterations);
+  if (!(range_m >= 0)) return invalid(error, "PathPlannerOptions: range_m must be >= 0, got ", range_m);
+  if (!(altitude_max_m > altitude_min_m))
+    return invalid(error, "PathPlannerOptions: altitude_max_m must be > altitude_min_m, got ", altitude_max_m,
+                   " and ", altitude_min_m);
+  if (!(goal_tolerance_m > 0))
+    return invalid(error, "PathPlannerOptions: goal_tolerance_m must be > 0, got ", goal_tolerance_m);
   return true;
 }
 
@@ -139,22 +139,6 @@ const std::vector<std::string>& available_planners() {
     return out;
   }();
   return names;
-}
-
-const char* to_string(PlanOutcome outcome) {
-  switch (outcome) {
-    case PlanOutcome::solved:
-      return "solved";
-    case PlanOutcome::invalid_start:
-      return "start not in known free space";
-    case PlanOutcome::invalid_goal:
-      return "goal not in known free space";
-    case PlanOutcome::no_solution:
-      return "no solution within the planning limit";
-    case PlanOutcome::empty_map:
-      return "no submap to plan in";
-  }
-  return "unknown";
 }
 
 void seed_planning(std::uint32_t seed) {

@@ -16,6 +16,10 @@ constexpr double kNsPerS = 1e9;
 constexpr double kAtTargetM = 0.25;
 // A lead (see step) shorter than this is not worth a corner.
 constexpr double kShortestLeadM = 0.3;
+// The least detour a sub-goal is allowed before it counts as round the side.
+constexpr double kShortestDetourM = 2.0;
+// Sample spacing of the look from a sub-goal on towards the goal.
+constexpr double kMarchStepM = 0.1;
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 
@@ -41,62 +45,24 @@ double time_at(const std::vector<TrajectoryState>& states, const Eigen::Vector3d
 
 bool ReplannerOptions::IsValid(std::string* error) const {
   if (!space.IsValid(error) || !path.IsValid(error) || !trajectory.IsValid(error)) return false;
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = std::string("ReplannerOptions: ") + what;
-    return false;
+  const auto fail = [error](const char* what, auto value) {
+    return invalid(error, "ReplannerOptions: ", what, ", got ", value);
   };
-  if (max_covisibility_edges < 0) return fail("max_covisibility_edges must be >= 0");
-  if (!(replan_period_s > 0) || !(retry_period_s > 0))
-    return fail("replan_period_s and retry_period_s must be > 0");
-  if (!(subgoal_remaining_s >= 0)) return fail("subgoal_remaining_s must be >= 0");
-  if (!(min_progress_m >= 0)) return fail("min_progress_m must be >= 0");
+  if (max_covisibility_edges < 0) return fail("max_covisibility_edges must be >= 0", max_covisibility_edges);
+  if (!(replan_period_s > 0)) return fail("replan_period_s must be > 0", replan_period_s);
+  if (!(retry_period_s > 0)) return fail("retry_period_s must be > 0", retry_period_s);
+  if (!(subgoal_remaining_s >= 0)) return fail("subgoal_remaining_s must be >= 0", subgoal_remaining_s);
+  if (!(min_progress_m >= 0)) return fail("min_progress_m must be >= 0", min_progress_m);
   if (!(improvement_fraction >= 0 && improvement_fraction < 1))
-    return fail("improvement_fraction must be in [0, 1)");
-  if (subgoal_attempts < 1) return fail("subgoal_attempts must be >= 1");
-  if (!(subgoal_lattice_m > 0) || !(subgoal_radius_m > 0))
-    return fail("subgoal_lattice_m and subgoal_radius_m must be > 0");
-  if (!(turn_rate_rad_s > 0)) return fail("turn_rate_rad_s must be > 0");
-  if (!(escape_radius_m >= 0)) return fail("escape_radius_m must be >= 0");
+    return fail("improvement_fraction must be in [0, 1)", improvement_fraction);
+  if (subgoal_attempts < 1) return fail("subgoal_attempts must be >= 1", subgoal_attempts);
+  if (!(subgoal_lattice_m > 0)) return fail("subgoal_lattice_m must be > 0", subgoal_lattice_m);
+  if (!(subgoal_radius_m > 0)) return fail("subgoal_radius_m must be > 0", subgoal_radius_m);
+  if (!(subgoal_detour_fraction >= 0))
+    return fail("subgoal_detour_fraction must be >= 0", subgoal_detour_fraction);
+  if (!(turn_rate_rad_s > 0)) return fail("turn_rate_rad_s must be > 0", turn_rate_rad_s);
+  if (!(escape_radius_m >= 0)) return fail("escape_radius_m must be >= 0", escape_radius_m);
   return true;
-}
-
-const char* to_string(Revalidation revalidation) {
-  switch (revalidation) {
-    case Revalidation::always:
-      return "always";
-    case Revalidation::not_after_corrections:
-      return "not_after_corrections";
-    case Revalidation::never:
-      return "never";
-  }
-  return "unknown";
-}
-
-std::optional<Revalidation> revalidation_from(const std::string& name) {
-  for (const Revalidation r :
-       {Revalidation::always, Revalidation::not_after_corrections, Revalidation::never})
-    if (name == to_string(r)) return r;
-  return std::nullopt;
-}
-
-const char* to_string(ReplanReason reason) {
-  switch (reason) {
-    case ReplanReason::none:
-      return "none";
-    case ReplanReason::new_goal:
-      return "new goal";
-    case ReplanReason::invalid:
-      return "trajectory no longer valid";
-    case ReplanReason::subgoal_reached:
-      return "sub-goal reached";
-    case ReplanReason::end_moved:
-      return "anchoring moved the end away from the goal";
-    case ReplanReason::periodic:
-      return "periodic";
-    case ReplanReason::retry:
-      return "retry";
-  }
-  return "unknown";
 }
 
 TrajectoryState PlannedTrajectory::at(std::int64_t time_ns) const {
@@ -215,7 +181,7 @@ Replanner::Flood Replanner::reachable(const Eigen::Vector3d& start) const {
   };
   std::unordered_set<std::int64_t> seen{key(0, 0, 0)};
   std::vector<std::array<int, 3>> queue{{0, 0, 0}};
-  Flood flood{{start}, {0}};
+  Flood flood{{start}, {0}, {0.0}};
   constexpr std::array<std::array<int, 3>, 6> kSteps{
       {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
   for (std::size_t head = 0; head < queue.size(); ++head) {
@@ -229,6 +195,7 @@ Replanner::Flood Replanner::reachable(const Eigen::Vector3d& start) const {
       queue.push_back(n);
       flood.points.push_back(p);
       flood.parent.push_back(head);  // queue and points share their indices
+      flood.path_length_m.push_back(flood.path_length_m[head] + step);
     }
   }
   return flood;
@@ -241,10 +208,25 @@ std::vector<Eigen::Vector3d> Replanner::Flood::path_to(std::size_t i) const {
   return path;
 }
 
+// Whether going on from `p` straight towards the goal leads into unobserved space
+// rather than into a seen obstacle: through what is seen free, then the first point that
+// is not.
+bool Replanner::leads_into_unobserved(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d to_goal = *goal_ - p;
+  const double distance = std::min(to_goal.norm(), options_.subgoal_radius_m);
+  for (double d = kMarchStepM; d < distance; d += kMarchStepM) {
+    const Eigen::Vector3d q = p + d * to_goal.normalized();
+    if (space_.seen_blocked(q)) return false;
+    if (!space_.point_valid(q)) return true;
+  }
+  return true;
+}
+
 // Appends to `targets` the reachable points closest to the goal that bring the vehicle
 // at least min_progress_m closer (half the distance left, when that is less: a goal that
 // drift put next to a trunk is still approached), at least 1 m apart from each other and from what
-// `targets` holds — used when the goal is unknown, or the plan to it fails.
+// `targets` holds — those that explore towards the goal first (see the header) — used
+// when the goal is unknown, or the plan to it fails.
 void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const {
   const Flood flood = reachable(start);
   std::vector<std::size_t> candidates;
@@ -256,13 +238,24 @@ void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& 
   std::sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) {
     return (flood.points[a] - *goal_).squaredNorm() < (flood.points[b] - *goal_).squaredNorm();
   });
-  const std::size_t wanted = targets.size() + static_cast<std::size_t>(options_.subgoal_attempts);
-  for (const std::size_t c : candidates) {
-    if (targets.size() == wanted) break;
-    const Eigen::Vector3d& p = flood.points[c];
-    const bool apart = std::all_of(targets.begin(), targets.end(),
-                                   [&](const Target& t) { return (p - t.position).norm() >= 1.0; });
-    if (apart) targets.push_back({p, flood.path_to(c)});
+  // The lattice path is 6-connected: up to √3 times longer than a straight way, which
+  // the allowance (at least kShortestDetourM) leaves room for.
+  const double allowance = std::max(kShortestDetourM, options_.subgoal_detour_fraction * start_distance);
+  auto explores = [&](std::size_t i) {
+    const bool direct =
+        flood.path_length_m[i] + (flood.points[i] - *goal_).norm() <= start_distance + allowance;
+    return direct && leads_into_unobserved(flood.points[i]);
+  };
+  // Up to subgoal_attempts of each kind: when every exploring one fails, the closest.
+  for (const bool exploring_only : {true, false}) {
+    const std::size_t wanted = targets.size() + static_cast<std::size_t>(options_.subgoal_attempts);
+    for (const std::size_t c : candidates) {
+      if (targets.size() == wanted) break;
+      const Eigen::Vector3d& p = flood.points[c];
+      const bool apart = std::all_of(targets.begin(), targets.end(),
+                                     [&](const Target& t) { return (p - t.position).norm() >= 1.0; });
+      if (apart && (!exploring_only || explores(c))) targets.push_back({p, flood.path_to(c)});
+    }
   }
 }
 

@@ -6,32 +6,13 @@
 
 namespace canopy::planner {
 
-const char* to_string(ConflictRule rule) {
-  switch (rule) {
-    case ConflictRule::newest:
-      return "newest";
-    case ConflictRule::vote:
-      return "vote";
-    case ConflictRule::any:
-      return "any";
-  }
-  return "unknown";
-}
-
-std::optional<ConflictRule> conflict_rule_from(const std::string& name) {
-  for (const ConflictRule rule : {ConflictRule::newest, ConflictRule::vote, ConflictRule::any})
-    if (name == to_string(rule)) return rule;
-  return std::nullopt;
-}
-
 bool SubmapSpaceOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = std::string("SubmapSpaceOptions: ") + what;
-    return false;
-  };
-  if (!(robot_radius_m > 0)) return fail("robot_radius_m must be > 0");
-  if (!(check_step_m > 0)) return fail("check_step_m must be > 0");
-  if (!(vehicle_zone_m >= 0)) return fail("vehicle_zone_m must be >= 0");
+  if (!(robot_radius_m > 0))
+    return invalid(error, "SubmapSpaceOptions: robot_radius_m must be > 0, got ", robot_radius_m);
+  if (!(check_step_m > 0))
+    return invalid(error, "SubmapSpaceOptions: check_step_m must be > 0, got ", check_step_m);
+  if (!(vehicle_zone_m >= 0))
+    return invalid(error, "SubmapSpaceOptions: vehicle_zone_m must be >= 0, got ", vehicle_zone_m);
   return true;
 }
 

@@ -210,16 +210,15 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, doubl
 }  // namespace
 
 bool TrajectoryOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = std::string("TrajectoryOptions: ") + what;
-    return false;
-  };
-  if (!(v_max > 0)) return fail("v_max must be > 0");
-  if (!(a_max > 0)) return fail("a_max must be > 0");
-  if (!(dt_s > 0)) return fail("dt_s must be > 0");
-  if (!(corner_blend_m >= 0)) return fail("corner_blend_m must be >= 0");
-  if (!(corner_deviation_m >= 0)) return fail("corner_deviation_m must be >= 0");
-  if (!(yaw_rate_max > 0)) return fail("yaw_rate_max must be > 0");
+  if (!(v_max > 0)) return invalid(error, "TrajectoryOptions: v_max must be > 0, got ", v_max);
+  if (!(a_max > 0)) return invalid(error, "TrajectoryOptions: a_max must be > 0, got ", a_max);
+  if (!(dt_s > 0)) return invalid(error, "TrajectoryOptions: dt_s must be > 0, got ", dt_s);
+  if (!(corner_blend_m >= 0))
+    return invalid(error, "TrajectoryOptions: corner_blend_m must be >= 0, got ", corner_blend_m);
+  if (!(corner_deviation_m >= 0))
+    return invalid(error, "TrajectoryOptions: corner_deviation_m must be >= 0, got ", corner_deviation_m);
+  if (!(yaw_rate_max > 0))
+    return invalid(error, "TrajectoryOptions: yaw_rate_max must be > 0, got ", yaw_rate_max);
   return true;
 }
 

@@ -1,42 +1,34 @@
-#include <opencv2/core.hpp>
+#include "canopy/rig/euroc_calibration.hpp"
+
+#include <sstream>
 #include <stdexcept>
 
-#include "canopy/rig/euroc_calibration.hpp"
+#include "yaml_section.hpp"
 
 namespace canopy::rig {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, const std::string& what) {
-  throw std::runtime_error(file + ": " + what);
-}
-
-std::vector<double> numbers(const cv::FileNode& node, const std::string& file, const std::string& key,
-                            std::size_t count) {
-  if (node.empty()) fail(file, "missing '" + key + "'");
-  std::vector<double> values;
-  if (node.isSeq()) {
-    for (const auto& v : node) values.push_back(static_cast<double>(v));
-  } else if (node.isReal() || node.isInt()) {
-    values.push_back(static_cast<double>(node));
-  }
-  if (values.size() != count) {
-    fail(file, "'" + key + "' must have " + std::to_string(count) + " numbers, has " +
-                   std::to_string(values.size()));
-  }
-  return values;
-}
-
-Eigen::Isometry3d transform(const cv::FileStorage& fs, const std::string& file) {
-  const auto d = numbers(fs["T_BS"]["data"], file, "T_BS.data", 16);
+// T_BS: a 4×4 row-major homogeneous transform whose rotation is a rotation matrix.
+Eigen::Isometry3d transform(Section& s) {
+  Section t = s.section("T_BS");
+  t.integer("rows", 4, 4);
+  t.integer("cols", 4, 4);
+  const std::vector<double> d = t.numbers("data", 16);
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) m(r, c) = d[static_cast<std::size_t>(r * 4 + c)];
   }
   const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0) {
-    fail(file, "T_BS's rotation is not a rotation matrix");
+  const double off_orthonormal = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+  if (off_orthonormal > 1e-3 || R.determinant() < 0) {
+    std::ostringstream what;
+    what << "the upper-left 3×3 block must be a rotation matrix (RᵀR = I, det R = +1), got |RᵀR − I| = "
+         << off_orthonormal << ", det R = " << R.determinant();
+    t.fail_at("data", what.str());
   }
+  if (!m.bottomRows<1>().isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-9))
+    t.fail_at("data", "the last row must be 0, 0, 0, 1");
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   // Re-orthonormalise the 10-digit rotation so that T and its inverse compose to identity.
   T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
@@ -44,57 +36,44 @@ Eigen::Isometry3d transform(const cv::FileStorage& fs, const std::string& file) 
   return T;
 }
 
-cv::FileStorage open(const std::string& file) {
-  cv::FileStorage fs;
-  try {
-    fs.open(file, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    fail(file, std::string("not a readable sensor.yaml: ") + e.what());
-  }
-  if (!fs.isOpened()) fail(file, "cannot open (is this an EuRoC mav0/ folder?)");
-  return fs;
+Section open(const std::string& file) {
+  return Section(file, load_yaml(file, "cannot open (is this an EuRoC mav0/ folder?)"), "");
 }
 
 CameraCalibration camera(const std::string& file) {
-  const cv::FileStorage fs = open(file);
+  Section s = open(file);
   CameraCalibration c;
-  const std::string model = fs["camera_model"].empty() ? "" : std::string(fs["camera_model"]);
-  if (model != "pinhole") fail(file, "camera_model must be 'pinhole', is '" + model + "'");
-  const std::string distortion = fs["distortion_model"].empty() ? "" : std::string(fs["distortion_model"]);
-  if (distortion != "radial-tangential") {
-    fail(file, "distortion_model must be 'radial-tangential', is '" + distortion + "'");
-  }
-  const auto resolution = numbers(fs["resolution"], file, "resolution", 2);
+  if (const std::string model = s.text("camera_model"); model != "pinhole")
+    s.fail_at("camera_model", "must be 'pinhole', got '" + model + "'");
+  if (const std::string distortion = s.text("distortion_model"); distortion != "radial-tangential")
+    s.fail_at("distortion_model", "must be 'radial-tangential', got '" + distortion + "'");
+  const std::vector<double> resolution = s.numbers("resolution", 2);
   c.width = static_cast<int>(resolution[0]);
   c.height = static_cast<int>(resolution[1]);
-  const auto k = numbers(fs["intrinsics"], file, "intrinsics", 4);
+  if (!(c.width > 0 && c.height > 0) || c.width != resolution[0] || c.height != resolution[1])
+    s.fail_at("resolution", "must be two whole numbers > 0 (width, height)");
+  const std::vector<double> k = s.numbers("intrinsics", 4);
   c.fx = k[0];
   c.fy = k[1];
   c.cx = k[2];
   c.cy = k[3];
-  if (!(c.fx > 0 && c.fy > 0 && c.width > 0 && c.height > 0))
-    fail(file, "intrinsics and resolution must be > 0");
-  const auto d = numbers(fs["distortion_coefficients"], file, "distortion_coefficients", 4);
+  if (!(c.fx > 0 && c.fy > 0)) s.fail_at("intrinsics", "fu and fv (the first two) must be > 0");
+  const std::vector<double> d = s.numbers("distortion_coefficients", 4);
   std::copy(d.begin(), d.end(), c.distortion.begin());
-  c.T_BS = transform(fs, file);
-  c.rate_hz = numbers(fs["rate_hz"], file, "rate_hz", 1)[0];
+  c.T_BS = transform(s);
+  c.rate_hz = s.number("rate_hz", 1e-3, 1e6);
   return c;
 }
 
 ImuCalibration imu(const std::string& file) {
-  const cv::FileStorage fs = open(file);
+  Section s = open(file);
   ImuCalibration c;
-  c.T_BS = transform(fs, file);
-  c.rate_hz = numbers(fs["rate_hz"], file, "rate_hz", 1)[0];
-  c.gyro_noise_density = numbers(fs["gyroscope_noise_density"], file, "gyroscope_noise_density", 1)[0];
-  c.gyro_random_walk = numbers(fs["gyroscope_random_walk"], file, "gyroscope_random_walk", 1)[0];
-  c.accel_noise_density =
-      numbers(fs["accelerometer_noise_density"], file, "accelerometer_noise_density", 1)[0];
-  c.accel_random_walk = numbers(fs["accelerometer_random_walk"], file, "accelerometer_random_walk", 1)[0];
-  for (const double v :
-       {c.rate_hz, c.gyro_noise_density, c.gyro_random_walk, c.accel_noise_density, c.accel_random_walk}) {
-    if (!(v > 0)) fail(file, "rate and noise parameters must be > 0");
-  }
+  c.T_BS = transform(s);
+  c.rate_hz = s.number("rate_hz", 1e-3, 1e6);
+  c.gyro_noise_density = s.number("gyroscope_noise_density", 1e-12, 10);
+  c.gyro_random_walk = s.number("gyroscope_random_walk", 1e-12, 10);
+  c.accel_noise_density = s.number("accelerometer_noise_density", 1e-12, 100);
+  c.accel_random_walk = s.number("accelerometer_random_walk", 1e-12, 100);
   return c;
 }
 

@@ -41,20 +41,7 @@ class ForestSimComponent final : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     SimulatorOptions& o = options_;
-    o.forest.size_m =
-        ctx.param("forest.size_m", o.forest.size_m, "side of the square world [m]", Bounds::at_least(1));
-    o.forest.trees_per_hectare = ctx.param("forest.trees_per_hectare", o.forest.trees_per_hectare,
-                                           "trunk density", Bounds::range(0, 5000));
-    o.forest.radius_min_m = ctx.param("forest.radius_min_m", o.forest.radius_min_m,
-                                      "smallest trunk radius [m]", Bounds::range(0.01, 2));
-    o.forest.radius_max_m = ctx.param("forest.radius_max_m", o.forest.radius_max_m,
-                                      "largest trunk radius [m]", Bounds::range(0.01, 2));
-    o.forest.min_spacing_m = ctx.param("forest.min_spacing_m", o.forest.min_spacing_m,
-                                       "minimum distance between trunks [m]", Bounds::range(0.1, 100));
-    o.forest.clear_radius_m = ctx.param("forest.clear_radius_m", o.forest.clear_radius_m,
-                                        "tree-free radius around the start [m]", Bounds::range(0, 100));
-    o.forest.seed = static_cast<std::uint64_t>(
-        ctx.param<std::int64_t>("forest.seed", 1, "seed of the forest layout", Bounds::at_least(0)));
+    ctx.params(o.forest, "forest.");
     o.start_position.x() = ctx.param("start.x", 0.0, "start position x in W [m]");
     o.start_position.y() = ctx.param("start.y", 0.0, "start position y in W [m]");
     o.start_position.z() =
@@ -80,13 +67,7 @@ class ForestSimComponent final : public Component {
     o.imu.extra_accel_noise_density =
         ctx.param("imu.extra_accel_noise_density", 0.0,
                   "unmodelled extra accelerometer noise [m/s^2/sqrt(Hz)]", Bounds::at_least(0));
-    o.vehicle.mass_kg =
-        ctx.param("vehicle.mass_kg", o.vehicle.mass_kg, "vehicle mass [kg]", Bounds::range(0.05, 50));
-    o.vehicle.max_thrust_n = ctx.param("vehicle.max_thrust_n", o.vehicle.max_thrust_n,
-                                       "largest collective thrust [N]", Bounds::range(0.1, 2000));
-    o.vehicle.linear_drag_ns_per_m = ctx.param("vehicle.drag_ns_per_m", o.vehicle.linear_drag_ns_per_m,
-                                               "linear drag coefficient [N s/m]", Bounds::at_least(0));
-    const auto wind = ctx.param("vehicle.wind_mps", std::vector<double>{0, 0, 0}, "wind velocity in W [m/s]");
+    ctx.params(o.vehicle, "vehicle.");
     o.physics_rate_hz =
         ctx.param("physics_rate_hz", 1000.0, "integration rate [Hz]", Bounds::range(500, 20000));
     o.truth_rate_hz = ctx.param("truth_rate_hz", 100.0, "ground-truth rate [Hz]", Bounds::range(1, 2000));
@@ -101,10 +82,6 @@ class ForestSimComponent final : public Component {
         ctx.param("duration_s", 0.0, "end the run after this much sim time (0 = never)", Bounds::at_least(0));
     stop_on_collision_ = ctx.param("stop_on_collision", false, "end the run at the first contact");
     export_dir_ = ctx.param("export_dir", "", "write trees.csv and world.ply here at start ('' = don't)");
-    if (wind.size() != 3)
-      throw std::invalid_argument("parameter vehicle.wind_mps needs 3 values (x, y, z), got " +
-                                  std::to_string(wind.size()));
-    o.vehicle.wind_mps = Eigen::Vector3d(wind[0], wind[1], wind[2]);
 
     stereo_ = ctx.publisher<canopy_msgs::msg::StereoFrame>("stereo", "rectified stereo pair");
     imu_ = ctx.publisher<sensor_msgs::msg::Imu>("imu", "IMU in S");

@@ -10,26 +10,22 @@
 namespace canopy::sim {
 
 bool ForestOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    if (error != nullptr) *error = "ForestOptions: " + what;
-    return false;
-  };
-  if (!(size_m > 0)) return fail("size_m must be > 0");
-  if (!(trees_per_hectare >= 0)) return fail("trees_per_hectare must be >= 0");
+  const auto fail = [error](const auto&... parts) { return invalid(error, "ForestOptions: ", parts...); };
+  if (!(size_m > 0)) return fail("size_m must be > 0, got ", size_m);
+  if (!(trees_per_hectare >= 0)) return fail("trees_per_hectare must be >= 0, got ", trees_per_hectare);
   if (!(radius_min_m > 0 && radius_max_m >= radius_min_m))
-    return fail("need 0 < radius_min_m <= radius_max_m");
+    return fail("need 0 < radius_min_m <= radius_max_m, got ", radius_min_m, " and ", radius_max_m);
   if (!(height_min_m > 0 && height_max_m >= height_min_m))
-    return fail("need 0 < height_min_m <= height_max_m");
+    return fail("need 0 < height_min_m <= height_max_m, got ", height_min_m, " and ", height_max_m);
   if (!(min_spacing_m > 2 * radius_max_m))
-    return fail("min_spacing_m must exceed 2 * radius_max_m (trunks overlap)");
-  if (!(clear_radius_m >= 0)) return fail("clear_radius_m must be >= 0");
+    return fail("min_spacing_m must exceed 2 * radius_max_m (trunks overlap), got ", min_spacing_m, " and ",
+                radius_max_m);
+  if (!(clear_radius_m >= 0)) return fail("clear_radius_m must be >= 0, got ", clear_radius_m);
   // A Poisson-disk packing holds about 0.6 / spacing² points per m²; ask for at most 80 % of it.
   const double max_per_hectare = 0.8 * 0.6 / (min_spacing_m * min_spacing_m) * 1e4;
   if (trees_per_hectare > max_per_hectare) {
-    std::ostringstream out;
-    out << "trees_per_hectare " << trees_per_hectare << " is too dense for min_spacing_m " << min_spacing_m
-        << " (at most about " << static_cast<int>(max_per_hectare) << ")";
-    return fail(out.str());
+    return fail("trees_per_hectare ", trees_per_hectare, " is too dense for min_spacing_m ", min_spacing_m,
+                " (at most about ", static_cast<int>(max_per_hectare), ")");
   }
   return true;
 }

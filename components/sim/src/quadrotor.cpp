@@ -7,18 +7,20 @@
 namespace canopy::sim {
 
 bool QuadrotorParams::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = std::string("QuadrotorParams: ") + what;
-    return false;
+  const auto fail = [error](const char* what, auto... values) {
+    return invalid(error, "QuadrotorParams: ", what, ", got ", values...);
   };
-  if (!(mass_kg > 0)) return fail("mass_kg must be > 0");
-  if (!(inertia_kgm2.minCoeff() > 0)) return fail("inertia_kgm2 must be > 0 on every axis");
+  if (!(mass_kg > 0)) return fail("mass_kg must be > 0", mass_kg);
+  if (!(inertia_kgm2.minCoeff() > 0))
+    return fail("inertia_kgm2 must be > 0 on every axis", inertia_kgm2.transpose());
   if (!(max_thrust_n > mass_kg * gravity_mps2))
-    return fail("max_thrust_n must exceed the weight (it could not hover)");
-  if (!(motor_time_constant_s >= 0)) return fail("motor_time_constant_s must be >= 0");
-  if (!(linear_drag_ns_per_m >= 0)) return fail("linear_drag_ns_per_m must be >= 0");
-  if (!(attitude_gain > 0 && rate_gain > 0 && max_body_rate_radps > 0))
-    return fail("controller gains must be > 0");
+    return fail("max_thrust_n must exceed the weight m·g (it could not hover)", max_thrust_n,
+                " N for m·g = ", mass_kg * gravity_mps2, " N");
+  if (!(motor_time_constant_s >= 0)) return fail("motor_time_constant_s must be >= 0", motor_time_constant_s);
+  if (!(linear_drag_ns_per_m >= 0)) return fail("linear_drag_ns_per_m must be >= 0", linear_drag_ns_per_m);
+  if (!(attitude_gain > 0)) return fail("attitude_gain must be > 0", attitude_gain);
+  if (!(rate_gain > 0)) return fail("rate_gain must be > 0", rate_gain);
+  if (!(max_body_rate_radps > 0)) return fail("max_body_rate_radps must be > 0", max_body_rate_radps);
   return true;
 }
 

@@ -43,15 +43,11 @@ class SubmapperComponent final : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    options_.resolution_m = ctx.param("resolution_m", 0.1, "voxel size [m]", Bounds::range(0.01, 2));
+    ctx.params(options_);
     const double cap = ctx.param("max_range_m", 0.0,
                                  "integrate no farther than this [m] (0: as far as each depth frame's range)",
                                  Bounds::range(0, 100));
     options_.max_range_m = cap > 0 ? cap : std::numeric_limits<double>::infinity();
-    options_.pixel_stride =
-        ctx.param<int>("pixel_stride", 1, "integrate every n-th pixel", Bounds::range(1, 64));
-    options_.keyframes_per_submap = ctx.param<int>(
-        "keyframes_per_submap", 10, "a new submap every n keyframes", Bounds::range(1, 100000));
     mount_timeout_s_ =
         ctx.param("mount_timeout_s", 5.0,
                   "an error when a depth frame's camera mount has not come on tf_static by then [s]",

@@ -14,14 +14,13 @@
 namespace canopy::submapper {
 
 bool SubmapperOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = std::string("SubmapperOptions: ") + what;
-    return false;
+  const auto fail = [error](const char* what, auto value) {
+    return invalid(error, "SubmapperOptions: ", what, ", got ", value);
   };
-  if (!(resolution_m > 0)) return fail("resolution_m must be > 0");
-  if (!(max_range_m > 0)) return fail("max_range_m must be > 0");
-  if (pixel_stride < 1) return fail("pixel_stride must be >= 1");
-  if (keyframes_per_submap < 1) return fail("keyframes_per_submap must be >= 1");
+  if (!(resolution_m > 0)) return fail("resolution_m must be > 0", resolution_m);
+  if (!(max_range_m > 0)) return fail("max_range_m must be > 0", max_range_m);
+  if (pixel_stride < 1) return fail("pixel_stride must be >= 1", pixel_stride);
+  if (keyframes_per_submap < 1) return fail("keyframes_per_submap must be >= 1", keyframes_per_submap);
   return true;
 }
 

@@ -62,8 +62,18 @@ class Context {
   template <class T>
   T param(std::string_view name, const T& default_value, std::string_view description, Bounds bounds = {}) {
     ParamSpec spec{std::string(name), detail::param_type_for<T>(), detail::to_param_value(default_value),
-                   std::string(description), std::move(bounds)};
+                   std::string(description), detail::implied_bounds<T>(std::move(bounds))};
     return detail::from_param_value<T>(declare_param(std::move(spec)));
+  }
+  // Declares every field that `options` lists (visit_fields, see canopy/fields.hpp) as
+  // the parameter `prefix` + its name, defaulting to the field's value, and sets the
+  // fields to the graph's values.
+  template <class Options>
+  void params(Options& options, std::string_view prefix = {}) {
+    options.visit_fields([&](auto field) {
+      field.value = param(std::string(prefix) + std::string(field.name), field.value, field.help,
+                          std::move(field.bounds));
+    });
   }
   // String literals declare text parameters.
   std::string param(std::string_view name, const char* default_value, std::string_view description,

@@ -1,9 +1,12 @@
 // Component parameters: each is declared once, in Component::configure, with its
-// name, type, default, description and bounds (the schema). The graph's values are
+// name, type, default, description and bounds (the schema) — one at a time, or every
+// field of an options struct at once (canopy/fields.hpp). The graph's values are
 // validated against that schema before anything runs. Nested YAML maps are reached
 // with dotted names: `camera.fx` reads `params: {camera: {fx: 380}}`.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -11,6 +14,9 @@
 #include <type_traits>
 #include <variant>
 #include <vector>
+
+#include "canopy/bounds.hpp"
+#include "canopy/enum_names.hpp"
 
 namespace canopy {
 
@@ -26,25 +32,10 @@ ParamType type_of(const ParamValue& value);
 // YAML-like rendering: `true`, `3`, `0.5`, `"text"`, `[1, 2]`.
 std::string to_string(const ParamValue& value);
 
-// Bounds of a numeric parameter (each element of a list) and, for text, the
-// allowed values. An empty Bounds accepts everything of the right type.
-struct Bounds {
-  std::optional<double> min;
-  std::optional<double> max;
-  std::vector<std::string> allowed;
-
-  static Bounds range(double lo, double hi) { return Bounds{lo, hi, {}}; }
-  static Bounds at_least(double lo) { return Bounds{lo, std::nullopt, {}}; }
-  static Bounds one_of(std::vector<std::string> values) {
-    return Bounds{std::nullopt, std::nullopt, std::move(values)};
-  }
-  bool empty() const { return !min && !max && allowed.empty(); }
-};
-
 // "" when `value` satisfies `bounds`, else what was violated
 // ("must be in [0.1, 1000]", "must be one of: vio, slam").
 std::string check_bounds(const ParamValue& value, const Bounds& bounds);
-// "[0.1, 1000]", ">= 0", "one of: a, b", or "" for no bounds.
+// "in [0.1, 1000]", ">= 0", "one of: a, b", "of 3 elements", or "" for no bounds.
 std::string describe(const Bounds& bounds);
 
 struct ParamSpec {
@@ -57,9 +48,27 @@ struct ParamSpec {
 
 namespace detail {
 
+// A fixed-size vector of doubles: std::array<double, N>, or a fixed-size column vector
+// type such as Eigen::Vector3d (found by its SizeAtCompileTime, without Eigen here).
+template <class T>
+struct fixed_real_vector : std::false_type {};
+template <std::size_t N>
+struct fixed_real_vector<std::array<double, N>> : std::true_type {
+  static constexpr std::size_t size = N;
+};
+template <class T>
+requires(std::is_same_v<typename T::Scalar, double>&& T::ColsAtCompileTime == 1 &&
+         T::SizeAtCompileTime > 0) struct fixed_real_vector<T> : std::true_type {
+  static constexpr std::size_t size = T::SizeAtCompileTime;
+};
+
 template <class T>
 constexpr ParamType param_type_for() {
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (NamedEnum<T>) {
+    return ParamType::text;
+  } else if constexpr (fixed_real_vector<T>::value) {
+    return ParamType::real_list;
+  } else if constexpr (std::is_same_v<T, bool>) {
     return ParamType::boolean;
   } else if constexpr (std::is_integral_v<T>) {
     return ParamType::integer;
@@ -75,14 +84,30 @@ constexpr ParamType param_type_for() {
     return ParamType::text_list;
   } else {
     static_assert(!sizeof(T),
-                  "unsupported parameter type: use bool, an integer, double, "
-                  "std::string or a std::vector of int64_t, double or std::string");
+                  "unsupported parameter type: use bool, an integer, double, std::string, "
+                  "a fixed-size vector of doubles (std::array, Eigen), a named enum (enum_names.hpp) "
+                  "or a std::vector of int64_t, double or std::string");
   }
+}
+
+// What a parameter of type T adds to its declared bounds: a list's length, an enum's names.
+template <class T>
+Bounds implied_bounds(Bounds bounds) {
+  if constexpr (NamedEnum<T>) {
+    if (bounds.allowed.empty()) bounds.allowed = enum_name_list<T>();
+  } else if constexpr (fixed_real_vector<T>::value) {
+    bounds.length = fixed_real_vector<T>::size;
+  }
+  return bounds;
 }
 
 template <class T>
 ParamValue to_param_value(const T& value) {
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (NamedEnum<T>) {
+    return ParamValue{std::string(name_of(value))};
+  } else if constexpr (fixed_real_vector<T>::value) {
+    return ParamValue{std::vector<double>(value.data(), value.data() + fixed_real_vector<T>::size)};
+  } else if constexpr (std::is_same_v<T, bool>) {
     return ParamValue{value};
   } else if constexpr (std::is_integral_v<T>) {
     return ParamValue{static_cast<std::int64_t>(value)};
@@ -93,9 +118,18 @@ ParamValue to_param_value(const T& value) {
   }
 }
 
+// `value` passed implied_bounds<T>: an enum's name is one of its table, an array's
+// list has its length.
 template <class T>
 T from_param_value(const ParamValue& value) {
-  if constexpr (std::is_same_v<T, bool>) {
+  if constexpr (NamedEnum<T>) {
+    return *enum_from_name<T>(std::get<std::string>(value));
+  } else if constexpr (fixed_real_vector<T>::value) {
+    const auto& list = std::get<std::vector<double>>(value);
+    T vector{};
+    std::copy_n(list.begin(), fixed_real_vector<T>::size, vector.data());
+    return vector;
+  } else if constexpr (std::is_same_v<T, bool>) {
     return std::get<bool>(value);
   } else if constexpr (std::is_integral_v<T>) {
     return static_cast<T>(std::get<std::int64_t>(value));

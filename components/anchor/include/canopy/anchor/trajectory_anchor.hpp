@@ -11,12 +11,15 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "canopy/fields.hpp"
 
 namespace canopy::anchor {
 
@@ -51,12 +54,23 @@ class EstimatorStates {
 };
 
 enum class Strategy { none, rigid, elastic };
+constexpr std::array<EnumName<Strategy>, 3> enum_names(Strategy) {
+  return {{{Strategy::none, "none"}, {Strategy::rigid, "rigid"}, {Strategy::elastic, "elastic"}}};
+}
 
 struct AnchorOptions {
   Strategy strategy = Strategy::elastic;
   int neighbours = 4;            // S, for elastic
   double min_distance_m = 1e-3;  // guard of the inverse-distance weights (d → 0)
   bool IsValid(std::string* error) const;
+  // The elastic strategy's fields (the strategy is the component's type).
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("neighbours", neighbours, "S: estimator states each reference state is tied to",
+                Bounds::range(1, 64)));
+    visit(field("min_distance_m", min_distance_m, "guard of the inverse-distance weights [m]",
+                Bounds::range(1e-9, 1)));
+  }
 };
 
 // Inverse-distance weights summing to 1; a distance below `min_distance` counts as it.

@@ -6,6 +6,8 @@
 #include <random>
 #include <string>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::example {
 
 struct SignalOptions {
@@ -16,6 +18,15 @@ struct SignalOptions {
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;
+  // Each field once: its parameter name, help and bounds (canopy/fields.hpp).
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("amplitude", amplitude, "sine amplitude", Bounds::at_least(0)));
+    visit(field("frequency_hz", frequency_hz, "sine frequency [Hz]", Bounds::at_least(0)));
+    visit(field("offset", offset, "constant added to the signal"));
+    visit(field("noise_stddev", noise_stddev, "Gaussian noise std-dev", Bounds::at_least(0)));
+    visit(field("seed", seed, "noise seed", Bounds::at_least(0)));
+  }
 };
 
 class SignalGenerator {

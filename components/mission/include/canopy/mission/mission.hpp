@@ -1,12 +1,16 @@
 // Missions: goal sequences in the estimator's world frame W, and the bookkeeping of
-// flying them — a goal is reached when the estimated position is within tolerance,
-// each goal has a timeout, a collision ends the mission as failed.
+// flying them — a goal is reached when the estimated position is within tolerance (a
+// goal before the last within its pass radius), each goal has a timeout, a collision
+// ends the mission as failed.
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "canopy/fields.hpp"
 
 namespace canopy::mission {
 
@@ -17,6 +21,15 @@ struct LawnmowerOptions {
   double lane_spacing_m = 10;
   double altitude_m = 1.5;
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("origin.x", origin_x_m, "first lane's start x in W [m]"));
+    visit(field("origin.y", origin_y_m, "first lane's start y in W [m]"));
+    visit(field("length_m", length_m, "lane length along x [m]", Bounds::range(0.1, 1e5)));
+    visit(field("width_m", width_m, "area width across the lanes (y) [m]", Bounds::range(0, 1e5)));
+    visit(field("lane_spacing_m", lane_spacing_m, "distance between lanes [m]", Bounds::range(0.1, 1e5)));
+    visit(field("altitude_m", altitude_m, "flight altitude in W [m]"));
+  }
 };
 
 // Lanes along x, alternating direction, `lane_spacing_m` apart across y: the start
@@ -34,15 +47,49 @@ struct OutAndBackOptions {
   int legs = 3;           // out, back, out
   double spacing_m = 20;  // intermediate goals at most this far apart
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("origin.x", origin_x_m, "start x in W [m]"));
+    visit(field("origin.y", origin_y_m, "start y in W [m]"));
+    visit(field("distance_m", distance_m, "how far out [m]", Bounds::range(0.1, 1e5)));
+    visit(field("heading_rad", heading_rad, "direction of 'out' in W [rad]"));
+    visit(field("altitude_m", altitude_m, "flight altitude in W [m]"));
+    visit(field("legs", legs, "out, back, out, …", Bounds::range(1, 1000)));
+    visit(field("spacing_m", spacing_m, "intermediate goals at most this far apart [m]",
+                Bounds::range(0.1, 1e5)));
+  }
 };
 
 std::vector<Eigen::Vector3d> out_and_back(const OutAndBackOptions& options);
 
+// After a goal timed out: go on with the next goal (the mission then fails at the end),
+// or fail now.
+enum class OnTimeout { skip, fail };
+constexpr std::array<EnumName<OnTimeout>, 2> enum_names(OnTimeout) {
+  return {{{OnTimeout::skip, "skip"}, {OnTimeout::fail, "fail"}}};
+}
+
 struct MissionOptions {
-  double tolerance_m = 1.0;       // a goal is reached within this distance
+  double tolerance_m = 1.0;  // a goal is reached within this distance
+  // A goal before the last is passed within max(pass_radius_m, tolerance_m): the next
+  // goal then comes before the trajectory to this one brakes to rest, and the vehicle
+  // flies on through it (PX4's waypoint acceptance radius).
+  double pass_radius_m = 0;
   double goal_timeout_s = 120.0;  // per goal
-  bool skip_on_timeout = true;    // go on with the next goal (the mission then fails at the end)
+  OnTimeout on_timeout = OnTimeout::skip;
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("tolerance_m", tolerance_m, "a goal is reached within this distance [m]",
+                Bounds::range(0.01, 100)));
+    visit(field("pass_radius_m", pass_radius_m,
+                "a goal before the last is passed within this distance, flown through without braking "
+                "(if more than tolerance_m) [m]",
+                Bounds::range(0, 100)));
+    visit(field("goal_timeout_s", goal_timeout_s, "time allowed per goal [s]", Bounds::range(0.1, 1e6)));
+    visit(field("on_timeout", on_timeout,
+                "after a timeout: go on (skip; the mission fails at the end) or fail now"));
+  }
 };
 
 enum class MissionState : std::uint8_t { running = 0, completed = 1, failed = 2 };

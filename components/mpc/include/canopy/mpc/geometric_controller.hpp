@@ -19,6 +19,12 @@ struct GeometricControllerOptions {
   double max_tilt_deg = 25.0;
   double min_thrust_n = 2.0, max_thrust_n = 30.0;
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit_vehicle_fields(*this, visit);
+    visit(field("position_gain", position_gain, "kp [1/s^2]", Bounds::range(0.01, 100)));
+    visit(field("velocity_gain", velocity_gain, "kv [1/s]", Bounds::range(0.01, 100)));
+  }
 };
 
 AttitudeCommand geometric_control(const GeometricControllerOptions& options, const VehicleState& state,

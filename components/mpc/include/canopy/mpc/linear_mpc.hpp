@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::mpc {
 
 // Exact zero-order-hold discretisation of ẋ = A x + B u over Ts: exp([[A, B], [0, 0]]·Ts).
@@ -32,6 +34,16 @@ struct DiscreteModel {
   Eigen::MatrixXd A, B;
 };
 DiscreteModel discretize_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double step_s);
+
+// The vehicle's fields that both controllers' options have.
+template <class Options, class Visit>
+void visit_vehicle_fields(Options& o, Visit& visit) {
+  visit(field("mass_kg", o.mass_kg, "vehicle mass [kg]", Bounds::range(0.05, 50)));
+  visit(field("gravity_mps2", o.gravity_mps2, "gravity [m/s^2]", Bounds::range(0.1, 100)));
+  visit(field("max_tilt_deg", o.max_tilt_deg, "largest commanded roll/pitch [deg]", Bounds::range(1, 60)));
+  visit(field("min_thrust_n", o.min_thrust_n, "smallest commanded thrust [N]", Bounds::at_least(0)));
+  visit(field("max_thrust_n", o.max_thrust_n, "largest commanded thrust [N]", Bounds::at_least(0.1)));
+}
 
 struct LinearMpcOptions {
   int horizon = 20;      // steps
@@ -51,6 +63,30 @@ struct LinearMpcOptions {
   double max_accel_mps2 = 3.0;  // how fast the speed limit's pursuit turns its velocity
 
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit_vehicle_fields(*this, visit);
+    visit(field("horizon", horizon, "prediction steps", Bounds::range(1, 200)));
+    visit(field("step_s", step_s, "prediction step Ts [s]", Bounds::range(0.005, 1)));
+    visit(field("drag_per_s", drag_per_s, "linear drag / mass [1/s]", Bounds::range(0, 10)));
+    visit(field("attitude_time_constant_s", attitude_time_constant_s, "first-order attitude response τ [s]",
+                Bounds::range(0.01, 2)));
+    visit(field("attitude_gain", attitude_gain, "gain k of the attitude response", Bounds::range(0.01, 10)));
+    visit(field("weight.position", weight_position, "horizontal position error", Bounds::at_least(0)));
+    visit(field("weight.velocity", weight_velocity, "horizontal velocity error", Bounds::at_least(0)));
+    visit(field("weight.attitude", weight_attitude, "tilt away from its reference", Bounds::at_least(0)));
+    visit(field("weight.tilt_input", weight_tilt_input, "tilt input away from feed-forward",
+                Bounds::at_least(1e-6)));
+    visit(field("weight.height", weight_height, "height error", Bounds::at_least(0)));
+    visit(field("weight.climb", weight_climb, "vertical velocity error", Bounds::at_least(0)));
+    visit(field("weight.thrust", weight_thrust, "thrust away from feed-forward", Bounds::at_least(1e-6)));
+    visit(field("max_speed_mps", max_speed_mps,
+                "speed limit of the governed reference [m/s] (the planner's v_max; 0: none)",
+                Bounds::at_least(0)));
+    visit(field("max_accel_mps2", max_accel_mps2,
+                "how fast the speed limit's pursuit of a jumped reference turns [m/s^2]",
+                Bounds::range(0.01, 30)));
+  }
 };
 
 // One reference sample (world frame W).

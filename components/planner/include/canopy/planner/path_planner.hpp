@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,12 +29,36 @@ struct PathPlannerOptions {
   double altitude_max_m = 4.0;
   double goal_tolerance_m = 0.05;
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit);
 };
 
 const std::vector<std::string>& available_planners();
 
+template <class Visit>
+void PathPlannerOptions::visit_fields(Visit&& visit) {
+  visit(field("planner", planner, "OMPL geometric planner", Bounds::one_of(available_planners())));
+  visit(field("time_limit_s", time_limit_s, "planning time per attempt [s]", Bounds::range(1e-3, 60)));
+  visit(field("iterations", iterations,
+              "> 0: stop after this many planner iterations instead (deterministic runs)",
+              Bounds::range(0, 100000000)));
+  visit(field("range_m", range_m, "longest tree extension [m] (0: OMPL's default)", Bounds::at_least(0)));
+  visit(field("simplify", simplify, "shorten and smooth the path (OMPL's PathSimplifier)"));
+  visit(field("altitude.min_m", altitude_min_m, "lowest planned altitude in W [m]"));
+  visit(field("altitude.max_m", altitude_max_m, "highest planned altitude in W [m]"));
+  visit(field("goal_tolerance_m", goal_tolerance_m, "a path ends this close to its target [m]",
+              Bounds::range(1e-4, 10)));
+}
+
+// In logs and PlannerStatus.outcome: what happened, in words.
 enum class PlanOutcome { solved, invalid_start, invalid_goal, no_solution, empty_map };
-const char* to_string(PlanOutcome outcome);
+constexpr std::array<EnumName<PlanOutcome>, 5> enum_names(PlanOutcome) {
+  return {{{PlanOutcome::solved, "solved"},
+           {PlanOutcome::invalid_start, "start not in known free space"},
+           {PlanOutcome::invalid_goal, "goal not in known free space"},
+           {PlanOutcome::no_solution, "no solution within the planning limit"},
+           {PlanOutcome::empty_map, "no submap to plan in"}}};
+}
 
 struct PathResult {
   PlanOutcome outcome = PlanOutcome::no_solution;

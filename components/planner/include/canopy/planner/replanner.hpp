@@ -14,7 +14,13 @@
 // reachable known-free point closest to it — a sub-goal, replanned as the map grows.
 // Reachable: a breadth-first flood over a lattice of valid points from the start; when
 // the sampling planner finds no path to a sub-goal within its budget, the flood's own
-// lattice path there, shortened, is flown (shortened_path).
+// lattice path there, shortened, is flown (shortened_path). Sub-goals that explore
+// towards the goal come first: reached without a detour (the way there plus the
+// distance on to the goal longer than the straight distance by at most
+// subgoal_detour_fraction of it), and from where a straight look on towards the goal
+// ends in unobserved space, not at a seen obstacle — known space far round the side,
+// e.g. a lawnmower's previous lane, is no shorter way to the goal than unexplored space
+// towards it; a known wall in front is a dead end.
 // When no reachable point gets closer, the vehicle turns in place to look towards the
 // goal. It never plans into unknown space. When the start itself is not valid (after a
 // correction, an older submap may put an obstacle next to the vehicle), the plan first
@@ -22,6 +28,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -40,8 +47,11 @@ namespace canopy::planner {
 // under (anchoring alone keeps it safe), `never` believes every trajectory until the next
 // periodic plan.
 enum class Revalidation { always, not_after_corrections, never };
-const char* to_string(Revalidation revalidation);
-std::optional<Revalidation> revalidation_from(const std::string& name);
+constexpr std::array<EnumName<Revalidation>, 3> enum_names(Revalidation) {
+  return {{{Revalidation::always, "always"},
+           {Revalidation::not_after_corrections, "not_after_corrections"},
+           {Revalidation::never, "never"}}};
+}
 
 struct ReplannerOptions {
   SubmapSpaceOptions space;
@@ -50,20 +60,67 @@ struct ReplannerOptions {
   int max_covisibility_edges = 15;  // the paper's subset P
   double replan_period_s = 2.0;
   double retry_period_s = 0.5;
-  double subgoal_remaining_s = 1.5;   // replan a sub-goal trajectory this long before it brakes
-  double min_progress_m = 1.0;        // a sub-goal must bring the vehicle this much closer (or half way)
-  double improvement_fraction = 0.1;  // a periodic plan must be this much faster to replace
-  int subgoal_attempts = 3;           // candidates tried, at least 1 m apart
-  double subgoal_lattice_m = 0.3;     // spacing of the reachability flood
-  double subgoal_radius_m = 25.0;     // how far from the start the flood looks
-  double turn_rate_rad_s = 1.0;       // when turning to look
-  double escape_radius_m = 1.0;       // how far a blocked start may move to a valid point
+  double subgoal_remaining_s = 1.5;      // replan a sub-goal trajectory this long before it brakes
+  double min_progress_m = 1.0;           // a sub-goal must bring the vehicle this much closer (or half way)
+  double improvement_fraction = 0.1;     // a periodic plan must be this much faster to replace
+  int subgoal_attempts = 3;              // candidates tried of each kind (see above), at least 1 m apart
+  double subgoal_lattice_m = 0.3;        // spacing of the reachability flood
+  double subgoal_radius_m = 25.0;        // how far from the start the flood looks
+  double subgoal_detour_fraction = 0.5;  // of the straight distance to the goal (at least 2 m)
+  double turn_rate_rad_s = 1.0;          // when turning to look
+  double escape_radius_m = 1.0;          // how far a blocked start may move to a valid point
   Revalidation revalidate = Revalidation::always;
   bool IsValid(std::string* error) const;
+  // The parameters of planner.informed_rrt: flat names, the parts' fields included.
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    space.visit_fields(visit);
+    path.visit_fields(visit);
+    trajectory.visit_fields(visit);
+    visit(field("max_covisibility_edges", max_covisibility_edges, "subset P: keyframes this many edges away",
+                Bounds::range(0, 100000)));
+    visit(field("replan_period_s", replan_period_s, "try a better plan this often [s]",
+                Bounds::range(0.01, 1e6)));
+    visit(field("retry_period_s", retry_period_s, "after a failure, try again this often [s]",
+                Bounds::range(0.01, 1e6)));
+    visit(field("subgoal_remaining_s", subgoal_remaining_s,
+                "replan a sub-goal trajectory this long before it brakes to rest [s]", Bounds::at_least(0)));
+    visit(field("min_progress_m", min_progress_m, "a sub-goal must get this much closer to the goal [m]",
+                Bounds::at_least(0)));
+    visit(field("improvement_fraction", improvement_fraction,
+                "a periodic plan must be this much faster to replace the current one",
+                Bounds::range(0, 0.99)));
+    visit(field("subgoal_attempts", subgoal_attempts, "sub-goal candidates tried of each kind, 1 m apart",
+                Bounds::range(1, 100)));
+    visit(field("subgoal_lattice_m", subgoal_lattice_m, "spacing of the reachability flood [m]",
+                Bounds::range(0.05, 5)));
+    visit(field("subgoal_radius_m", subgoal_radius_m, "how far from the start the flood looks [m]",
+                Bounds::range(0.5, 1000)));
+    visit(field("subgoal_detour_fraction", subgoal_detour_fraction,
+                "sub-goals reached by a longer detour than this fraction of the distance to the goal are "
+                "tried last",
+                Bounds::at_least(0)));
+    visit(field("turn_rate_rad_s", turn_rate_rad_s, "turning in place to look [rad/s]",
+                Bounds::range(0.01, 20)));
+    visit(field("escape_radius_m", escape_radius_m, "how far a blocked start may move to a valid point [m]",
+                Bounds::range(0, 10)));
+    visit(field("revalidate", revalidate,
+                "re-check the trajectory against the current submaps: always, or for ablations "
+                "not_after_corrections (anchoring alone keeps it safe) or never"));
+  }
 };
 
+// In logs and PlannerStatus.reason: why a plan was made, in words.
 enum class ReplanReason { none, new_goal, invalid, subgoal_reached, end_moved, periodic, retry };
-const char* to_string(ReplanReason reason);
+constexpr std::array<EnumName<ReplanReason>, 7> enum_names(ReplanReason) {
+  return {{{ReplanReason::none, "none"},
+           {ReplanReason::new_goal, "new goal"},
+           {ReplanReason::invalid, "trajectory no longer valid"},
+           {ReplanReason::subgoal_reached, "sub-goal reached"},
+           {ReplanReason::end_moved, "anchoring moved the end away from the goal"},
+           {ReplanReason::periodic, "periodic"},
+           {ReplanReason::retry, "retry"}}};
+}
 
 struct PlannedTrajectory {
   std::uint64_t plan_id = 0;
@@ -126,13 +183,16 @@ class Replanner {
     Eigen::Vector3d position;
     std::vector<Eigen::Vector3d> lattice_path;  // start … position; empty for the goal
   };
-  // The reachability flood's points and, for each, the point it was reached from.
+  // The reachability flood's points and, for each, the point it was reached from and
+  // the length of the lattice path there.
   struct Flood {
     std::vector<Eigen::Vector3d> points;  // the start first
     std::vector<std::size_t> parent;
+    std::vector<double> path_length_m;
     std::vector<Eigen::Vector3d> path_to(std::size_t i) const;
   };
   void add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const;
+  bool leads_into_unobserved(const Eigen::Vector3d& p) const;
   Flood reachable(const Eigen::Vector3d& start) const;
   bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
   PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);

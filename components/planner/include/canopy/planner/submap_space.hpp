@@ -32,6 +32,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -40,14 +41,15 @@
 #include <string>
 #include <vector>
 
+#include "canopy/fields.hpp"
 #include "canopy/planner/free_space_grid.hpp"
 
 namespace canopy::planner {
 
 enum class ConflictRule { newest, vote, any };
-const char* to_string(ConflictRule rule);
-// nullopt for a name that is none of "newest", "vote", "any".
-std::optional<ConflictRule> conflict_rule_from(const std::string& name);
+constexpr std::array<EnumName<ConflictRule>, 3> enum_names(ConflictRule) {
+  return {{{ConflictRule::newest, "newest"}, {ConflictRule::vote, "vote"}, {ConflictRule::any, "any"}}};
+}
 
 struct SubmapSpaceOptions {
   double robot_radius_m = 0.35;                       // the drone's collision sphere plus a margin
@@ -57,6 +59,18 @@ struct SubmapSpaceOptions {
   bool IsValid(std::string* error) const;
   // The ball radius the grids are built for.
   double clearance_m() const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("robot_radius_m", robot_radius_m, "collision radius the plan keeps free [m]",
+                Bounds::range(0.01, 5)));
+    visit(
+        field("check_step_m", check_step_m, "sample spacing of segment checks [m]", Bounds::range(0.005, 1)));
+    visit(field("vehicle_zone_m", vehicle_zone_m,
+                "around the vehicle only observed occupied space is avoided [m]", Bounds::range(0, 5)));
+    visit(field("conflict_rule", conflict_rule,
+                "where submaps of P disagree: the newest that observed the ball decides (newest), free in "
+                "more than saw an obstacle (vote), free in any (any, the paper's)"));
+  }
 };
 
 struct Box {
@@ -85,6 +99,9 @@ class SubmapSpace {
   void set_vehicle(const Eigen::Vector3d& p_W) { vehicle_W_ = p_W; }
 
   bool point_valid(const Eigen::Vector3d& p_W) const;
+  // The newest submap of P that observed the ball around p saw an obstacle in it (a
+  // ball partly unobserved and obstacle-free in every submap is not blocked).
+  bool seen_blocked(const Eigen::Vector3d& p_W) const { return newest_observation(p_W) == false; }
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
   // The last valid fraction of the segment (0..1) and whether all of it is valid.
   bool segment_valid(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double* last_valid) const;

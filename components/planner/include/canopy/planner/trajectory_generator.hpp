@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::planner {
 
 struct TrajectoryOptions {
@@ -29,6 +31,22 @@ struct TrajectoryOptions {
   // close to the corner (0: stop at every sharp corner).
   double corner_deviation_m = 0.05;
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("v_max", v_max, "speed limit [m/s]", Bounds::range(0.01, 30)));
+    // 3 m/s² leaves the controller's 25° tilt (4.6 m/s²) room for drag and for tracking.
+    visit(field("a_max", a_max, "acceleration limit [m/s^2]", Bounds::range(0.01, 30)));
+    visit(field("dt_s", dt_s, "trajectory sample spacing [s]", Bounds::range(0.001, 1)));
+    visit(field("corner_blend_m", corner_blend_m,
+                "longest blend on either side of a path corner [m] (0: corners sharp)",
+                Bounds::range(0, 10)));
+    visit(field("yaw_rate_max", yaw_rate_max, "fastest yaw turn of the reference [rad/s]",
+                Bounds::range(0.01, 20)));
+    visit(field(
+        "corner_deviation_m", corner_deviation_m,
+        "corners no valid blend rounds are taken as by a circle passing this close [m] (0: stop at them)",
+        Bounds::range(0, 1)));
+  }
 };
 
 struct TrajectoryState {

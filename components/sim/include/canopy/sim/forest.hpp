@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::sim {
 
 struct ForestOptions {
@@ -24,6 +26,21 @@ struct ForestOptions {
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;
+  // All but the start zone's centre, which is the simulator's start.
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("size_m", size_m, "side of the square world [m]", Bounds::at_least(1)));
+    visit(field("trees_per_hectare", trees_per_hectare, "trunk density", Bounds::range(0, 5000)));
+    visit(field("radius_min_m", radius_min_m, "smallest trunk radius [m]", Bounds::range(0.01, 2)));
+    visit(field("radius_max_m", radius_max_m, "largest trunk radius [m]", Bounds::range(0.01, 2)));
+    visit(field("height_min_m", height_min_m, "lowest trunk [m]", Bounds::range(0.5, 200)));
+    visit(field("height_max_m", height_max_m, "highest trunk [m]", Bounds::range(0.5, 200)));
+    visit(field("min_spacing_m", min_spacing_m, "minimum distance between trunks [m]",
+                Bounds::range(0.1, 100)));
+    visit(field("clear_radius_m", clear_radius_m, "tree-free radius around the start [m]",
+                Bounds::range(0, 100)));
+    visit(field("seed", seed, "seed of the forest layout", Bounds::at_least(0)));
+  }
 };
 
 struct Tree {

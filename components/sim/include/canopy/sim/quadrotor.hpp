@@ -10,6 +10,8 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::sim {
 
 struct QuadrotorParams {
@@ -24,6 +26,24 @@ struct QuadrotorParams {
   double max_body_rate_radps = 3.8;  // PX4's 220 °/s
   double gravity_mps2 = 9.81;
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("mass_kg", mass_kg, "vehicle mass [kg]", Bounds::range(0.05, 50)));
+    visit(field("inertia_kgm2", inertia_kgm2, "principal moments of inertia [kg m^2]",
+                Bounds::range(1e-6, 100)));
+    visit(field("max_thrust_n", max_thrust_n, "largest collective thrust [N]", Bounds::range(0.1, 2000)));
+    visit(field("motor_time_constant_s", motor_time_constant_s, "first-order motor response [s]",
+                Bounds::range(0, 1)));
+    visit(
+        field("drag_ns_per_m", linear_drag_ns_per_m, "linear drag coefficient [N s/m]", Bounds::at_least(0)));
+    visit(field("wind_mps", wind_mps, "wind velocity in W [m/s]", Bounds::range(-100, 100)));
+    visit(field("attitude_gain", attitude_gain, "attitude loop gain [1/s] (PX4's MC_ROLL_P)",
+                Bounds::range(0.01, 100)));
+    visit(field("rate_gain", rate_gain, "body-rate loop gain [1/s]", Bounds::range(0.01, 1000)));
+    visit(field("max_body_rate_radps", max_body_rate_radps, "largest commanded body rate [rad/s]",
+                Bounds::range(0.01, 100)));
+    visit(field("gravity_mps2", gravity_mps2, "gravity [m/s^2]", Bounds::range(0.1, 100)));
+  }
 };
 
 struct QuadrotorState {

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::submapper {
 
 struct SubmapperOptions {
@@ -24,6 +26,15 @@ struct SubmapperOptions {
   bool discretize = true;         // OctoMap's insertPointCloud(..., discretize): one ray per end voxel
   int keyframes_per_submap = 10;  // a new submap every n keyframes; the previous one is frozen
   bool IsValid(std::string* error) const;
+  // All but max_range_m, whose parameter caps each depth frame's own range (0: no cap).
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("resolution_m", resolution_m, "voxel size [m]", Bounds::range(0.01, 2)));
+    visit(field("pixel_stride", pixel_stride, "integrate every n-th pixel", Bounds::range(1, 64)));
+    visit(field("discretize", discretize, "one ray per end voxel (OctoMap's insertPointCloud discretize)"));
+    visit(field("keyframes_per_submap", keyframes_per_submap, "a new submap every n keyframes",
+                Bounds::range(1, 100000)));
+  }
 };
 
 // A depth image as it comes from the depth component: metres along the optical axis
