@@ -7,7 +7,7 @@ add_library(canopy_depth_core STATIC
   src/stereo_matcher.cpp)
 target_include_directories(canopy_depth_core PUBLIC include)
 target_include_directories(canopy_depth_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(canopy_depth_core PRIVATE opencv_core opencv_imgproc opencv_calib3d opencv_ximgproc opencv_dnn)
+target_link_libraries(canopy_depth_core PUBLIC canopy::base PRIVATE opencv_core opencv_imgproc opencv_calib3d opencv_ximgproc opencv_dnn)
 
 canopy_add_plugin(canopy_depth
   SOURCES plugin/truth_depth_component.cpp plugin/sgbm_depth_component.cpp plugin/onnx_depth_component.cpp

@@ -2,7 +2,7 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(canopy_estimator_reference_core STATIC src/reference_estimator.cpp)
 target_include_directories(canopy_estimator_reference_core PUBLIC include)
-target_link_libraries(canopy_estimator_reference_core PUBLIC Eigen3::Eigen)
+target_link_libraries(canopy_estimator_reference_core PUBLIC Eigen3::Eigen canopy::base)
 
 canopy_add_plugin(canopy_estimator_reference
   SOURCES plugin/reference_estimator_component.cpp
@@ -20,7 +20,7 @@ add_library(canopy_estimator_vio_core STATIC
   src/vio/sliding_window.cpp
   src/vio/visual_inertial_odometry.cpp)
 target_include_directories(canopy_estimator_vio_core PUBLIC include PRIVATE src)
-target_link_libraries(canopy_estimator_vio_core PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ${OpenCV_LIBS})
+target_link_libraries(canopy_estimator_vio_core PUBLIC Eigen3::Eigen canopy::base Ceres::ceres PRIVATE ${OpenCV_LIBS})
 set_target_properties(canopy_estimator_vio_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 canopy_add_plugin(canopy_estimator_vislam

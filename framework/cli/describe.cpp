@@ -1,5 +1,6 @@
 // `canopy components [TYPE]`: what each type declares, read by configuring a
-// throw-away instance with default parameters (configure only declares).
+// throw-away instance with default parameters (configure only declares). A type that
+// needs a parameter set (a file) is described as far as it got, with why it stopped.
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -18,7 +19,12 @@ void describe_type(const detail::RegisteredType& type) {
                                                          std::map<std::string, detail::ProvidedParam>{},
                                                          /*owns_clock=*/false));
   auto instance = entry.create();
-  instance->configure(context);
+  std::string stopped;
+  try {
+    instance->configure(context);
+  } catch (const std::exception& e) {
+    stopped = e.what();
+  }
   const auto& declared = detail::state_of(context);
   std::cout << "  inputs:\n";
   if (declared.inputs.empty()) std::cout << "    (none)\n";
@@ -47,6 +53,7 @@ void describe_type(const detail::RegisteredType& type) {
               << to_string(p.spec.default_value) << (bounds.empty() ? "" : "  (" + bounds + ")")
               << "\n        " << p.spec.description << '\n';
   }
+  if (!stopped.empty()) std::cout << "  (configure with default parameters stopped: " << stopped << ")\n";
 }
 
 }  // namespace

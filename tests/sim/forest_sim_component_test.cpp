@@ -70,6 +70,16 @@ TEST(ForestSim, ABadThreeVectorParameterIsNamedWithItsLine) {
   EXPECT_EQ(check("[1, 2, 0]").exit_code, 0);
 }
 
+// `canopy components sim.forest` documents every parameter and port although the
+// defaults name no rig file, and says why configure stopped.
+TEST(ForestSim, IsDescribedWithoutARigFile) {
+  const auto r = test::run_canopy({"components", "sim.forest"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("vehicle.wind_mps: double[] = [0, 0, 0]  (in [-100, 100], of 3 elements)"));
+  EXPECT_THAT(r.out, HasSubstr("tf_static: tf2_msgs/msg/TFMessage"));
+  EXPECT_THAT(r.out, HasSubstr("(configure with default parameters stopped: parameter rig is required"));
+}
+
 // Two seeded lockstep flights give identical ground truth and identical images.
 TEST(ForestSim, LockstepFlightIsRepeatable) {
   const Flight a = fly(2.0), b = fly(2.0);

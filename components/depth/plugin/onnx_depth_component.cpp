@@ -16,16 +16,7 @@ namespace canopy::depth {
 class OnnxDepthComponent final : public StereoDepthComponent {
   void configure_method(Context& ctx) override {
     LearnedStereoOptions o;
-    o.model_path =
-        ctx.param("model_path", "", "the ONNX model (input 1×2×H×W grey left/right, output 1×1×H×W)");
-    o.input_width = ctx.param<int>("input.width", 640, "network input width [px]", Bounds::range(1, 8192));
-    o.input_height = ctx.param<int>("input.height", 480, "network input height [px]", Bounds::range(1, 8192));
-    o.scale = ctx.param("input.scale", 1.0 / 255.0, "pixel × scale …", Bounds::at_least(0));
-    o.mean = ctx.param("input.mean", 0.0, "… − mean …");
-    o.stddev = ctx.param("input.stddev", 1.0, "… / stddev", Bounds::at_least(0));
-    o.output = ctx.param("output.kind", "disparity", "what the network returns",
-                         Bounds::one_of({"disparity", "depth"}));
-    o.output_scale = ctx.param("output.scale", 1.0, "multiplies the network's output", Bounds::at_least(0));
+    ctx.params(o);
     network_.emplace(o);  // throws with the reason: at configure time, not at the first frame
   }
 

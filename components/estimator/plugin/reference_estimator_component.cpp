@@ -50,25 +50,12 @@ class ReferenceEstimatorComponent : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ReferenceEstimatorOptions& o = options_;
-    o.keyframe_distance_m = ctx.param("keyframe_distance_m", 1.0, "new keyframe after this translation [m]",
-                                      Bounds::range(0.01, 100));
-    o.keyframe_rotation_deg =
-        ctx.param("keyframe_rotation_deg", 15.0, "…or this rotation [deg]", Bounds::range(0.1, 180));
-    o.covisibility_range_m =
-        ctx.param("covisibility_range_m", 8.0, "farthest shared point [m]", Bounds::range(0.5, 100));
+    ctx.params(o);
     if (drift_) {
-      o.drift_fraction =
-          ctx.param("drift_fraction", 0.01, "position drift per metre travelled", Bounds::range(0, 1));
-      o.yaw_drift_deg_per_m = ctx.param(
-          "yaw_drift_deg_per_m", 0.005,
-          "heading drift [deg per m travelled]; it bends the estimated track too", Bounds::range(0, 10));
-      o.loop_radius_m = ctx.param("loop_radius_m", 3.0, "loop closure when this close to an old keyframe [m]",
-                                  Bounds::range(0.1, 100));
-      o.loop_min_keyframes = static_cast<std::uint32_t>(ctx.param<std::int64_t>(
-          "loop_min_keyframes", 20, "an old keyframe is at least this many keyframes back",
-          Bounds::range(2, 100000)));
-      o.seed = static_cast<std::uint64_t>(
-          ctx.param<std::int64_t>("seed", 1, "seed of the drift", Bounds::at_least(0)));
+      // The stand-in's defaults: drift like a VIO's (1 % of distance, a little heading).
+      o.drift_fraction = 0.01;
+      o.yaw_drift_deg_per_m = 0.005;
+      ctx.params_of([&](auto&& visit) { o.visit_drift_fields(visit); });
     }
     mount_timeout_s_ = ctx.param("mount_timeout_s", 5.0,
                                  "an error when the camera's mount has not come on tf_static by then [s]",

@@ -74,41 +74,8 @@ class VislamComponent final : public Component {
     mount_timeout_s_ = ctx.param("mount_timeout_s", 5.0,
                                  "an error when camera 1's mount has not come on tf_static by then [s]",
                                  Bounds::range(0.01, 600));
-    o.initial_position = ctx.param("initial_position", Eigen::Vector3d(0, 0, 0),
-                                   "the first state's position in W [m] (VIO cannot observe it: e.g. the "
-                                   "simulator's start)",
-                                   Bounds::range(-1e6, 1e6));
-    o.imu.gyro_noise_density =
-        ctx.param("imu.gyro_noise_density", o.imu.gyro_noise_density, "[rad/s/√Hz]", Bounds::range(1e-9, 1));
-    o.imu.gyro_random_walk =
-        ctx.param("imu.gyro_random_walk", o.imu.gyro_random_walk, "[rad/s²/√Hz]", Bounds::range(1e-12, 1));
-    o.imu.accel_noise_density = ctx.param("imu.accel_noise_density", o.imu.accel_noise_density, "[m/s²/√Hz]",
-                                          Bounds::range(1e-9, 10));
-    o.imu.accel_random_walk =
-        ctx.param("imu.accel_random_walk", o.imu.accel_random_walk, "[m/s³/√Hz]", Bounds::range(1e-12, 10));
-    o.keyframes = static_cast<int>(ctx.param<std::int64_t>(
-        "window.keyframes", o.keyframes, "keyframes M in the window", Bounds::range(2, 50)));
-    o.imu_frames = static_cast<int>(ctx.param<std::int64_t>(
-        "window.imu_frames", o.imu_frames, "most recent frames T in the window", Bounds::range(2, 50)));
-    o.keyframe_overlap = ctx.param("keyframe_overlap", o.keyframe_overlap,
-                                   "a new keyframe when matches cover less than this share of the image",
-                                   Bounds::range(0.05, 0.95));
-    o.frontend.max_keypoints =
-        static_cast<int>(ctx.param<std::int64_t>("frontend.max_keypoints", o.frontend.max_keypoints,
-                                                 "ORB keypoints per image", Bounds::range(50, 10000)));
-    o.frontend.fast_threshold =
-        static_cast<int>(ctx.param<std::int64_t>("frontend.fast_threshold", o.frontend.fast_threshold,
-                                                 "FAST corner threshold", Bounds::range(1, 255)));
-    o.frontend.pyramid_levels = static_cast<int>(
-        ctx.param<std::int64_t>("frontend.pyramid_levels", o.frontend.pyramid_levels,
-                                "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
-    o.max_iterations =
-        static_cast<int>(ctx.param<std::int64_t>("optimisation.max_iterations", o.max_iterations,
-                                                 "Ceres iterations per frame", Bounds::range(1, 100)));
-    o.max_optimisation_time_s =
-        ctx.param("optimisation.max_time_s", o.max_optimisation_time_s,
-                  "wall-clock budget of one optimisation [s] (0: iterations only, repeatable in lockstep)",
-                  Bounds::range(0, 10));
+    ctx.params(o);
+    ctx.params(o.imu, "imu.");
     if (!euroc.empty()) {
       const rig::EurocCalibration calibration = rig::read_euroc_calibration(euroc);
       o.imu = {calibration.imu.gyro_noise_density, calibration.imu.gyro_random_walk,

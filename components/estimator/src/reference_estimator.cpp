@@ -7,16 +7,18 @@
 namespace canopy::estimator {
 
 bool ReferenceEstimatorOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error != nullptr) *error = std::string("ReferenceEstimatorOptions: ") + what;
-    return false;
+  const auto fail = [error](const char* what, auto value) {
+    return invalid(error, "ReferenceEstimatorOptions: ", what, ", got ", value);
   };
-  if (!(keyframe_distance_m > 0 && keyframe_rotation_deg > 0)) return fail("keyframe thresholds must be > 0");
+  if (!(keyframe_distance_m > 0)) return fail("keyframe_distance_m must be > 0", keyframe_distance_m);
+  if (!(keyframe_rotation_deg > 0)) return fail("keyframe_rotation_deg must be > 0", keyframe_rotation_deg);
   if (camera && !camera->IsValid(error)) return false;
-  if (!(covisibility_range_m > 0)) return fail("covisibility_range_m must be > 0");
-  if (!(drift_fraction >= 0 && yaw_drift_deg_per_m >= 0)) return fail("drift rates must be >= 0");
-  if (!(loop_radius_m > 0) || loop_min_keyframes < 2)
-    return fail("need loop_radius_m > 0 and loop_min_keyframes >= 2");
+  if (!(covisibility_range_m > 0)) return fail("covisibility_range_m must be > 0", covisibility_range_m);
+  if (min_shared < 1) return fail("min_shared must be >= 1", min_shared);
+  if (!(drift_fraction >= 0)) return fail("drift_fraction must be >= 0", drift_fraction);
+  if (!(yaw_drift_deg_per_m >= 0)) return fail("yaw_drift_deg_per_m must be >= 0", yaw_drift_deg_per_m);
+  if (!(loop_radius_m > 0)) return fail("loop_radius_m must be > 0", loop_radius_m);
+  if (loop_min_keyframes < 2) return fail("loop_min_keyframes must be >= 2", loop_min_keyframes);
   return true;
 }
 

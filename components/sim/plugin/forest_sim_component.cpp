@@ -53,10 +53,6 @@ class ForestSimComponent final : public Component {
     rig_file_ = ctx.param("rig", "",
                           "the vehicle's rig file: camera, mounts, IMU noise, body radius (e.g. "
                           "configs/rigs/forest_stereo.yaml)");
-    if (rig_file_.empty())
-      throw std::invalid_argument(
-          "parameter rig is required: a rig file such as configs/rigs/forest_stereo.yaml");
-    apply_rig(rig::read_rig_file(rig_file_));
     o.render.pixel_noise_stddev =
         ctx.param("camera.pixel_noise", 0.0, "Gaussian pixel noise [grey levels]", Bounds::range(0, 50));
     o.render.max_range_m =
@@ -101,6 +97,11 @@ class ForestSimComponent final : public Component {
       // Follow the graph's clock: emit every event whose time has passed.
       ctx.timer("follow clock", std::chrono::milliseconds(5), [this] { follow_clock(); });
     }
+    // Last, so that everything above is declared when there is no rig (canopy components).
+    if (rig_file_.empty())
+      throw std::invalid_argument(
+          "parameter rig is required: a rig file such as configs/rigs/forest_stereo.yaml");
+    apply_rig(rig::read_rig_file(rig_file_));
   }
 
   void start() override {

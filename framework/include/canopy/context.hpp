@@ -70,7 +70,13 @@ class Context {
   // fields to the graph's values.
   template <class Options>
   void params(Options& options, std::string_view prefix = {}) {
-    options.visit_fields([&](auto field) {
+    params_of([&](auto&& visit) { options.visit_fields(visit); }, prefix);
+  }
+  // The same for a subset: `visit_fields(visit)` calls visit(field(…)) for each field,
+  // e.g. [&](auto&& visit) { options.visit_drift_fields(visit); }.
+  template <class VisitFields>
+  void params_of(VisitFields&& visit_fields, std::string_view prefix = {}) {
+    visit_fields([&](auto field) {
       field.value = param(std::string(prefix) + std::string(field.name), field.value, field.help,
                           std::move(field.bounds));
     });

@@ -17,6 +17,8 @@
 
 #include "canopy/depth/stereo_matcher.hpp"
 
+#include "canopy/fields.hpp"
+
 namespace canopy::depth {
 
 struct LearnedStereoOptions {
@@ -26,6 +28,17 @@ struct LearnedStereoOptions {
   std::string output = "disparity";  // or "depth" [m]
   double output_scale = 1.0;
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("model_path", model_path, "the ONNX model (input 1×2×H×W grey left/right, output 1×1×H×W)"));
+    visit(field("input.width", input_width, "network input width [px]", Bounds::range(1, 8192)));
+    visit(field("input.height", input_height, "network input height [px]", Bounds::range(1, 8192)));
+    visit(field("input.scale", scale, "pixel × scale …", Bounds::at_least(0)));
+    visit(field("input.mean", mean, "… − mean …"));
+    visit(field("input.stddev", stddev, "… / stddev", Bounds::at_least(0)));
+    visit(field("output.kind", output, "what the network returns", Bounds::one_of({"disparity", "depth"})));
+    visit(field("output.scale", output_scale, "multiplies the network's output", Bounds::at_least(0)));
+  }
 };
 
 class LearnedStereo {

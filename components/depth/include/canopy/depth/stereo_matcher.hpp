@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::depth {
 
 // A borrowed 8-bit image, 1 (grey) or 3 (BGR) channels, rows `step` bytes apart.
@@ -33,6 +35,29 @@ struct SgbmOptions {
   double wls_lambda = 8000, wls_sigma = 1.5;
   double downscale = 1.0;  // match at this fraction of the resolution (0.25 … 1), upsample the result
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("mode", mode, "SGBM variant", Bounds::one_of({"sgbm", "hh", "3way", "hh4"})));
+    visit(field("min_disparity", min_disparity, "smallest disparity [px]", Bounds::range(-256, 256)));
+    visit(field("num_disparities", num_disparities, "disparity range [px], a multiple of 16",
+                Bounds::range(16, 512)));
+    visit(field("block_size", block_size, "matching block size [px], odd", Bounds::range(1, 51)));
+    visit(
+        field("p1", p1, "smoothness penalty for ±1 px changes (0: 8·channels·block²)", Bounds::at_least(0)));
+    visit(field("p2", p2, "penalty for larger changes (0: 32·channels·block²)", Bounds::at_least(0)));
+    visit(field("disp12_max_diff", disp12_max_diff, "left-right check tolerance [px] (< 0: off)",
+                Bounds::range(-1, 1000)));
+    visit(field("pre_filter_cap", pre_filter_cap, "prefilter clipping", Bounds::range(0, 255)));
+    visit(field("uniqueness_ratio", uniqueness_ratio, "margin of the best match [%]", Bounds::range(0, 100)));
+    visit(field("speckle_window", speckle_window, "largest speckle removed [px] (0: off)",
+                Bounds::range(0, 100000)));
+    visit(field("speckle_range", speckle_range, "disparity variation within a speckle",
+                Bounds::range(0, 1000)));
+    visit(field("wls", wls, "weighted-least-squares filtering with a right matcher (denser, slower)"));
+    visit(field("wls_lambda", wls_lambda, "WLS smoothness", Bounds::at_least(0)));
+    visit(field("wls_sigma", wls_sigma, "WLS edge sensitivity", Bounds::at_least(0)));
+    visit(field("downscale", downscale, "match at this fraction of the resolution", Bounds::range(0.25, 1)));
+  }
 };
 
 class StereoMatcher {

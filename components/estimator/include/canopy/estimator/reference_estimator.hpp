@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::estimator {
 
 struct StateRecord {
@@ -65,6 +67,30 @@ struct ReferenceEstimatorOptions {
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("keyframe_distance_m", keyframe_distance_m, "new keyframe after this translation [m]",
+                Bounds::range(0.01, 100)));
+    visit(field("keyframe_rotation_deg", keyframe_rotation_deg, "…or this rotation [deg]",
+                Bounds::range(0.1, 180)));
+    visit(field("covisibility_range_m", covisibility_range_m, "farthest shared point [m]",
+                Bounds::range(0.5, 100)));
+    visit(field("min_shared", min_shared, "covisible when this many of 192 view samples are shared",
+                Bounds::range(1, 192)));
+  }
+  // The drift model's (estimator.drift's; estimator.truth has none).
+  template <class Visit>
+  void visit_drift_fields(Visit&& visit) {
+    visit(field("drift_fraction", drift_fraction, "position drift per metre travelled", Bounds::range(0, 1)));
+    visit(field("yaw_drift_deg_per_m", yaw_drift_deg_per_m,
+                "heading drift [deg per m travelled]; it bends the estimated track too",
+                Bounds::range(0, 10)));
+    visit(field("loop_radius_m", loop_radius_m, "loop closure when this close to an old keyframe [m]",
+                Bounds::range(0.1, 100)));
+    visit(field("loop_min_keyframes", loop_min_keyframes,
+                "an old keyframe is at least this many keyframes back", Bounds::range(2, 100000)));
+    visit(field("seed", seed, "seed of the drift", Bounds::at_least(0)));
+  }
 };
 
 class ReferenceEstimator {

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <string>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::estimator::vio {
 
 // Continuous-time densities as Kalibr and EuRoC's sensor.yaml give them.
@@ -18,6 +20,13 @@ struct ImuNoiseParameters {
   double accel_noise_density = 2.0e-3;    // [m/s²/√Hz]
   double accel_random_walk = 3.0e-3;      // [m/s³/√Hz]
   bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("gyro_noise_density", gyro_noise_density, "[rad/s/√Hz]", Bounds::range(1e-9, 1)));
+    visit(field("gyro_random_walk", gyro_random_walk, "[rad/s²/√Hz]", Bounds::range(1e-12, 1)));
+    visit(field("accel_noise_density", accel_noise_density, "[m/s²/√Hz]", Bounds::range(1e-9, 10)));
+    visit(field("accel_random_walk", accel_random_walk, "[m/s³/√Hz]", Bounds::range(1e-12, 10)));
+  }
 };
 
 struct ImuMeasurement {

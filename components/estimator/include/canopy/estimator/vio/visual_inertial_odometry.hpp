@@ -25,6 +25,8 @@
 #include "canopy/estimator/vio/imu_preintegration.hpp"
 #include "canopy/estimator/vio/stereo_frontend.hpp"
 
+#include "canopy/fields.hpp"
+
 namespace canopy::estimator::vio {
 
 struct VioOptions {
@@ -59,6 +61,29 @@ struct VioOptions {
   double max_optimisation_time_s = 0.04;  // wall-clock budget; 0: iterations only (repeatable runs)
   bool IsValid(std::string* error) const;
   bool SettingsValid(std::string* error) const;  // all but the camera (known from the first frame)
+  // The tunable ones, as estimator.vislam's parameters (the IMU's under imu.).
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("initial_position", initial_position,
+                "the first state's position in W [m] (VIO cannot observe it: e.g. the simulator's start)",
+                Bounds::range(-1e6, 1e6)));
+    visit(field("window.keyframes", keyframes, "keyframes M in the window", Bounds::range(2, 50)));
+    visit(field("window.imu_frames", imu_frames, "most recent frames T in the window", Bounds::range(2, 50)));
+    visit(field("keyframe_overlap", keyframe_overlap,
+                "a new keyframe when matches cover less than this share of the image",
+                Bounds::range(0.05, 0.95)));
+    visit(field("frontend.max_keypoints", frontend.max_keypoints, "ORB keypoints per image",
+                Bounds::range(50, 10000)));
+    visit(field("frontend.fast_threshold", frontend.fast_threshold, "FAST corner threshold",
+                Bounds::range(1, 255)));
+    visit(field("frontend.pyramid_levels", frontend.pyramid_levels,
+                "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
+    visit(field("optimisation.max_iterations", max_iterations, "Ceres iterations per frame",
+                Bounds::range(1, 100)));
+    visit(field("optimisation.max_time_s", max_optimisation_time_s,
+                "wall-clock budget of one optimisation [s] (0: iterations only, repeatable in lockstep)",
+                Bounds::range(0, 10)));
+  }
 };
 
 enum class TrackingStatus { kInitialising, kTracking, kLost };
