@@ -33,17 +33,18 @@ std::string shape_of(const cv::Mat& m) {
 }  // namespace
 
 bool LearnedStereoOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    if (error != nullptr) *error = "LearnedStereoOptions: " + what;
-    return false;
+  const auto fail = [error](const auto&... parts) {
+    return invalid(error, "LearnedStereoOptions: ", parts...);
   };
   if (model_path.empty()) return fail("model_path is empty (an ONNX file is needed)");
-  if (input_width < 1 || input_height < 1) return fail("input_width and input_height must be >= 1");
-  if (!(scale > 0) || !(stddev > 0) || !std::isfinite(mean))
-    return fail("scale and stddev must be > 0, mean finite");
+  if (input_width < 1 || input_height < 1)
+    return fail("input_width and input_height must be >= 1, got ", input_width, " and ", input_height);
+  if (!(scale > 0)) return fail("scale must be > 0, got ", scale);
+  if (!(stddev > 0)) return fail("stddev must be > 0, got ", stddev);
+  if (!std::isfinite(mean)) return fail("mean must be finite, got ", mean);
   if (output != "disparity" && output != "depth")
-    return fail("output must be disparity or depth, got '" + output + "'");
-  if (!(output_scale > 0)) return fail("output_scale must be > 0");
+    return fail("output must be disparity or depth, got '", output, "'");
+  if (!(output_scale > 0)) return fail("output_scale must be > 0, got ", output_scale);
   return true;
 }
 

@@ -29,20 +29,23 @@ cv::Mat wrap(const ImageView8& image) {
 }  // namespace
 
 bool SgbmOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    if (error != nullptr) *error = "SgbmOptions: " + what;
-    return false;
-  };
-  if (!modes().contains(mode)) return fail("mode '" + mode + "' is not one of sgbm, hh, 3way, hh4");
+  const auto fail = [error](const auto&... parts) { return invalid(error, "SgbmOptions: ", parts...); };
+  if (!modes().contains(mode)) return fail("mode '", mode, "' is not one of sgbm, hh, 3way, hh4");
   if (num_disparities <= 0 || num_disparities % 16 != 0)
-    return fail("num_disparities must be a positive multiple of 16, got " + std::to_string(num_disparities));
+    return fail("num_disparities must be a positive multiple of 16, got ", num_disparities);
   if (block_size < 1 || block_size % 2 == 0 || block_size > 51)
-    return fail("block_size must be odd, 1 … 51, got " + std::to_string(block_size));
-  if (p1 < 0 || p2 < 0 || (p2 != 0 && p2 <= p1)) return fail("need 0 <= p1 < p2 (or both 0 for defaults)");
-  if (uniqueness_ratio < 0 || speckle_window < 0 || speckle_range < 0 || pre_filter_cap < 0)
-    return fail("uniqueness_ratio, speckle_window, speckle_range and pre_filter_cap must be >= 0");
-  if (!(downscale >= 0.25 && downscale <= 1.0)) return fail("downscale must be in [0.25, 1]");
-  if (wls && !(wls_lambda > 0 && wls_sigma > 0)) return fail("wls_lambda and wls_sigma must be > 0");
+    return fail("block_size must be odd, 1 … 51, got ", block_size);
+  if (p1 < 0 || p2 < 0 || (p2 != 0 && p2 <= p1))
+    return fail("need 0 <= p1 < p2 (or both 0 for defaults), got ", p1, " and ", p2);
+  for (const auto& [name, value] : {std::pair{"uniqueness_ratio", uniqueness_ratio},
+                                    {"speckle_window", speckle_window},
+                                    {"speckle_range", speckle_range},
+                                    {"pre_filter_cap", pre_filter_cap}})
+    if (value < 0) return fail(name, " must be >= 0, got ", value);
+  if (!(downscale >= 0.25 && downscale <= 1.0))
+    return fail("downscale must be in [0.25, 1], got ", downscale);
+  if (wls && !(wls_lambda > 0 && wls_sigma > 0))
+    return fail("wls_lambda and wls_sigma must be > 0, got ", wls_lambda, " and ", wls_sigma);
   return true;
 }
 

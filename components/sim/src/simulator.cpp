@@ -8,19 +8,20 @@
 namespace canopy::sim {
 
 bool SimulatorOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    if (error != nullptr) *error = "SimulatorOptions: " + what;
-    return false;
-  };
+  const auto fail = [error](const auto&... parts) { return invalid(error, "SimulatorOptions: ", parts...); };
   if (!forest.IsValid(error) || !vehicle.IsValid(error) || !imu.IsValid(error) ||
       !camera.camera.IsValid(error)) {
     return false;
   }
-  if (!(physics_rate_hz >= 500)) return fail("physics_rate_hz must be >= 500");
-  if (!(imu_rate_hz > 0 && truth_rate_hz > 0 && camera_rate_hz > 0)) return fail("sensor rates must be > 0");
-  if (!(collision_radius_m > 0)) return fail("collision_radius_m must be > 0");
-  if (!(camera.baseline_m > 0)) return fail("camera baseline must be > 0");
-  if (!(command_timeout_s >= 0)) return fail("command_timeout_s must be >= 0 (0: never)");
+  if (!(physics_rate_hz >= 500)) return fail("physics_rate_hz must be >= 500, got ", physics_rate_hz);
+  for (const auto& [name, rate] : {std::pair{"imu_rate_hz", imu_rate_hz},
+                                   {"truth_rate_hz", truth_rate_hz},
+                                   {"camera_rate_hz", camera_rate_hz}})
+    if (!(rate > 0)) return fail(name, " must be > 0, got ", rate);
+  if (!(collision_radius_m > 0)) return fail("collision_radius_m must be > 0, got ", collision_radius_m);
+  if (!(camera.baseline_m > 0)) return fail("camera.baseline_m must be > 0, got ", camera.baseline_m);
+  if (!(command_timeout_s >= 0))
+    return fail("command_timeout_s must be >= 0 (0: never), got ", command_timeout_s);
   return true;
 }
 

@@ -2,16 +2,16 @@
 
 #include <cmath>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::estimator::vio {
 
 bool InitialisationOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = what;
-    return false;
-  };
-  if (!(window_s > 0)) return fail("initialisation window must be > 0 s");
-  if (min_samples < 2) return fail("initialisation needs at least 2 IMU samples");
-  if (!(static_gyro_std > 0 && static_accel_std > 0)) return fail("static thresholds must be > 0");
+  const auto fail = [error](const auto&... parts) { return invalid(error, parts...); };
+  if (!(window_s > 0)) return fail("initialisation window_s must be > 0, got ", window_s);
+  if (min_samples < 2) return fail("initialisation needs min_samples >= 2 IMU samples, got ", min_samples);
+  if (!(static_gyro_std > 0 && static_accel_std > 0))
+    return fail("static thresholds must be > 0, got ", static_gyro_std, " and ", static_accel_std);
   return true;
 }
 

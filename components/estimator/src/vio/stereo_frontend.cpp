@@ -7,18 +7,18 @@
 #include <limits>
 #include <opencv2/features2d.hpp>
 
+#include "canopy/fields.hpp"
+
 namespace canopy::estimator::vio {
 
 bool StereoCamera::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = what;
-    return false;
-  };
-  if (!(fx > 0 && fy > 0)) return fail("focal lengths fx, fy must be > 0");
-  if (!(baseline_m > 0)) return fail("stereo baseline must be > 0 (camera 2 to the right of camera 1)");
-  if (width < 16 || height < 16) return fail("image size must be at least 16×16");
+  const auto fail = [error](const auto&... parts) { return invalid(error, parts...); };
+  if (!(fx > 0 && fy > 0)) return fail("focal lengths fx, fy must be > 0, got ", fx, " and ", fy);
+  if (!(baseline_m > 0))
+    return fail("stereo baseline must be > 0 (camera 2 to the right of camera 1), got ", baseline_m);
+  if (width < 16 || height < 16) return fail("image size must be at least 16×16, got ", width, "×", height);
   if (!(cx >= 0 && cx < width && cy >= 0 && cy < height))
-    return fail("principal point must lie in the image");
+    return fail("principal point must lie in the image, got (", cx, ", ", cy, ") in ", width, "×", height);
   return true;
 }
 
@@ -43,21 +43,23 @@ int hamming_distance(const Descriptor& a, const Descriptor& b) {
 }
 
 bool FrontendOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = what;
-    return false;
-  };
-  if (grid_cols < 1 || grid_rows < 1) return fail("grid_cols and grid_rows must be >= 1");
-  if (max_keypoints < grid_cols * grid_rows) return fail("max_keypoints must be at least one per grid cell");
-  if (fast_threshold < 1 || fast_threshold > 255) return fail("fast_threshold must be in [1, 255]");
+  const auto fail = [error](const auto&... parts) { return invalid(error, parts...); };
+  if (grid_cols < 1 || grid_rows < 1)
+    return fail("grid_cols and grid_rows must be >= 1, got ", grid_cols, " and ", grid_rows);
+  if (max_keypoints < grid_cols * grid_rows)
+    return fail("max_keypoints must be at least one per grid cell (", grid_cols * grid_rows, "), got ",
+                max_keypoints);
+  if (fast_threshold < 1 || fast_threshold > 255)
+    return fail("fast_threshold must be in [1, 255], got ", fast_threshold);
   if (pyramid_levels < 0 || pyramid_levels > 8)
-    return fail("pyramid_levels must be in [0 (by image size), 8]");
-  if (!(stereo_max_row_error_px > 0)) return fail("stereo_max_row_error_px must be > 0");
-  if (!(stereo_min_disparity_px > 0 && stereo_max_disparity_px > stereo_min_disparity_px)) {
-    return fail("stereo disparities must satisfy 0 < min < max");
-  }
-  if (max_hamming < 1 || max_hamming > 256) return fail("max_hamming must be in [1, 256]");
-  if (!(ratio > 0 && ratio <= 1)) return fail("ratio must be in (0, 1]");
+    return fail("pyramid_levels must be in [0 (by image size), 8], got ", pyramid_levels);
+  if (!(stereo_max_row_error_px > 0))
+    return fail("stereo_max_row_error_px must be > 0, got ", stereo_max_row_error_px);
+  if (!(stereo_min_disparity_px > 0 && stereo_max_disparity_px > stereo_min_disparity_px))
+    return fail("stereo disparities must satisfy 0 < min < max, got ", stereo_min_disparity_px, " and ",
+                stereo_max_disparity_px);
+  if (max_hamming < 1 || max_hamming > 256) return fail("max_hamming must be in [1, 256], got ", max_hamming);
+  if (!(ratio > 0 && ratio <= 1)) return fail("ratio must be in (0, 1], got ", ratio);
   return true;
 }
 

@@ -24,37 +24,41 @@ bool VioOptions::IsValid(std::string* error) const {
 }
 
 bool VioOptions::SettingsValid(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    if (error) *error = what;
-    return false;
-  };
+  const auto fail = [error](const auto&... parts) { return invalid(error, parts...); };
   std::string why;
-  if (!imu.IsValid(&why)) return fail("imu: " + why);
-  if (!frontend.IsValid(&why)) return fail("frontend: " + why);
-  if (!initialisation.IsValid(&why)) return fail("initialisation: " + why);
-  if (!(gravity_mps2 > 0)) return fail("gravity must be > 0");
-  if (!initial_position.allFinite()) return fail("initial_position must be finite");
-  if (keyframes < 2) return fail("keyframes must be >= 2");
-  if (imu_frames < 2) return fail("imu_frames must be >= 2");
-  if (!(keyframe_overlap > 0 && keyframe_overlap < 1)) return fail("keyframe_overlap must be in (0, 1)");
-  if (!(match_radius_px > 0 && lost_match_radius_px >= match_radius_px)) {
-    return fail("match radii must satisfy 0 < match_radius_px <= lost_match_radius_px");
-  }
-  if (max_hamming < 1 || max_hamming > 256) return fail("max_hamming must be in [1, 256]");
-  if (!(ransac_threshold_px > 0 && outlier_threshold_px > 0)) return fail("pixel thresholds must be > 0");
-  if (min_tracked < 6 || good_tracked < min_tracked) return fail("need 6 <= min_tracked <= good_tracked");
-  if (!(max_landmark_depth_m > 0.5)) return fail("max_landmark_depth_m must be > 0.5");
-  if (!(reprojection_sigma_px > 0)) return fail("reprojection_sigma_px must be > 0");
+  if (!imu.IsValid(&why)) return fail("imu: ", why);
+  if (!frontend.IsValid(&why)) return fail("frontend: ", why);
+  if (!initialisation.IsValid(&why)) return fail("initialisation: ", why);
+  if (!(gravity_mps2 > 0)) return fail("gravity_mps2 must be > 0, got ", gravity_mps2);
+  if (!initial_position.allFinite())
+    return fail("initial_position must be finite, got ", initial_position.transpose());
+  if (keyframes < 2) return fail("keyframes must be >= 2, got ", keyframes);
+  if (imu_frames < 2) return fail("imu_frames must be >= 2, got ", imu_frames);
+  if (!(keyframe_overlap > 0 && keyframe_overlap < 1))
+    return fail("keyframe_overlap must be in (0, 1), got ", keyframe_overlap);
+  if (!(match_radius_px > 0 && lost_match_radius_px >= match_radius_px))
+    return fail("match radii must satisfy 0 < match_radius_px <= lost_match_radius_px, got ", match_radius_px,
+                " and ", lost_match_radius_px);
+  if (max_hamming < 1 || max_hamming > 256) return fail("max_hamming must be in [1, 256], got ", max_hamming);
+  if (!(ransac_threshold_px > 0)) return fail("ransac_threshold_px must be > 0, got ", ransac_threshold_px);
+  if (!(outlier_threshold_px > 0))
+    return fail("outlier_threshold_px must be > 0, got ", outlier_threshold_px);
+  if (min_tracked < 6 || good_tracked < min_tracked)
+    return fail("need 6 <= min_tracked <= good_tracked, got ", min_tracked, " and ", good_tracked);
+  if (!(max_landmark_depth_m > 0.5))
+    return fail("max_landmark_depth_m must be > 0.5, got ", max_landmark_depth_m);
+  if (!(reprojection_sigma_px > 0))
+    return fail("reprojection_sigma_px must be > 0, got ", reprojection_sigma_px);
   if (!(gyro_bias_prior_sigma > 0 && accel_bias_prior_sigma > 0))
-    return fail("bias prior sigmas must be > 0");
-  if (max_iterations < 1 || !(max_optimisation_time_s >= 0)) {
-    return fail(
-        "the optimisation needs max_iterations >= 1 and max_optimisation_time_s >= 0 (0: no time limit)");
-  }
-  if (!(max_imu_factor_s > 0)) return fail("max_imu_factor_s must be > 0");
-  if (!(max_prediction_disagreement_m > 0 && max_prediction_disagreement_rad > 0)) {
-    return fail("max_prediction_disagreement_m and _rad must be > 0");
-  }
+    return fail("bias prior sigmas must be > 0, got ", gyro_bias_prior_sigma, " and ",
+                accel_bias_prior_sigma);
+  if (max_iterations < 1) return fail("max_iterations must be >= 1, got ", max_iterations);
+  if (!(max_optimisation_time_s >= 0))
+    return fail("max_optimisation_time_s must be >= 0 (0: no time limit), got ", max_optimisation_time_s);
+  if (!(max_imu_factor_s > 0)) return fail("max_imu_factor_s must be > 0, got ", max_imu_factor_s);
+  if (!(max_prediction_disagreement_m > 0 && max_prediction_disagreement_rad > 0))
+    return fail("max_prediction_disagreement_m and _rad must be > 0, got ", max_prediction_disagreement_m,
+                " and ", max_prediction_disagreement_rad);
   return true;
 }
 
