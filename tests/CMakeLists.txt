@@ -150,7 +150,7 @@ add_dependencies(mpc_integration_tests canopy canopy_sim canopy_mpc canopy_estim
 
 find_package(octomap REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core)
-canopy_add_test(submapper_unit_tests unit SOURCES submapper/submap_collection_test.cpp
+canopy_add_test(submapper_unit_tests unit SOURCES submapper/submap_collection_test.cpp submapper/submap_mesh_test.cpp
   LINK canopy_submapper_core canopy_sim_core ${OCTOMAP_LIBRARIES})
 target_include_directories(submapper_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 

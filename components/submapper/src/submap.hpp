@@ -1,0 +1,22 @@
+// One submap of the collection: its keyframe, pose, version and OctoMap (private to
+// the core's sources, so that OctoMap's headers stay out of the public ones).
+#pragma once
+
+#include <octomap/OcTree.h>
+
+#include "canopy/submapper/submap_collection.hpp"
+
+namespace canopy::submapper {
+
+struct SubmapCollection::Submap {
+  Submap(std::uint64_t id_, std::uint64_t anchor, const Eigen::Isometry3d& pose, double resolution)
+      : id(id_), anchor_state(anchor), T_WK(pose), tree(resolution) {}
+  std::uint64_t id;
+  std::uint64_t anchor_state;
+  Eigen::Isometry3d T_WK;
+  std::uint32_t version = 0;
+  bool frozen = false;
+  octomap::OcTree tree;
+};
+
+}  // namespace canopy::submapper
