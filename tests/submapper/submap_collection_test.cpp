@@ -9,16 +9,12 @@
 #include "canopy/rig/rig_file.hpp"
 #include "canopy/sim/stereo_camera.hpp"
 #include "canopy/sim/world.hpp"
+#include "test_poses.hpp"
 
 namespace canopy::submapper {
 namespace {
 
-Eigen::Isometry3d pose(double x, double y, double z, double yaw) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(x, y, z);
-  return T;
-}
+using test::pose;
 
 TEST(SubmapperOptions, DefaultsAreValid) {
   std::string error;
