@@ -11,9 +11,9 @@
 //     }
 //   };
 // Field types: bool, integers, double, std::string, fixed-size vectors of doubles
-// (std::array<double, N>, Eigen::Vector3d: a list of exactly N numbers), std::vector of
-// int64_t, double or std::string, and enums with an enum_names table (enum_names.hpp). Plain C++: core
-// libraries use it without the framework.
+// (std::array<double, N>, Eigen::Vector3d: a list of exactly N numbers), std::vector
+// of int64_t, double or std::string, and enums with an enum_names table
+// (enum_names.hpp). Plain C++: core libraries use it without the framework.
 #pragma once
 
 #include <sstream>
