@@ -32,7 +32,8 @@ struct EurocCalibration {
   ImuCalibration imu;
 };
 
-// Throws std::runtime_error naming the file and the key that is missing or malformed.
+// Throws std::runtime_error naming file:line:column and the key that is missing or
+// malformed (the files are read with yaml-cpp; EuRoC's "%YAML:1.0" line is ignored).
 EurocCalibration read_euroc_calibration(const std::string& mav0_dir);
 
 // The rectified pair: camera 2 sits baseline_m along camera 1's x axis; T_SC1 is the
