@@ -21,23 +21,12 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EVAL = os.path.join(ROOT, "build", "bin", "canopy-eval")
 
-# Per-stage mean times [ms], as the paper's Table III lists them: the stage, the
-# component family (type prefix) and the stage timer or callback that measures it.
-# Planning comes from the planner's own status (only the ticks that planned).
-STAGES = [
-    ("depth", "depth.", "stage 'depth'"),
-    ("integration", "submapper.", "stage 'integration'"),
-    ("submap_pose_update", "submapper.", "stage 'submap pose update'"),
-    ("submap_serialisation", "submapper.", "stage 'submap serialisation'"),
-    ("free_space_grid", "planner.", "input 'submaps'"),
-    ("anchoring", "anchor.", "stage 'anchoring'"),
-    ("trajectory_update", "anchor.", "stage 'trajectory update'"),
-    ("control", "mpc.", "stage 'control'"),
-    ("control", "control.", "stage 'control'"),
-    ("keypoint_detection", "estimator.", "stage 'keypoint detection'"),
-    ("matching", "estimator.", "stage 'matching'"),
-    ("optimisation", "estimator.", "stage 'optimisation'"),
-]
+# Per-stage mean times [ms], as the paper's Table III lists them. Every stage a
+# component times (ctx.time_stage("submap pose update")) is reported under its own
+# name ("submap_pose_update"), so the names live in the components alone; besides them,
+# the free-space grid is the planner's submap input, the estimator's inputs are listed
+# per input, and planning comes from the planner's own status (the ticks that planned).
+STAGE_TIMER = re.compile(r"stage '(.+)'")
 
 
 def fail(message):
@@ -79,10 +68,12 @@ def region_of(track, margin_m):
 
 def timing(stats, flight):
     out = {}
-    for stage, prefix, callback in STAGES:
-        for c in stats["callbacks"]:
-            if c["type"].startswith(prefix) and c["callback"] == callback:
-                out[stage] = round(c["mean_ms"], 3)
+    for c in stats["callbacks"]:
+        stage = STAGE_TIMER.fullmatch(c["callback"])
+        if stage:
+            out[stage.group(1).replace(" ", "_")] = round(c["mean_ms"], 3)
+        elif c["type"].startswith("planner.") and c["callback"] == "input 'submaps'":
+            out["free_space_grid"] = round(c["mean_ms"], 3)
     estimator = {c["callback"].replace("input ", "").strip("'"): round(c["mean_ms"], 3)
                  for c in stats["callbacks"] if c["type"].startswith("estimator.") and c["callback"].startswith("input")}
     if estimator:
