@@ -33,7 +33,12 @@ std::string optical_axis_text(const Eigen::Isometry3d& T_parent_camera) {
 void StaticTransforms::add(const tf2_msgs::msg::TFMessage& message) {
   for (const auto& t : message.transforms()) {
     const Eigen::Isometry3d T = to_eigen(t.transform());
-    if (!T.matrix().allFinite()) continue;
+    if (!T.matrix().allFinite()) {
+      tell("ignored the mount of " + t.child_frame_id() + " in " + t.header().frame_id() + " on " + topic_ +
+               ": it is not finite",
+           true);
+      continue;
+    }
     std::erase_if(known_, [&](const FrameTransform& k) { return k.child == t.child_frame_id(); });
     known_.push_back({t.header().frame_id(), t.child_frame_id(), T});
   }
@@ -45,8 +50,10 @@ std::optional<Eigen::Isometry3d> StaticTransforms::find(const std::string& paren
     if (k.parent == parent && k.child == child) return k.T_parent_child;
     if (k.parent == child && k.child == parent) return k.T_parent_child.inverse();
   }
-  ++misses_;
-  if (!first_miss_) first_miss_ = now;
+  if (!first_miss_) {
+    first_miss_ = now;
+    tell("waiting for the mount of " + child + " in " + parent + " on " + topic_, false);
+  }
   if (now - *first_miss_ > timeout_) {
     throw std::runtime_error("no transform " + parent + " → " + child + " on topic '" +
                              (topic_.empty() ? std::string("(unbound)") : topic_) + "' after waiting " +

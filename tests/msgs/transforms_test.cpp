@@ -44,11 +44,14 @@ TEST(StaticTransforms, AccumulatesMessagesAndANewerMountReplacesTheOlder) {
 }
 
 TEST(StaticTransforms, WaitsThenNamesTheMissingTransformAndTopic) {
-  StaticTransforms known("/tf_static", std::chrono::seconds(5));
+  std::vector<std::string> notes;
+  StaticTransforms known("/tf_static", std::chrono::seconds(5), [&](const std::string& note, bool problem) {
+    notes.push_back((problem ? "problem: " : "") + note);
+  });
   EXPECT_FALSE(known.find("S", "C1", Time{1'000'000'000}));
-  EXPECT_TRUE(known.began_waiting());
+  EXPECT_EQ(notes, std::vector<std::string>{"waiting for the mount of C1 in S on /tf_static"});
   EXPECT_FALSE(known.find("S", "C1", Time{6'000'000'000}));  // 5 s after the first miss: still waiting
-  EXPECT_FALSE(known.began_waiting());
+  EXPECT_EQ(notes.size(), 1u);                               // said once
   try {
     known.find("S", "C1", Time{6'000'000'001});
     FAIL() << "no error after the timeout";
@@ -61,8 +64,13 @@ TEST(StaticTransforms, WaitsThenNamesTheMissingTransformAndTopic) {
 TEST(StaticTransforms, IgnoresNonFiniteTransforms) {
   Eigen::Isometry3d bad = mount();
   bad.translation().x() = std::nan("");
-  StaticTransforms known("/tf_static", std::chrono::seconds(1));
+  std::vector<std::string> notes;
+  StaticTransforms known("/tf_static", std::chrono::seconds(1), [&](const std::string& note, bool problem) {
+    notes.push_back((problem ? "problem: " : "") + note);
+  });
   known.add(tf_message({{"S", "C1", bad}}, Time{0}));
+  ASSERT_FALSE(notes.empty());
+  EXPECT_EQ(notes[0], "problem: ignored the mount of C1 in S on /tf_static: it is not finite");
   EXPECT_FALSE(known.find("S", "C1", Time{0}));
 }
 

@@ -67,7 +67,10 @@ class EurocRecorderComponent final : public Component {
   }
 
   void start() override {
-    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_),
+                    [this](const std::string& note, bool problem) {
+                      problem ? ctx_->log().warn(note) : ctx_->log().info(note);
+                    });
   }
 
   void stop() override {
@@ -108,10 +111,7 @@ class EurocRecorderComponent final : public Component {
   bool open(const canopy_msgs::msg::StereoFrame& f) {
     const std::string& camera = f.header().frame_id();
     const auto T_SC = mounts_->find("S", camera, msgs::from_msg(f.header().stamp()));
-    if (!T_SC) {
-      if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for("S", camera));
-      return false;
-    }
+    if (!T_SC) return false;
     std::string error;
     const msgs::RectifiedPinhole c = msgs::rectified_pinhole(f, &error);
     if (!error.empty()) throw std::invalid_argument(error);

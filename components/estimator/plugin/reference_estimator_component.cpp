@@ -92,7 +92,10 @@ class ReferenceEstimatorComponent : public Component {
     frames_bound_ = ctx_->input_bound("frames");
     if (frames_bound_ && !ctx_->input_bound("tf_static"))
       throw std::invalid_argument("input frames needs input tf_static too: the camera's mount in S");
-    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_),
+                    [this](const std::string& note, bool problem) {
+                      problem ? ctx_->log().warn(note) : ctx_->log().info(note);
+                    });
   }
   void stop() override {
     if (!estimator_) return;
@@ -132,10 +135,7 @@ class ReferenceEstimatorComponent : public Component {
   void set_camera_when_mounted(const FrameCamera& c) {
     if (camera_known_) return;
     const auto T_SC = mounts_->find("S", c.frame_id, Time{c.stamp});
-    if (!T_SC) {
-      if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for("S", c.frame_id));
-      return;
-    }
+    if (!T_SC) return;
     estimator_->set_camera({c.focal_px, c.width, c.height, *T_SC});
     camera_known_ = true;
     ctx_->log().info("covisibility camera ", c.frame_id, ": ", c.width, "×", c.height, ", f ", c.focal_px,

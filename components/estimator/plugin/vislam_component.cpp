@@ -102,7 +102,10 @@ class VislamComponent final : public Component {
   }
 
   void start() override {
-    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_),
+                    [this](const std::string& note, bool problem) {
+                      problem ? ctx_->log().warn(note) : ctx_->log().info(note);
+                    });
   }
 
   void stop() override {
@@ -161,10 +164,7 @@ class VislamComponent final : public Component {
   bool create_estimator(const canopy_msgs::msg::StereoFrame& frame) {
     const std::string& camera = frame.header().frame_id();
     const auto T_SC = mounts_->find("S", camera, msgs::from_msg(frame.header().stamp()));
-    if (!T_SC) {
-      if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for("S", camera));
-      return false;
-    }
+    if (!T_SC) return false;
     options_.T_SC = *T_SC;
     std::string error;
     const msgs::RectifiedPinhole c = msgs::rectified_pinhole(frame, &error);

@@ -86,7 +86,10 @@ class SubmapperComponent final : public Component {
 
   void start() override {
     map_.emplace(options_);
-    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_));
+    mounts_.emplace(ctx_->input_topic("tf_static"), seconds_to_duration(mount_timeout_s_),
+                    [this](const std::string& note, bool problem) {
+                      problem ? ctx_->log().warn(note) : ctx_->log().info(note);
+                    });
   }
 
   void stop() override {
@@ -138,10 +141,7 @@ class SubmapperComponent final : public Component {
       const std::string& camera = depth->header().frame_id();
       // The wait for the mount runs on the newest frame's time.
       const auto T_SC = mounts_->find(body_frame_, camera, msgs::from_msg(pending_.back()->header().stamp()));
-      if (!T_SC) {
-        if (mounts_->began_waiting()) ctx_->log().info(mounts_->waiting_for(body_frame_, camera));
-        return;
-      }
+      if (!T_SC) return;
       const auto state = states_.find(stamp);
       if (state != states_.end() && map_->size() > 0) {
         const msgs::ImageView<float> view(depth->depth(), "32FC1");

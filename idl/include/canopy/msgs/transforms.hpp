@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,27 +26,30 @@ std::string optical_axis_text(const Eigen::Isometry3d& T_parent_camera);
 
 // The static mounts a consumer has received (every /tf_static message, accumulated), for
 // data that may arrive before them: `find` answers nullopt while it waits and throws
-// once it has waited longer than the timeout, naming the transform and the topic.
+// once it has waited longer than the timeout, naming the transform and the topic. What
+// the consumer should know goes to `note` (its log): that it began to wait ("waiting for
+// the mount of C1 in S on /tf_static", once), and, as a problem, every non-finite
+// transform ignored.
 class StaticTransforms {
  public:
-  StaticTransforms(std::string topic, Duration timeout) : topic_(std::move(topic)), timeout_(timeout) {}
+  using Note = std::function<void(const std::string& what, bool problem)>;
+  StaticTransforms(std::string topic, Duration timeout, Note note = {})
+      : topic_(std::move(topic)), timeout_(timeout), note_(std::move(note)) {}
 
   void add(const tf2_msgs::msg::TFMessage& message);
   // `now`: the time of the data that needs the transform (the timeout runs from the first miss).
   std::optional<Eigen::Isometry3d> find(const std::string& parent, const std::string& child, Time now);
-  // True on the first miss only: the moment to log that the consumer waits.
-  bool began_waiting() const { return misses_ == 1; }
-  // "waiting for the mount of CHILD in PARENT on TOPIC", for that log line.
-  std::string waiting_for(const std::string& parent, const std::string& child) const {
-    return "waiting for the mount of " + child + " in " + parent + " on " + topic_;
-  }
 
  private:
+  void tell(const std::string& what, bool problem) const {
+    if (note_) note_(what, problem);
+  }
+
   std::string topic_;
   Duration timeout_;
+  Note note_;
   std::vector<FrameTransform> known_;
   std::optional<Time> first_miss_;
-  std::size_t misses_ = 0;
 };
 
 }  // namespace canopy::msgs
