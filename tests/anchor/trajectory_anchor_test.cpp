@@ -134,6 +134,30 @@ TEST(TrajectoryAnchor, ElasticFollowsADriftThatGrowsAlongThePathRigidDoesNot) {
   EXPECT_GT(max_error[1], 0.5);
 }
 
+// An estimator publishes each frame once and re-estimates only the states it keeps
+// (keyframes; a VIO's window for a few frames): the frames the vehicle flew through
+// last, never corrected, must not hold the elastic reference where the vehicle is.
+// Measured while they were anchors: 2.97 m over the last 5 m, all of the correction.
+TEST(TrajectoryAnchor, FramesTheEstimatorNoLongerCorrectsDoNotHoldTheReference) {
+  EstimatorStates states;
+  states.update(keyframes(true));
+  for (int i = 1; i < 50; ++i) {  // frames every 0.1 m over the last 5 m, each published once
+    const double x = 45 + 0.1 * i;
+    if (i % 10 != 0) states.update({{static_cast<std::uint64_t>(1000 + i), drift(x) * pose(x, 0, 0), false}});
+  }
+  auto a = anchor(Strategy::elastic);
+  a->set_trajectory(reference_in(drift), states);
+  const auto corrected = keyframes(false);
+  states.update(corrected);
+  ASSERT_TRUE(a->update(states, ids_of(corrected)));
+  const auto truth = reference_in([](double) { return Isometry3d::Identity(); });
+  const auto& out = a->trajectory();
+  double error_at_vehicle = 0;  // over the last 5 m, where the frames are
+  for (std::size_t j = 450; j < out.size(); ++j)
+    error_at_vehicle = std::max(error_at_vehicle, (out[j].position - truth[j].position).norm());
+  EXPECT_LT(error_at_vehicle, 0.06);
+}
+
 TEST(TrajectoryAnchor, NoneKeepsThePlan) {
   EstimatorStates states;
   states.update(keyframes(true));
@@ -169,13 +193,16 @@ TEST(TrajectoryAnchor, WithoutStatesTheTrajectoryPassesThrough) {
   EXPECT_FALSE(a->update(empty, {1, 2}));
 }
 
-TEST(EstimatorStates, KeepsKeyframesAndRecentFrames) {
-  EstimatorStates states(3);
+TEST(EstimatorStates, KeepsKeyframesOnly) {
+  EstimatorStates states;
   states.update({{0, pose(0, 0, 0), true}});
-  for (std::uint64_t id = 1; id <= 10; ++id) states.update({{id, pose(id, 0, 0), false}});
-  const auto ids = states.candidates();
-  EXPECT_EQ(ids, (std::vector<std::uint64_t>{0, 8, 9, 10}));
+  for (int x = 1; x <= 10; ++x) states.update({{static_cast<std::uint64_t>(x), pose(x, 0, 0), false}});
+  states.update({{11, pose(11, 0, 0), true}, {12, pose(12, 0, 0), false}});
+  states.update({{0, pose(0, 1, 0), false}});  // a keyframe re-estimated, sent without its flag
+  EXPECT_EQ(states.candidates(), (std::vector<std::uint64_t>{0, 11}));
   EXPECT_EQ(states.pose(5), nullptr);
+  ASSERT_NE(states.pose(0), nullptr);
+  EXPECT_EQ(states.pose(0)->translation().y(), 1);
 }
 
 TEST(AnchorOptions, Validation) {

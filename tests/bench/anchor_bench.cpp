@@ -25,7 +25,7 @@ void run(Strategy strategy, int neighbours) {
   std::vector<EstimatedState> estimates;
   for (int k = 0; k < kAnchors; ++k)
     estimates.push_back({static_cast<std::uint64_t>(k), pose(0.5 * k, std::sin(0.05 * k), 0.02 * k), true});
-  EstimatorStates states(0);
+  EstimatorStates states;
   states.update(estimates);
   std::vector<ReferenceState> trajectory;
   for (int j = 0; j < kStates; ++j) {

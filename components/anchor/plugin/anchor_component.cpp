@@ -29,9 +29,6 @@ class AnchorComponent final : public Component {
     ctx_ = &ctx;
     options_.strategy = kStrategy;
     if constexpr (kStrategy == Strategy::elastic) ctx.params(options_);
-    const int recent = ctx.param<int>(
-        "recent_frames", 50, "frames kept besides keyframes as anchor candidates", Bounds::range(0, 100000));
-    states_ = EstimatorStates(static_cast<std::size_t>(recent));
     reference_out_ =
         ctx.publisher<canopy_msgs::msg::ReferenceUpdate>("reference", "odometry + anchored trajectory");
     anchored_out_ =

@@ -9,30 +9,23 @@ namespace canopy::anchor {
 
 void EstimatorStates::update(const std::vector<EstimatedState>& changed) {
   for (const EstimatedState& s : changed) {
-    const bool is_new = !poses_.contains(s.id);
-    poses_[s.id] = s.T_WS;
-    keyframe_[s.id] = keyframe_[s.id] || s.keyframe;
-    if (is_new && !s.keyframe) recent_.push_back(s.id);
-  }
-  while (recent_.size() > recent_limit_) {  // old frames are forgotten; keyframes stay
-    const std::uint64_t old = recent_.front();
-    recent_.pop_front();
-    if (!keyframe_[old]) {
-      poses_.erase(old);
-      keyframe_.erase(old);
+    if (s.keyframe) {
+      keyframes_[s.id] = s.T_WS;
+    } else if (const auto it = keyframes_.find(s.id); it != keyframes_.end()) {
+      it->second = s.T_WS;
     }
   }
 }
 
 const Eigen::Isometry3d* EstimatorStates::pose(std::uint64_t id) const {
-  const auto it = poses_.find(id);
-  return it == poses_.end() ? nullptr : &it->second;
+  const auto it = keyframes_.find(id);
+  return it == keyframes_.end() ? nullptr : &it->second;
 }
 
 std::vector<std::uint64_t> EstimatorStates::candidates() const {
   std::vector<std::uint64_t> ids;
-  ids.reserve(poses_.size());
-  for (const auto& [id, pose] : poses_) ids.push_back(id);
+  ids.reserve(keyframes_.size());
+  for (const auto& [id, pose] : keyframes_) ids.push_back(id);
   return ids;
 }
 

@@ -13,7 +13,6 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -37,20 +36,21 @@ struct EstimatedState {
   bool keyframe = false;
 };
 
-// The estimator's latest state estimates: every keyframe, and the most recent frames.
+// The estimator's latest estimates of its keyframes: the states it keeps, the ones submaps
+// are anchored to and loop closures correct. Frames are no anchors: an estimator sends a
+// frame once (a VIO re-estimates it for the few frames of its window) and never corrects
+// it again, so a reference tied to frames would stay behind when a loop closure moves
+// the vehicle's estimate and the submaps around it.
 class EstimatorStates {
  public:
-  explicit EstimatorStates(std::size_t recent_frames = 50) : recent_limit_(recent_frames) {}
+  // States already known as keyframes are updated whatever their flag in `changed`.
   void update(const std::vector<EstimatedState>& changed);
   const Eigen::Isometry3d* pose(std::uint64_t id) const;
-  // Anchor candidates: the keyframes and the recent frames.
+  // Anchor candidates: the keyframes, by id.
   std::vector<std::uint64_t> candidates() const;
 
  private:
-  std::map<std::uint64_t, Eigen::Isometry3d> poses_;
-  std::map<std::uint64_t, bool> keyframe_;
-  std::deque<std::uint64_t> recent_;
-  std::size_t recent_limit_;
+  std::map<std::uint64_t, Eigen::Isometry3d> keyframes_;
 };
 
 enum class Strategy { none, rigid, elastic };
