@@ -33,7 +33,8 @@ canopy_add_test(framework_unit_tests unit SOURCES
   framework/yaml_values_test.cpp
   framework/topic_test.cpp
   framework/graph_loader_test.cpp
-  framework/time_test.cpp)
+  framework/time_test.cpp
+  framework/lattice_key_test.cpp)
 
 canopy_add_test(framework_integration_tests integration SOURCES
   framework/graph_builder_test.cpp

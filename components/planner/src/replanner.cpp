@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "canopy/lattice_key.hpp"
+
 namespace canopy::planner {
 
 namespace {
@@ -175,11 +177,7 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
 Replanner::Flood Replanner::reachable(const Eigen::Vector3d& start) const {
   const double step = options_.subgoal_lattice_m;
   const int radius = static_cast<int>(options_.subgoal_radius_m / step);
-  auto key = [](int x, int y, int z) {
-    return (static_cast<std::int64_t>(x + 32768) << 32) | (static_cast<std::int64_t>(y + 32768) << 16) |
-           static_cast<std::int64_t>(z + 32768);
-  };
-  std::unordered_set<std::int64_t> seen{key(0, 0, 0)};
+  std::unordered_set<std::uint64_t> seen{lattice_key(0, 0, 0)};
   std::vector<std::array<int, 3>> queue{{0, 0, 0}};
   Flood flood{{start}, {0}, {0.0}};
   constexpr std::array<std::array<int, 3>, 6> kSteps{
@@ -188,7 +186,7 @@ Replanner::Flood Replanner::reachable(const Eigen::Vector3d& start) const {
     for (const auto& d : kSteps) {
       const std::array<int, 3> n{queue[head][0] + d[0], queue[head][1] + d[1], queue[head][2] + d[2]};
       if (std::abs(n[0]) > radius || std::abs(n[1]) > radius || std::abs(n[2]) > radius) continue;
-      if (!seen.insert(key(n[0], n[1], n[2])).second) continue;
+      if (!seen.insert(lattice_key(n[0], n[1], n[2])).second) continue;
       const Eigen::Vector3d p = start + step * Eigen::Vector3d(n[0], n[1], n[2]);
       if (p.z() < options_.path.altitude_min_m || p.z() > options_.path.altitude_max_m) continue;
       if (!space_.point_valid(p)) continue;

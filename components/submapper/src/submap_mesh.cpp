@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "canopy/lattice_key.hpp"
 #include "submap.hpp"
 
 namespace canopy::submapper {
@@ -27,14 +28,6 @@ std::string mesh_ply(const TriangleMesh& mesh) {
 }
 
 namespace {
-
-// Lattice key of a voxel centre (integer coordinates in units of the resolution).
-std::uint64_t lattice_key(int x, int y, int z) {
-  const auto u = [](int v) {
-    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v + (1 << 20))) & 0x1fffff;
-  };
-  return u(x) | (u(y) << 21) | (u(z) << 42);
-}
 
 // The cube's six tetrahedra around its main diagonal (corner index = i + 2j + 4k).
 constexpr std::array<std::array<int, 4>, 6> kTetrahedra = {

@@ -45,8 +45,14 @@ bool VioOptions::SettingsValid(std::string* error) const {
     return fail("outlier_threshold_px must be > 0, got ", outlier_threshold_px);
   if (min_tracked < 6 || good_tracked < min_tracked)
     return fail("need 6 <= min_tracked <= good_tracked, got ", min_tracked, " and ", good_tracked);
-  if (!(max_landmark_depth_m > 0.5))
-    return fail("max_landmark_depth_m must be > 0.5, got ", max_landmark_depth_m);
+  if (!(min_landmark_depth_m > 0 && max_landmark_depth_m > min_landmark_depth_m + 0.3))
+    return fail("landmark depths must satisfy 0 < min_landmark_depth_m < max_landmark_depth_m - 0.3, got ",
+                min_landmark_depth_m, " and ", max_landmark_depth_m);
+  if (!(min_projection_depth_m > 0))
+    return fail("min_projection_depth_m must be > 0, got ", min_projection_depth_m);
+  if (ransac_iterations < 1) return fail("ransac_iterations must be >= 1, got ", ransac_iterations);
+  if (!(ransac_confidence > 0 && ransac_confidence < 1))
+    return fail("ransac_confidence must be in (0, 1), got ", ransac_confidence);
   if (!(reprojection_sigma_px > 0))
     return fail("reprojection_sigma_px must be > 0, got ", reprojection_sigma_px);
   if (!(gyro_bias_prior_sigma > 0 && accel_bias_prior_sigma > 0))
@@ -85,8 +91,20 @@ VioState to_state(const WindowState& s) {
 
 }  // namespace
 
+// One frame's way through add_frame, step by step (the header's paragraph).
+struct Prediction {  // the IMU's guess of the new state, before the images
+  WindowState state;
+  std::optional<ImuPreintegration> from_previous;
+  Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+};
+using LandmarkMatch = std::pair<std::uint64_t, int>;  // landmark id, keypoint index
+struct Tracking {  // the matches kept and the pose the optimisation starts from
+  std::vector<LandmarkMatch> inliers;
+  Eigen::Isometry3d T_WS_initial = Eigen::Isometry3d::Identity();
+};
+
 struct VisualInertialOdometry::Impl {
-  explicit Impl(const VioOptions& o) : frontend(o.frontend, o.camera) {
+  Impl(const VioOptions& o, VioCounters& c) : options(o), counters(c), frontend(o.frontend, o.camera) {
     window_options.camera = o.camera;
     window_options.T_SC = o.T_SC;
     window_options.gravity_W = Eigen::Vector3d(0, 0, -o.gravity_mps2);
@@ -97,6 +115,8 @@ struct VisualInertialOdometry::Impl {
     window_options.max_time_s = o.max_optimisation_time_s;
   }
 
+  const VioOptions& options;
+  VioCounters& counters;
   StereoFrontend frontend;
   WindowOptimisationOptions window_options;
   Window window;
@@ -125,7 +145,7 @@ struct VisualInertialOdometry::Impl {
         const Eigen::Vector3d a = has_next
                                       ? 0.5 * (imu[i].linear_acceleration + imu[i + 1].linear_acceleration)
                                       : imu[i].linear_acceleration;
-        pre.integrate(w, a, (end - now) * 1e-9);
+        pre.integrate(w, a, static_cast<double>(end - now) * 1e-9);
       }
       now = end;
       if (has_next) ++i;
@@ -145,10 +165,255 @@ struct VisualInertialOdometry::Impl {
     p.velocity_W = end.v_W;
     p.stamp_ns = t;
   }
+
+  // The new state as the IMU predicts it from the newest one (the first from the static
+  // initialisation); none while the IMU cannot initialise yet.
+  std::optional<Prediction> predict_state(std::int64_t stamp_ns) const {
+    Prediction p;
+    p.state.id = next_state_id;
+    p.state.stamp_ns = stamp_ns;
+    if (!initialised) {
+      const std::vector<ImuMeasurement> samples(imu.begin(), imu.end());
+      const InitialState init = initialise_from_imu(samples, stamp_ns, options.initialisation);
+      if (!init.ok) return std::nullopt;
+      counters.moving_initialisation = !init.static_start;
+      p.T_WS.linear() = init.R_WS;
+      p.T_WS.translation() = options.initial_position;
+      p.state.speed_bias[3] = init.gyro_bias.x();
+      p.state.speed_bias[4] = init.gyro_bias.y();
+      p.state.speed_bias[5] = init.gyro_bias.z();
+      return p;
+    }
+    const WindowState& previous = window.states.rbegin()->second;
+    p.from_previous =
+        preintegrate(previous.stamp_ns, stamp_ns, previous.gyro_bias(), previous.accel_bias(), options.imu);
+    const Eigen::Isometry3d T = previous.T_WS();
+    const NavState predicted = predict({T.linear(), T.translation(), previous.velocity()}, *p.from_previous,
+                                       window_options.gravity_W, previous.gyro_bias(), previous.accel_bias());
+    p.T_WS.linear() = predicted.R_WS;
+    p.T_WS.translation() = predicted.p_WS;
+    std::copy(previous.speed_bias, previous.speed_bias + 9, p.state.speed_bias);
+    p.state.velocity() = predicted.v_W;
+    return p;
+  }
+
+  // The window's landmarks in front of the predicted camera, matched around their
+  // predicted projections (wider after a lost frame).
+  std::vector<LandmarkMatch> match_landmarks(const Eigen::Isometry3d& T_CW_predicted,
+                                             const std::vector<Keypoint>& keypoints) const {
+    const StereoCamera& camera = options.camera;
+    std::vector<ProjectedLandmark> projected;
+    std::vector<std::uint64_t> projected_ids;
+    for (const auto& [id, l] : window.landmarks) {
+      const Eigen::Vector3d p_C = T_CW_predicted * l.position();
+      if (p_C.z() < options.min_projection_depth_m) continue;
+      const Eigen::Vector2d uv = camera.project(p_C);
+      if (!camera.in_image(uv)) continue;
+      projected.push_back({uv, l.descriptor});
+      projected_ids.push_back(id);
+    }
+    const auto match =
+        match_projections(projected, keypoints, lost ? options.lost_match_radius_px : options.match_radius_px,
+                          options.max_hamming, options.frontend.ratio);
+    std::vector<LandmarkMatch> pairs;
+    for (std::size_t i = 0; i < match.size(); ++i) {
+      if (match[i] >= 0) pairs.emplace_back(projected_ids[i], match[i]);
+    }
+    return pairs;
+  }
+
+  // RANSAC on the 3D–2D matches arbitrated by the IMU: a consensus far from the
+  // prediction is a wrong one (repeated bark texture), and the matches the prediction
+  // itself explains are kept instead. A well-supported consensus seeds the optimisation.
+  Tracking arbitrate_matches(const std::vector<LandmarkMatch>& pairs, const std::vector<Keypoint>& keypoints,
+                             const Eigen::Isometry3d& T_WS_predicted) const {
+    Tracking t;
+    t.T_WS_initial = T_WS_predicted;
+    if (pairs.size() < 6) return t;
+    const StereoCamera& camera = options.camera;
+    const Eigen::Isometry3d T_CW_predicted = (T_WS_predicted * options.T_SC).inverse();
+    std::vector<cv::Point3d> object;
+    std::vector<cv::Point2d> image;
+    for (const auto& [lid, k] : pairs) {
+      const Eigen::Vector3d p = window.landmarks.at(lid).position();
+      object.emplace_back(p.x(), p.y(), p.z());
+      image.emplace_back(keypoints[k].uv.x(), keypoints[k].uv.y());
+    }
+    const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+    const Eigen::AngleAxisd aa(T_CW_predicted.linear());
+    const Eigen::Vector3d r = aa.angle() * aa.axis(), tr = T_CW_predicted.translation();
+    cv::Mat rvec = (cv::Mat_<double>(3, 1) << r.x(), r.y(), r.z());
+    cv::Mat tvec = (cv::Mat_<double>(3, 1) << tr.x(), tr.y(), tr.z());
+    std::vector<int> inlier_indices;
+    cv::theRNG().state = 0x5eed0000 + counters.frames;  // RANSAC's samples: repeatable runs
+    const bool ok =
+        cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, true, options.ransac_iterations,
+                           static_cast<float>(options.ransac_threshold_px), options.ransac_confidence,
+                           inlier_indices, cv::SOLVEPNP_ITERATIVE);
+    if (ok) {
+      for (const int i : inlier_indices) t.inliers.push_back(pairs[static_cast<std::size_t>(i)]);
+      const Eigen::Vector3d rv(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2));
+      Eigen::Isometry3d T_CW = Eigen::Isometry3d::Identity();
+      T_CW.linear() = exp_so3(rv);
+      T_CW.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+      const Eigen::Isometry3d T_WS_pnp = T_CW.inverse() * options.T_SC.inverse();
+      const Eigen::Isometry3d disagreement = T_WS_predicted.inverse() * T_WS_pnp;
+      if (disagreement.translation().norm() > options.max_prediction_disagreement_m ||
+          Eigen::AngleAxisd(disagreement.linear()).angle() > options.max_prediction_disagreement_rad) {
+        ++counters.rejected_consensus;
+        t.inliers.clear();
+      } else if (static_cast<int>(t.inliers.size()) >= options.min_tracked) {
+        t.T_WS_initial = T_WS_pnp;
+      }
+    }
+    if (t.inliers.empty()) {
+      for (const auto& [lid, k] : pairs) {
+        const Eigen::Vector3d p_C = T_CW_predicted * window.landmarks.at(lid).position();
+        if (p_C.z() > options.min_projection_depth_m &&
+            (camera.project(p_C) - keypoints[k].uv).norm() < options.ransac_threshold_px) {
+          t.inliers.emplace_back(lid, k);
+        }
+      }
+    }
+    return t;
+  }
+
+  // Keyframe by overlap: the share of the image's occupied cells still covered by
+  // matches. A frame without features (sky) would only push good keyframes out.
+  bool needs_keyframe(const std::vector<Keypoint>& keypoints, const std::vector<LandmarkMatch>& inliers,
+                      int stereo_matches, bool tracking) const {
+    const FrontendOptions& f = options.frontend;
+    const StereoCamera& camera = options.camera;
+    auto cell = [&](const Eigen::Vector2d& uv) {
+      const int col = std::clamp(static_cast<int>(uv.x() * f.grid_cols / camera.width), 0, f.grid_cols - 1);
+      const int row = std::clamp(static_cast<int>(uv.y() * f.grid_rows / camera.height), 0, f.grid_rows - 1);
+      return row * f.grid_cols + col;
+    };
+    std::set<int> detected_cells, matched_cells;
+    for (const auto& k : keypoints) detected_cells.insert(cell(k.uv));
+    for (const auto& [lid, k] : inliers) matched_cells.insert(cell(keypoints[k].uv));
+    const double overlap = detected_cells.empty() ? 1.0
+                                                  : static_cast<double>(matched_cells.size()) /
+                                                        static_cast<double>(detected_cells.size());
+    const bool featureless = stereo_matches < options.min_tracked;
+    return !featureless && (overlap < options.keyframe_overlap || !tracking);
+  }
+
+  // The new state joins the window with its matched observations.
+  WindowState& add_state(Prediction prediction, const Tracking& tracking,
+                         const std::vector<Keypoint>& keypoints) {
+    prediction.state.set_T_WS(tracking.T_WS_initial);
+    prediction.state.from_previous = std::move(prediction.from_previous);
+    WindowState& added =
+        window.states.emplace(prediction.state.id, std::move(prediction.state)).first->second;
+    ++next_state_id;
+    for (const auto& [lid, k] : tracking.inliers) {
+      Landmark& l = window.landmarks.at(lid);
+      l.observations.push_back({added.id, keypoints[k].uv, keypoints[k].right_u});
+      l.descriptor = keypoints[k].descriptor;
+    }
+    return added;
+  }
+
+  // The bounded optimisation; observations the optimum does not explain are outliers.
+  void optimise() {
+    optimise_window(window, window_options);
+    for (auto& entry : window.landmarks) {
+      Landmark& l = entry.second;
+      std::erase_if(l.observations, [&](const Observation& o) {
+        return reprojection_error_px(window, l, o, window_options) > options.outlier_threshold_px;
+      });
+    }
+  }
+
+  // New landmarks from the keyframe's stereo matches that no landmark explains yet.
+  void triangulate_landmarks(const WindowState& keyframe, const std::vector<Keypoint>& keypoints,
+                             const std::vector<LandmarkMatch>& inliers) {
+    std::vector<bool> used(keypoints.size(), false);
+    for (const auto& [lid, k] : inliers) used[static_cast<std::size_t>(k)] = true;
+    const Eigen::Isometry3d T_WC = keyframe.T_WS() * options.T_SC;
+    for (std::size_t k = 0; k < keypoints.size(); ++k) {
+      if (used[k] || !keypoints[k].has_stereo()) continue;
+      const Eigen::Vector3d p_C = triangulate(options.camera, keypoints[k].uv, keypoints[k].right_u);
+      if (p_C.z() < options.min_landmark_depth_m || p_C.z() > options.max_landmark_depth_m) continue;
+      Landmark l;
+      l.id = next_landmark_id++;
+      const Eigen::Vector3d p_W = T_WC * p_C;
+      std::copy(p_W.data(), p_W.data() + 3, l.p_W);
+      l.descriptor = keypoints[k].descriptor;
+      l.observations.push_back({keyframe.id, keypoints[k].uv, keypoints[k].right_u});
+      window.landmarks.emplace(l.id, std::move(l));
+    }
+  }
+
+  // Slide: the window keeps the last T frames and the last M keyframes. A frame leaving
+  // it merges its IMU factor into its successor's, so IMU errors link the whole window;
+  // the oldest state leaving passes its biases on as a prior.
+  void slide_window() {
+    std::set<std::uint64_t> removed;
+    auto remove_state = [&](std::map<std::uint64_t, WindowState>::iterator it) {
+      auto next = std::next(it);
+      if (next != window.states.end()) {
+        if (it == window.states.begin()) {
+          next->second.from_previous.reset();
+          Eigen::Matrix<double, 6, 1> biases;
+          biases << it->second.gyro_bias(), it->second.accel_bias();
+          window.bias_prior = std::make_pair(next->first, biases);
+        } else {
+          const WindowState& before = std::prev(it)->second;
+          if (static_cast<double>(next->second.stamp_ns - before.stamp_ns) <=
+              options.max_imu_factor_s * 1e9) {
+            next->second.from_previous = preintegrate(before.stamp_ns, next->second.stamp_ns,
+                                                      before.gyro_bias(), before.accel_bias(), options.imu);
+          } else {
+            next->second.from_previous.reset();  // hovering without keyframes: too long to linearise
+          }
+        }
+      }
+      removed.insert(it->first);
+      window.states.erase(it);
+    };
+    if (static_cast<int>(window.states.size()) > options.imu_frames) {
+      auto leaving = std::prev(window.states.end(), options.imu_frames + 1);
+      if (!leaving->second.keyframe) remove_state(leaving);
+    }
+    int keyframes = 0;
+    for (const auto& [id, s] : window.states) keyframes += s.keyframe;
+    while (keyframes > options.keyframes) {
+      auto oldest = std::find_if(window.states.begin(), window.states.end(),
+                                 [](const auto& entry) { return entry.second.keyframe; });
+      remove_state(oldest);
+      --keyframes;
+    }
+    for (auto it = window.landmarks.begin(); it != window.landmarks.end();) {
+      std::erase_if(it->second.observations,
+                    [&](const Observation& o) { return removed.count(o.state_id) > 0; });
+      it = it->second.observations.empty() ? window.landmarks.erase(it) : std::next(it);
+    }
+    oldest_stamp_ns = window.states.begin()->second.stamp_ns;
+  }
+
+  // Every state in the window changed; covisibility among its keyframes.
+  void publish_window(VioUpdate& update) const {
+    for (const auto& [id, s] : window.states) update.changed.push_back(to_state(s));
+    update.latest = to_state(window.states.rbegin()->second);
+    std::map<std::pair<std::uint64_t, std::uint64_t>, std::uint32_t> shared;
+    for (const auto& [lid, l] : window.landmarks) {
+      std::set<std::uint64_t> seen_by;
+      for (const auto& o : l.observations) {
+        if (window.states.at(o.state_id).keyframe) seen_by.insert(o.state_id);
+      }
+      for (auto a = seen_by.begin(); a != seen_by.end(); ++a) {
+        for (auto b = std::next(a); b != seen_by.end(); ++b) ++shared[{*a, *b}];
+      }
+    }
+    for (const auto& [ids, n] : shared) update.covisibility.push_back({ids.first, ids.second, n});
+    update.landmarks = static_cast<int>(window.landmarks.size());
+  }
 };
 
 VisualInertialOdometry::VisualInertialOdometry(const VioOptions& options)
-    : options_(options), impl_(std::make_unique<Impl>(options)) {}
+    : options_(options), impl_(std::make_unique<Impl>(options_, counters_)) {}
 
 VisualInertialOdometry::~VisualInertialOdometry() = default;
 
@@ -190,37 +455,10 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
     return std::nullopt;
   }
   if (m.imu.empty() || m.imu.back().stamp_ns < stamp_ns - kImuGapNs) ++counters_.frames_without_imu;
-
-  WindowState state;
-  state.id = m.next_state_id;
-  state.stamp_ns = stamp_ns;
-  std::optional<ImuPreintegration> pre;
-  Eigen::Isometry3d T_WS_predicted = Eigen::Isometry3d::Identity();
-  if (!m.initialised) {
-    const std::vector<ImuMeasurement> samples(m.imu.begin(), m.imu.end());
-    const InitialState init = initialise_from_imu(samples, stamp_ns, options_.initialisation);
-    if (!init.ok) {
-      ++counters_.frames_before_initialisation;
-      return std::nullopt;
-    }
-    counters_.moving_initialisation = !init.static_start;
-    T_WS_predicted.linear() = init.R_WS;
-    T_WS_predicted.translation() = options_.initial_position;
-    state.speed_bias[3] = init.gyro_bias.x();
-    state.speed_bias[4] = init.gyro_bias.y();
-    state.speed_bias[5] = init.gyro_bias.z();
-  } else {
-    const WindowState& previous = m.window.states.rbegin()->second;
-    pre = m.preintegrate(previous.stamp_ns, stamp_ns, previous.gyro_bias(), previous.accel_bias(),
-                         options_.imu);
-    const Eigen::Isometry3d T = previous.T_WS();
-    const NavState predicted =
-        predict({T.linear(), T.translation(), previous.velocity()}, *pre, m.window_options.gravity_W,
-                previous.gyro_bias(), previous.accel_bias());
-    T_WS_predicted.linear() = predicted.R_WS;
-    T_WS_predicted.translation() = predicted.p_WS;
-    std::copy(previous.speed_bias, previous.speed_bias + 9, state.speed_bias);
-    state.velocity() = predicted.v_W;
+  std::optional<Prediction> prediction = m.predict_state(stamp_ns);
+  if (!prediction) {
+    ++counters_.frames_before_initialisation;
+    return std::nullopt;
   }
   m.last_frame_ns = stamp_ns;
   ++counters_.frames;
@@ -236,199 +474,31 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
   m.frontend.refine_stereo(left, right, keypoints);
   update.stereo_matches = static_cast<int>(
       std::count_if(keypoints.begin(), keypoints.end(), [](const Keypoint& k) { return k.has_stereo(); }));
-
-  // Temporal matching: the window's landmarks projected with the predicted pose.
-  const StereoCamera& camera = options_.camera;
-  const Eigen::Isometry3d T_CW_predicted = (T_WS_predicted * options_.T_SC).inverse();
-  std::vector<ProjectedLandmark> projected;
-  std::vector<std::uint64_t> projected_ids;
-  for (const auto& [id, l] : m.window.landmarks) {
-    const Eigen::Vector3d p_C = T_CW_predicted * l.position();
-    if (p_C.z() < 0.1) continue;
-    const Eigen::Vector2d uv = camera.project(p_C);
-    if (!camera.in_image(uv)) continue;
-    projected.push_back({uv, l.descriptor});
-    projected_ids.push_back(id);
-  }
-  const auto match = match_projections(projected, keypoints,
-                                       m.lost ? options_.lost_match_radius_px : options_.match_radius_px,
-                                       options_.max_hamming, options_.frontend.ratio);
-  std::vector<std::pair<std::uint64_t, int>> pairs;  // landmark id, keypoint index
-  for (std::size_t i = 0; i < match.size(); ++i) {
-    if (match[i] >= 0) pairs.emplace_back(projected_ids[i], match[i]);
-  }
-
-  // RANSAC on the 3D–2D matches; its pose also seeds the optimisation when well supported.
-  Eigen::Isometry3d T_WS_initial = T_WS_predicted;
-  std::vector<std::pair<std::uint64_t, int>> inliers;
-  if (pairs.size() >= 6) {
-    std::vector<cv::Point3d> object;
-    std::vector<cv::Point2d> image;
-    for (const auto& [lid, k] : pairs) {
-      const Eigen::Vector3d p = m.window.landmarks.at(lid).position();
-      object.emplace_back(p.x(), p.y(), p.z());
-      image.emplace_back(keypoints[k].uv.x(), keypoints[k].uv.y());
-    }
-    const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-    const Eigen::AngleAxisd aa(T_CW_predicted.linear());
-    const Eigen::Vector3d r = aa.angle() * aa.axis(), t = T_CW_predicted.translation();
-    cv::Mat rvec = (cv::Mat_<double>(3, 1) << r.x(), r.y(), r.z());
-    cv::Mat tvec = (cv::Mat_<double>(3, 1) << t.x(), t.y(), t.z());
-    std::vector<int> inlier_indices;
-    cv::theRNG().state = 0x5eed0000 + counters_.frames;  // RANSAC's samples: repeatable runs
-    const bool ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, true, 100,
-                                       static_cast<float>(options_.ransac_threshold_px), 0.99, inlier_indices,
-                                       cv::SOLVEPNP_ITERATIVE);
-    if (ok) {
-      for (const int i : inlier_indices) inliers.push_back(pairs[static_cast<std::size_t>(i)]);
-      const Eigen::Vector3d rv(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2));
-      Eigen::Isometry3d T_CW = Eigen::Isometry3d::Identity();
-      T_CW.linear() = exp_so3(rv);
-      T_CW.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
-      const Eigen::Isometry3d T_WS_pnp = T_CW.inverse() * options_.T_SC.inverse();
-      // Far from where the IMU says the frame is, the consensus is a wrong one (repeated
-      // bark texture): the matches the prediction itself explains are kept instead.
-      const Eigen::Isometry3d disagreement = T_WS_predicted.inverse() * T_WS_pnp;
-      if (disagreement.translation().norm() > options_.max_prediction_disagreement_m ||
-          Eigen::AngleAxisd(disagreement.linear()).angle() > options_.max_prediction_disagreement_rad) {
-        ++counters_.rejected_consensus;
-        inliers.clear();
-      } else if (static_cast<int>(inliers.size()) >= options_.min_tracked) {
-        T_WS_initial = T_WS_pnp;
-      }
-    }
-    if (inliers.empty()) {
-      for (const auto& [lid, k] : pairs) {
-        const Eigen::Vector3d p_C = T_CW_predicted * m.window.landmarks.at(lid).position();
-        if (p_C.z() > 0.1 && (camera.project(p_C) - keypoints[k].uv).norm() < options_.ransac_threshold_px) {
-          inliers.emplace_back(lid, k);
-        }
-      }
-    }
-  }
+  const std::vector<LandmarkMatch> pairs =
+      m.match_landmarks((prediction->T_WS * options_.T_SC).inverse(), keypoints);
+  const Tracking tracked = m.arbitrate_matches(pairs, keypoints, prediction->T_WS);
   update.timings.match_ms = ms_since(match_start);
-  update.tracked = static_cast<int>(inliers.size());
+  update.tracked = static_cast<int>(tracked.inliers.size());
   update.keypoints = static_cast<int>(keypoints.size());
 
   const bool first = !m.initialised;
   const bool tracking = first || update.tracked >= options_.min_tracked;
   if (!tracking) ++counters_.lost_frames;
   if (tracking && m.lost) ++counters_.recoveries;
-
-  // Keyframe by overlap: the share of the image's occupied cells still covered by matches.
-  const FrontendOptions& f = options_.frontend;
-  auto cell = [&](const Eigen::Vector2d& uv) {
-    const int col = std::clamp(static_cast<int>(uv.x() * f.grid_cols / camera.width), 0, f.grid_cols - 1);
-    const int row = std::clamp(static_cast<int>(uv.y() * f.grid_rows / camera.height), 0, f.grid_rows - 1);
-    return row * f.grid_cols + col;
-  };
-  std::set<int> detected_cells, matched_cells;
-  for (const auto& k : keypoints) detected_cells.insert(cell(k.uv));
-  for (const auto& [lid, k] : inliers) matched_cells.insert(cell(keypoints[k].uv));
-  const double overlap = detected_cells.empty() ? 1.0 : double(matched_cells.size()) / detected_cells.size();
-  // A frame without features (sky) would only push good keyframes out of the window.
-  const bool featureless = update.stereo_matches < options_.min_tracked;
-  state.keyframe = first || (!featureless && (overlap < options_.keyframe_overlap || !tracking));
-
-  state.set_T_WS(T_WS_initial);
-  state.from_previous = pre;
-  auto& added = m.window.states.emplace(state.id, state).first->second;
-  ++m.next_state_id;
-  for (const auto& [lid, k] : inliers) {
-    Landmark& l = m.window.landmarks.at(lid);
-    l.observations.push_back({added.id, keypoints[k].uv, keypoints[k].right_u});
-    l.descriptor = keypoints[k].descriptor;
-  }
+  prediction->state.keyframe =
+      first || m.needs_keyframe(keypoints, tracked.inliers, update.stereo_matches, tracking);
+  const WindowState& added = m.add_state(std::move(*prediction), tracked, keypoints);
 
   const auto optimise_start = Clock::now();
-  if (!first) {
-    optimise_window(m.window, m.window_options);
-    // Observations the optimum does not explain are outliers.
-    for (auto& [lid, l] : m.window.landmarks) {
-      std::erase_if(l.observations, [&](const Observation& o) {
-        return reprojection_error_px(m.window, l, o, m.window_options) > options_.outlier_threshold_px;
-      });
-    }
-  }
+  if (!first) m.optimise();
   update.timings.optimise_ms = ms_since(optimise_start);
-
   if (added.keyframe) {
     ++counters_.keyframes;
-    std::vector<bool> used(keypoints.size(), false);
-    for (const auto& [lid, k] : inliers) used[static_cast<std::size_t>(k)] = true;
-    const Eigen::Isometry3d T_WC = added.T_WS() * options_.T_SC;
-    for (std::size_t k = 0; k < keypoints.size(); ++k) {
-      if (used[k] || !keypoints[k].has_stereo()) continue;
-      const Eigen::Vector3d p_C = triangulate(camera, keypoints[k].uv, keypoints[k].right_u);
-      if (p_C.z() < 0.2 || p_C.z() > options_.max_landmark_depth_m) continue;
-      Landmark l;
-      l.id = m.next_landmark_id++;
-      const Eigen::Vector3d p_W = T_WC * p_C;
-      std::copy(p_W.data(), p_W.data() + 3, l.p_W);
-      l.descriptor = keypoints[k].descriptor;
-      l.observations.push_back({added.id, keypoints[k].uv, keypoints[k].right_u});
-      m.window.landmarks.emplace(l.id, std::move(l));
-    }
+    m.triangulate_landmarks(added, keypoints, tracked.inliers);
   }
+  m.slide_window();
 
-  // Slide: the window keeps the last T frames and the last M keyframes. A frame leaving
-  // it merges its IMU factor into its successor's, so IMU errors link the whole window.
-  std::set<std::uint64_t> removed;
-  auto remove_state = [&](std::map<std::uint64_t, WindowState>::iterator it) {
-    auto next = std::next(it);
-    if (next != m.window.states.end()) {
-      if (it == m.window.states.begin()) {
-        next->second.from_previous.reset();
-        Eigen::Matrix<double, 6, 1> biases;
-        biases << it->second.gyro_bias(), it->second.accel_bias();
-        m.window.bias_prior = std::make_pair(next->first, biases);
-      } else {
-        const WindowState& before = std::prev(it)->second;
-        if (next->second.stamp_ns - before.stamp_ns <= options_.max_imu_factor_s * 1e9) {
-          next->second.from_previous = m.preintegrate(before.stamp_ns, next->second.stamp_ns,
-                                                      before.gyro_bias(), before.accel_bias(), options_.imu);
-        } else {
-          next->second.from_previous.reset();  // hovering without keyframes: too long to linearise
-        }
-      }
-    }
-    removed.insert(it->first);
-    m.window.states.erase(it);
-  };
-  if (static_cast<int>(m.window.states.size()) > options_.imu_frames) {
-    auto leaving = std::prev(m.window.states.end(), options_.imu_frames + 1);
-    if (!leaving->second.keyframe) remove_state(leaving);
-  }
-  int keyframes = 0;
-  for (const auto& [id, s] : m.window.states) keyframes += s.keyframe;
-  while (keyframes > options_.keyframes) {
-    auto oldest = std::find_if(m.window.states.begin(), m.window.states.end(),
-                               [](const auto& entry) { return entry.second.keyframe; });
-    remove_state(oldest);
-    --keyframes;
-  }
-  for (auto it = m.window.landmarks.begin(); it != m.window.landmarks.end();) {
-    std::erase_if(it->second.observations,
-                  [&](const Observation& o) { return removed.count(o.state_id) > 0; });
-    it = it->second.observations.empty() ? m.window.landmarks.erase(it) : std::next(it);
-  }
-  m.oldest_stamp_ns = m.window.states.begin()->second.stamp_ns;
-
-  // Output: every state in the window changed; covisibility among its keyframes.
-  for (const auto& [id, s] : m.window.states) update.changed.push_back(to_state(s));
-  update.latest = to_state(m.window.states.rbegin()->second);
-  std::map<std::pair<std::uint64_t, std::uint64_t>, std::uint32_t> shared;
-  for (const auto& [lid, l] : m.window.landmarks) {
-    std::set<std::uint64_t> seen_by;
-    for (const auto& o : l.observations) {
-      if (m.window.states.at(o.state_id).keyframe) seen_by.insert(o.state_id);
-    }
-    for (auto a = seen_by.begin(); a != seen_by.end(); ++a) {
-      for (auto b = std::next(a); b != seen_by.end(); ++b) ++shared[{*a, *b}];
-    }
-  }
-  for (const auto& [ids, n] : shared) update.covisibility.push_back({ids.first, ids.second, n});
-  update.landmarks = static_cast<int>(m.window.landmarks.size());
+  m.publish_window(update);
   update.status = tracking ? TrackingStatus::kTracking : TrackingStatus::kLost;
   update.tracking_quality =
       first ? 1.0f

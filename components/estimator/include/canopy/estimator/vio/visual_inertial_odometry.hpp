@@ -1,9 +1,9 @@
 // Stereo visual-inertial odometry, OKVIS2-like (Leutenegger 2022): per frame, IMU
 // prediction, keypoint detection and stereo matching, IMU-guided temporal matching of
-// the window's landmarks with RANSAC, then a bounded Ceres optimisation of a sliding
-// window of the last `imu_frames` frames and `keyframes` keyframes, with reprojection
-// and IMU errors. Keyframes are chosen by visual overlap; new landmarks are
-// triangulated from stereo at keyframes.
+// the window's landmarks, RANSAC arbitrated by the prediction, the keyframe decision by
+// visual overlap, then a bounded Ceres optimisation of a sliding window of the last
+// `imu_frames` frames and `keyframes` keyframes with reprojection and IMU errors; new
+// landmarks are triangulated from stereo at keyframes, and the window slides.
 //
 // Leaving the window (a documented simplification of OKVIS2's relative-pose edges and
 // marginalisation): a frame that is not a keyframe leaves its IMU samples to a factor
@@ -45,12 +45,16 @@ struct VioOptions {
   double match_radius_px = 15;       // around the IMU-predicted projection
   double lost_match_radius_px = 40;  // after a lost frame
   int max_hamming = 60;
+  double min_projection_depth_m = 0.1;  // landmarks nearer the predicted camera are not matched
   double ransac_threshold_px = 3.0;
+  int ransac_iterations = 100;
+  double ransac_confidence = 0.99;
   double max_prediction_disagreement_m = 0.5;     // RANSAC pose vs IMU prediction
   double max_prediction_disagreement_rad = 0.17;  // 10°
   double outlier_threshold_px = 5.0;              // observations dropped after the optimisation
   int min_tracked = 12;                           // fewer inliers: lost
   int good_tracked = 60;                          // quality 1 from here
+  double min_landmark_depth_m = 0.2;  // triangulated from stereo at keyframes, within these depths
   double max_landmark_depth_m = 25;
   double reprojection_sigma_px = 1.0;
   // The prior passed on to the window's oldest state when the oldest keyframe leaves
