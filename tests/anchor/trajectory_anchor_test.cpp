@@ -87,7 +87,7 @@ TEST(TrajectoryAnchor, OneRigidMotionOfAllAnchorsMovesTheTrajectoryByIt) {
     states.update(keyframes(false));
     auto a = anchor(strategy);
     const auto planned = reference_in([](double) { return Isometry3d::Identity(); });
-    a->set_trajectory(planned, states);
+    a->set_trajectory(planned, states, {});
     std::vector<EstimatedState> moved = keyframes(false);
     for (auto& s : moved) s.T_WS = G * s.T_WS;
     states.update(moved);
@@ -115,7 +115,7 @@ TEST(TrajectoryAnchor, ElasticFollowsADriftThatGrowsAlongThePathRigidDoesNot) {
     EstimatorStates states;
     states.update(keyframes(true));
     auto a = anchor(strategy);
-    a->set_trajectory(reference_in(drift), states);
+    a->set_trajectory(reference_in(drift), states, {});
     const auto corrected = keyframes(false);
     states.update(corrected);
     ASSERT_TRUE(a->update(states, ids_of(corrected)));
@@ -146,7 +146,7 @@ TEST(TrajectoryAnchor, FramesTheEstimatorNoLongerCorrectsDoNotHoldTheReference) 
     if (i % 10 != 0) states.update({{static_cast<std::uint64_t>(1000 + i), drift(x) * pose(x, 0, 0), false}});
   }
   auto a = anchor(Strategy::elastic);
-  a->set_trajectory(reference_in(drift), states);
+  a->set_trajectory(reference_in(drift), states, {});
   const auto corrected = keyframes(false);
   states.update(corrected);
   ASSERT_TRUE(a->update(states, ids_of(corrected)));
@@ -158,12 +158,53 @@ TEST(TrajectoryAnchor, FramesTheEstimatorNoLongerCorrectsDoNotHoldTheReference) 
   EXPECT_LT(error_at_vehicle, 0.06);
 }
 
+// A second pass over the way out, 1.4 m off in the estimate before the loop closes: the
+// trajectory was planned in the second pass's submaps (its K), so it moves with the
+// second pass's keyframes when the loop closure corrects them, not with the first pass's
+// that happen to lie near it in the drifted estimate. Measured with every keyframe as a
+// candidate: 0.71 m off where the plan meant.
+TEST(TrajectoryAnchor, ElasticFollowsTheKeyframesItWasPlannedIn) {
+  const Vector3d offset(1.4, 0, 0);
+  const auto drifted = [&](double) {
+    Isometry3d D = Isometry3d::Identity();
+    D.translation() = offset;
+    return D;
+  };
+  std::vector<EstimatedState> first_pass = keyframes(false, 21), second_pass;
+  std::vector<std::uint64_t> planned_in;
+  for (int k = 0; k <= 20; ++k) {
+    second_pass.push_back({static_cast<std::uint64_t>(100 + k), drifted(k) * pose(k, 0, 0), true});
+    planned_in.push_back(100 + static_cast<std::uint64_t>(k));
+  }
+  double error[2] = {0, 0};
+  for (const bool tied_to_plan : {true, false}) {
+    EstimatorStates states;
+    states.update(first_pass);
+    states.update(second_pass);
+    auto a = anchor(Strategy::elastic);
+    std::vector<ReferenceState> planned = reference_in(drifted);
+    planned.resize(201);  // x = 0 … 20 m
+    a->set_trajectory(planned, states, tied_to_plan ? planned_in : std::vector<std::uint64_t>{});
+    std::vector<EstimatedState> corrected = second_pass;
+    for (int k = 0; k <= 20; ++k) corrected[static_cast<std::size_t>(k)].T_WS = pose(k, 0, 0);
+    states.update(corrected);
+    ASSERT_TRUE(a->update(states, ids_of(corrected)));
+    const auto truth = reference_in([](double) { return Isometry3d::Identity(); });
+    for (std::size_t j = 0; j < a->trajectory().size(); ++j)
+      error[tied_to_plan ? 0 : 1] =
+          std::max(error[tied_to_plan ? 0 : 1], (a->trajectory()[j].position - truth[j].position).norm());
+  }
+  RecordProperty("untied_max_error_m", std::to_string(error[1]));
+  EXPECT_LT(error[0], 1e-9);
+  EXPECT_GT(error[1], 0.3);
+}
+
 TEST(TrajectoryAnchor, NoneKeepsThePlan) {
   EstimatorStates states;
   states.update(keyframes(true));
   auto a = anchor(Strategy::none);
   const auto planned = reference_in(drift);
-  a->set_trajectory(planned, states);
+  a->set_trajectory(planned, states, {});
   const auto corrected = keyframes(false);
   states.update(corrected);
   EXPECT_FALSE(a->update(states, ids_of(corrected)));
@@ -177,7 +218,7 @@ TEST(TrajectoryAnchor, UnrelatedUpdatesLeaveItAlone) {
     EstimatorStates states;
     states.update(keyframes(false, 10));
     auto a = anchor(strategy);
-    a->set_trajectory(reference_in([](double) { return Isometry3d::Identity(); }), states);
+    a->set_trajectory(reference_in([](double) { return Isometry3d::Identity(); }), states, {});
     const std::vector<EstimatedState> later{{1000, pose(60, 0, 0), false}};
     states.update(later);
     EXPECT_FALSE(a->update(states, {1000}));
@@ -188,7 +229,7 @@ TEST(TrajectoryAnchor, WithoutStatesTheTrajectoryPassesThrough) {
   const EstimatorStates empty;
   auto a = anchor(Strategy::elastic);
   const auto planned = reference_in([](double) { return Isometry3d::Identity(); });
-  a->set_trajectory(planned, empty);
+  a->set_trajectory(planned, empty, {});
   EXPECT_EQ(a->trajectory().size(), planned.size());
   EXPECT_FALSE(a->update(empty, {1, 2}));
 }

@@ -39,7 +39,7 @@ void run(Strategy strategy, int neighbours) {
   options.strategy = strategy;
   options.neighbours = neighbours;
   auto anchor = make_anchor(options);
-  anchor->set_trajectory(trajectory, states);
+  anchor->set_trajectory(trajectory, states, {});
   std::vector<std::uint64_t> ids;
   for (const auto& e : estimates) ids.push_back(e.id);
   std::mt19937_64 rng(1);

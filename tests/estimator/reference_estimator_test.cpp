@@ -145,6 +145,38 @@ TEST(ReferenceEstimator, LoopClosesWhereTheCameraSeesTheWayOutAgain) {
                                  << " -> " << after / re_estimated << " m";
 }
 
+// Before the loop closes, the way out's keyframes are where the drifted estimate does
+// not expect them: a SLAM cannot match their landmarks, so no covisibility edge joins
+// the second pass to the first until place recognition does (the planner would otherwise
+// plan in the first pass's submaps, off by the whole drift). After it, they are joined.
+TEST(ReferenceEstimator, NoCovisibilityAcrossALoopBeforeItCloses) {
+  ReferenceEstimatorOptions options = with_forward_camera();
+  options.drift_fraction = 0.02;
+  options.yaw_drift_deg_per_m = 0.1;
+  options.loop_radius_m = 1.0;  // the loop closes only once the second pass is back on the first
+  ReferenceEstimator estimator(options);
+  std::uint64_t last_of_first_pass = 0;
+  int edges_before = 0, edges_after = 0;
+  bool closed = false;
+  std::int64_t t = 0;
+  auto fly = [&](double x, double y, double yaw, bool second_pass) {
+    const auto update = estimator.update(t += 66'666'667LL, pose_at(x, y, yaw), Eigen::Vector3d::Zero());
+    closed = closed || update.loop_closure;
+    if (!second_pass && update.latest.keyframe) last_of_first_pass = update.latest.id;
+    for (const auto& e : update.new_edges) {
+      if (second_pass && std::min(e.from_id, e.to_id) <= last_of_first_pass)
+        ++(closed ? edges_after : edges_before);
+    }
+  };
+  for (int i = 0; i <= 300; ++i) fly(0.1 * i, 0, 0, false);         // 30 m east
+  for (int i = 0; i <= 300; ++i) fly(30 - 0.1 * i, 3, M_PI, true);  // back west beside it
+  for (int i = 0; i <= 30; ++i) fly(0, 3 - 0.1 * i, 0, true);       // across, turned east
+  for (int i = 0; i <= 100; ++i) fly(0.1 * i, 0, 0, true);          // east again over the way out
+  ASSERT_TRUE(closed);
+  EXPECT_EQ(edges_before, 0);
+  EXPECT_GT(edges_after, 0);
+}
+
 // Without a camera nothing can be compared: keyframes, but no covisibility edges; a
 // camera set later (once it has arrived) gives edges from then on; an invalid one is refused.
 TEST(ReferenceEstimator, CovisibilityNeedsTheCamera) {

@@ -458,6 +458,9 @@ TEST(Replanner, UsesTheCovisibleSubsetOnly) {
   ASSERT_TRUE(report.has_value());
   EXPECT_EQ(report->submaps_in_subset, 1u);
   EXPECT_EQ(planner.space().selected(), std::vector<std::uint64_t>{1});
+  // The trajectory names K, the keyframes it was checked in: anchoring ties it to them.
+  ASSERT_TRUE(planner.trajectory().has_value());
+  EXPECT_EQ(planner.trajectory()->keyframes, (std::vector<std::uint64_t>{18, 19, 20}));
 }
 
 }  // namespace

@@ -71,9 +71,10 @@ class AnchorComponent final : public Component {
     }
     header_ = trajectory.header();
     plan_id_ = trajectory.plan_id();
+    planned_in_ = trajectory.keyframes();
     {
       auto timer = ctx_->time_stage("anchoring");
-      anchor_->set_trajectory(std::move(states), states_);
+      anchor_->set_trajectory(std::move(states), states_, trajectory.keyframes());
     }
     ++trajectories_;
     rebuild_message();
@@ -118,6 +119,7 @@ class AnchorComponent final : public Component {
     message_ = canopy_msgs::msg::Trajectory();
     message_.header(header_);
     message_.plan_id(plan_id_);
+    message_.keyframes(planned_in_);
     nav_msgs::msg::Path path;
     path.header(header_);
     for (const ReferenceState& r : anchor_->trajectory()) {
@@ -148,6 +150,7 @@ class AnchorComponent final : public Component {
   std::unique_ptr<TrajectoryAnchor> anchor_;
   std_msgs::msg::Header header_;
   std::uint64_t plan_id_ = 0;
+  std::vector<std::uint64_t> planned_in_;  // the trajectory's K
   canopy_msgs::msg::Trajectory message_;
   std::uint64_t trajectories_ = 0, deformations_ = 0;
   Publisher<canopy_msgs::msg::ReferenceUpdate> reference_out_;

@@ -14,13 +14,14 @@ class ElasticAnchor final : public TrajectoryAnchor {
  public:
   explicit ElasticAnchor(const AnchorOptions& options) : options_(options) {}
 
-  void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates& states) override {
+  void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates& states,
+                      const std::vector<std::uint64_t>& planned_in) override {
     planned_ = std::move(trajectory);
     current_ = planned_;
     anchor_ids_.clear();
     anchor_index_.clear();
     ties_.clear();
-    const std::vector<std::uint64_t> candidates = states.candidates();
+    const std::vector<std::uint64_t> candidates = states.candidates(planned_in);
     if (candidates.empty()) return;
     std::vector<Eigen::Vector3d> positions;
     for (const std::uint64_t id : candidates) positions.push_back(states.pose(id)->translation());

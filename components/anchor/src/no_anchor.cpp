@@ -6,7 +6,8 @@ namespace {
 
 class NoAnchor final : public TrajectoryAnchor {
  public:
-  void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates&) override {
+  void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates&,
+                      const std::vector<std::uint64_t>&) override {
     current_ = std::move(trajectory);
   }
   bool update(const EstimatorStates&, const std::vector<std::uint64_t>&) override { return false; }

@@ -18,11 +18,12 @@ ReferenceState transformed(const ReferenceState& s, const Eigen::Isometry3d& cor
 
 class RigidAnchor final : public TrajectoryAnchor {
  public:
-  void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates& states) override {
+  void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates& states,
+                      const std::vector<std::uint64_t>& planned_in) override {
     planned_ = std::move(trajectory);
     current_ = planned_;
     snapshot_.clear();
-    for (const std::uint64_t id : states.candidates()) snapshot_[id] = *states.pose(id);
+    for (const std::uint64_t id : states.candidates(planned_in)) snapshot_[id] = *states.pose(id);
   }
 
   bool update(const EstimatorStates& states, const std::vector<std::uint64_t>& changed) override {

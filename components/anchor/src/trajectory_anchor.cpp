@@ -22,8 +22,14 @@ const Eigen::Isometry3d* EstimatorStates::pose(std::uint64_t id) const {
   return it == keyframes_.end() ? nullptr : &it->second;
 }
 
-std::vector<std::uint64_t> EstimatorStates::candidates() const {
+std::vector<std::uint64_t> EstimatorStates::candidates(const std::vector<std::uint64_t>& planned_in) const {
   std::vector<std::uint64_t> ids;
+  for (const std::uint64_t id : planned_in) {
+    if (keyframes_.contains(id)) ids.push_back(id);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  if (!ids.empty()) return ids;
   ids.reserve(keyframes_.size());
   for (const auto& [id, pose] : keyframes_) ids.push_back(id);
   return ids;

@@ -17,6 +17,7 @@ bool ReferenceEstimatorOptions::IsValid(std::string* error) const {
   if (min_shared < 1) return fail("min_shared must be >= 1", min_shared);
   if (!(drift_fraction >= 0)) return fail("drift_fraction must be >= 0", drift_fraction);
   if (!(yaw_drift_deg_per_m >= 0)) return fail("yaw_drift_deg_per_m must be >= 0", yaw_drift_deg_per_m);
+  if (!(match_tolerance_m > 0)) return fail("match_tolerance_m must be > 0", match_tolerance_m);
   if (!(loop_radius_m > 0)) return fail("loop_radius_m must be > 0", loop_radius_m);
   if (loop_min_keyframes < 2) return fail("loop_min_keyframes must be >= 2", loop_min_keyframes);
   return true;
@@ -168,9 +169,13 @@ EstimateUpdate ReferenceEstimator::update(std::int64_t stamp_ns, const Eigen::Is
       Eigen::AngleAxisd(keyframe_truth_.back().rotation().transpose() * true_T_WS.rotation()).angle() >=
           options_.keyframe_rotation_deg * M_PI / 180.0) {
     state.keyframe = true;
+    const Eigen::Vector3d estimated = estimate(true_T_WS).translation();
     for (std::size_t k = 0; k < keyframes_.size(); ++k) {
       if ((keyframe_truth_[k].translation() - true_T_WS.translation()).norm() >
           2 * options_.covisibility_range_m)
+        continue;
+      if ((apply(keyframe_drift_[k], true_T_WS).translation() - estimated).norm() >
+          options_.match_tolerance_m)
         continue;
       const std::uint32_t shared = mutual_view(keyframe_truth_[k], true_T_WS);
       if (shared >= options_.min_shared) update.new_edges.push_back({keyframes_[k].id, state.id, shared});

@@ -212,6 +212,7 @@ class PlannerComponent final : public Component {
     trajectory.header().stamp(msgs::to_msg(Time{planned.start_ns}));
     trajectory.header().frame_id("W");
     trajectory.plan_id(planned.plan_id);
+    trajectory.keyframes(planned.keyframes);
     nav_msgs::msg::Path path;
     path.header(trajectory.header());
     for (const TrajectoryState& s : planned.states) {

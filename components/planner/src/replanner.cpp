@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -110,8 +111,10 @@ bool Replanner::set_anchored(std::uint64_t plan_id, std::vector<TrajectoryState>
 
 void Replanner::select_subset() {
   if (!current_keyframe_ || !graph_.contains(*current_keyframe_)) return;  // all submaps until keyframes come
-  space_.select(
-      submaps_hosting(space_.anchors(), graph_.within(*current_keyframe_, options_.max_covisibility_edges)));
+  const std::set<std::uint64_t> keyframes =
+      graph_.within(*current_keyframe_, options_.max_covisibility_edges);
+  space_.select(submaps_hosting(space_.anchors(), keyframes));
+  subset_keyframes_.assign(keyframes.begin(), keyframes.end());
 }
 
 bool Replanner::trajectory_valid(std::int64_t now_ns) const {
@@ -268,6 +271,7 @@ PlannedTrajectory Replanner::hold(std::int64_t now_ns, std::vector<TrajectorySta
   PlannedTrajectory held;
   held.plan_id = next_plan_id_++;
   held.start_ns = now_ns;
+  held.keyframes = subset_keyframes_;
   held.states = std::move(states);
   held.target = held.states.back().position;
   held.to_subgoal = to_subgoal;
@@ -349,6 +353,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     PlannedTrajectory candidate;
     candidate.plan_id = next_plan_id_;
     candidate.start_ns = now_ns;
+    candidate.keyframes = subset_keyframes_;
     candidate.states = make_trajectory(
         path.path, std::max(0.0, start_velocity.dot(direction)), start_yaw, options_.trajectory,
         [this](const auto& a, const auto& b) { return space_.segment_valid(a, b); });

@@ -4,7 +4,7 @@
 //   none     the trajectory as planned (no adaptation);
 //   rigid    the whole trajectory moved by the correction T_WS' · T_WS⁻¹ of the newest
 //            re-estimated state known when it was planned (Liu et al. 2022);
-//   elastic  each reference state j tied to its S nearest estimator states s, with
+//   elastic  each reference state j tied to its S nearest keyframes s, with
 //            T_{S_s S_j} and inverse-distance weights summing to 1 over s; on every
 //            update r_j' = Σ_s w_js T_WSs' r_SsSj, q_j' the weighted rotation average
 //            of q_WSs' ⊗ q_SsSj, velocity and acceleration rotated by q_j' ⊗ q_j⁻¹.
@@ -46,8 +46,9 @@ class EstimatorStates {
   // States already known as keyframes are updated whatever their flag in `changed`.
   void update(const std::vector<EstimatedState>& changed);
   const Eigen::Isometry3d* pose(std::uint64_t id) const;
-  // Anchor candidates: the keyframes, by id.
-  std::vector<std::uint64_t> candidates() const;
+  // Anchor candidates, by id: the known keyframes among `planned_in` (the keyframes whose
+  // submaps a trajectory was checked in), or all known keyframes when none of them is.
+  std::vector<std::uint64_t> candidates(const std::vector<std::uint64_t>& planned_in = {}) const;
 
  private:
   std::map<std::uint64_t, Eigen::Isometry3d> keyframes_;
@@ -79,8 +80,12 @@ std::vector<double> inverse_distance_weights(const std::vector<double>& distance
 class TrajectoryAnchor {
  public:
   virtual ~TrajectoryAnchor() = default;
-  // A new trajectory, planned in the current estimates `states`.
-  virtual void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates& states) = 0;
+  // A new trajectory, planned in the current estimates `states` and checked in the submaps
+  // of the keyframes `planned_in` (the planner's K; empty: unknown). It is tied to those:
+  // where the estimates of older keyframes disagree with them before a loop closure (a
+  // first pass over the same place), they move differently when it closes.
+  virtual void set_trajectory(std::vector<ReferenceState> trajectory, const EstimatorStates& states,
+                              const std::vector<std::uint64_t>& planned_in) = 0;
   // The states changed (ids): re-deform. Returns whether the trajectory changed.
   virtual bool update(const EstimatorStates& states, const std::vector<std::uint64_t>& changed) = 0;
   const std::vector<ReferenceState>& trajectory() const { return current_; }

@@ -60,8 +60,12 @@ struct ReferenceEstimatorOptions {
   double covisibility_range_m = 8.0;
   std::uint32_t min_shared = 8;  // of 8 × 6 × 4 = 192 samples
   // Drift (0 = none, i.e. estimator.truth).
-  double drift_fraction = 0.0;            // random-walk position drift per distance travelled
-  double yaw_drift_deg_per_m = 0.0;       // heading drift; it also bends the estimated track
+  double drift_fraction = 0.0;       // random-walk position drift per distance travelled
+  double yaw_drift_deg_per_m = 0.0;  // heading drift; it also bends the estimated track
+  // A SLAM matches an old keyframe's landmarks only where its estimate predicts them, so
+  // a covisibility edge also needs the two keyframes' estimates to agree within this at
+  // the vehicle; farther apart, only place recognition (a loop closure) joins them.
+  double match_tolerance_m = 0.4;
   double loop_radius_m = 3.0;             // come back within this of an old keyframe…
   std::uint32_t loop_min_keyframes = 20;  // …at least this many keyframes ago, sharing min_shared
   std::uint64_t seed = 1;
@@ -85,6 +89,9 @@ struct ReferenceEstimatorOptions {
     visit(field("yaw_drift_deg_per_m", yaw_drift_deg_per_m,
                 "heading drift [deg per m travelled]; it bends the estimated track too",
                 Bounds::range(0, 10)));
+    visit(field("match_tolerance_m", match_tolerance_m,
+                "covisible only when the two keyframes' drifts differ by less than this at the vehicle [m]",
+                Bounds::range(0.01, 100)));
     visit(field("loop_radius_m", loop_radius_m, "loop closure when this close to an old keyframe [m]",
                 Bounds::range(0.1, 100)));
     visit(field("loop_min_keyframes", loop_min_keyframes,

@@ -130,6 +130,9 @@ struct PlannedTrajectory {
   bool to_subgoal = false;
   bool holding = false;       // hover or turn in place: no path was found (or none needed)
   double escape_until_s = 0;  // t where the move out of a blocked start ends (not re-checked)
+  // K: the keyframes whose submaps (P) it was checked in, in id order; empty when the
+  // estimator had sent none. Anchoring ties the trajectory to these.
+  std::vector<std::uint64_t> keyframes;
   // Linear interpolation of the states at a time (the last state after the end).
   TrajectoryState at(std::int64_t time_ns) const;
   double remaining_s(std::int64_t time_ns) const;
@@ -201,6 +204,7 @@ class Replanner {
   SubmapSpace space_;
   CovisibilityGraph graph_;
   std::optional<std::uint64_t> current_keyframe_;
+  std::vector<std::uint64_t> subset_keyframes_;  // K of the latest select_subset
   std::optional<Eigen::Vector3d> goal_;
   bool goal_changed_ = false;
   std::optional<PlannedTrajectory> trajectory_;
