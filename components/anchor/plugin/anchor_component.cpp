@@ -74,7 +74,7 @@ class AnchorComponent final : public Component {
     planned_in_ = trajectory.keyframes();
     {
       auto timer = ctx_->time_stage("anchoring");
-      anchor_->set_trajectory(std::move(states), states_, trajectory.keyframes());
+      anchor_->set_trajectory(std::move(states), states_, planned_in_);
     }
     ++trajectories_;
     rebuild_message();
