@@ -59,6 +59,15 @@ std::vector<std::uint64_t> ids_of(const std::vector<EstimatedState>& states) {
   return ids;
 }
 
+// The largest distance between `out` and `expected` over their states from `from` on.
+double max_position_error(const std::vector<ReferenceState>& out, const std::vector<ReferenceState>& expected,
+                          std::size_t from = 0) {
+  double error = 0;
+  for (std::size_t j = from; j < out.size(); ++j)
+    error = std::max(error, (out[j].position - expected[j].position).norm());
+  return error;
+}
+
 std::unique_ptr<TrajectoryAnchor> anchor(Strategy strategy) {
   AnchorOptions o;
   o.strategy = strategy;
@@ -121,8 +130,7 @@ TEST(TrajectoryAnchor, ElasticFollowsADriftThatGrowsAlongThePathRigidDoesNot) {
     ASSERT_TRUE(a->update(states, ids_of(corrected)));
     const auto truth = reference_in([](double) { return Isometry3d::Identity(); });
     const auto& out = a->trajectory();
-    for (std::size_t j = 0; j < out.size(); ++j)
-      max_error[index] = std::max(max_error[index], (out[j].position - truth[j].position).norm());
+    max_error[index] = max_position_error(out, truth);
     // Continuity: consecutive states no farther apart than 1.5 × the planned 0.1 m.
     for (std::size_t j = 1; j < out.size(); ++j)
       EXPECT_LT((out[j].position - out[j - 1].position).norm(), 0.15);
@@ -151,11 +159,7 @@ TEST(TrajectoryAnchor, FramesTheEstimatorNoLongerCorrectsDoNotHoldTheReference) 
   states.update(corrected);
   ASSERT_TRUE(a->update(states, ids_of(corrected)));
   const auto truth = reference_in([](double) { return Isometry3d::Identity(); });
-  const auto& out = a->trajectory();
-  double error_at_vehicle = 0;  // over the last 5 m, where the frames are
-  for (std::size_t j = 450; j < out.size(); ++j)
-    error_at_vehicle = std::max(error_at_vehicle, (out[j].position - truth[j].position).norm());
-  EXPECT_LT(error_at_vehicle, 0.06);
+  EXPECT_LT(max_position_error(a->trajectory(), truth, 450), 0.06);  // the last 5 m, where the frames are
 }
 
 // A second pass over the way out, 1.4 m off in the estimate before the loop closes: the
@@ -190,9 +194,7 @@ TEST(TrajectoryAnchor, ElasticFollowsTheKeyframesItWasPlannedIn) {
     states.update(corrected);
     ASSERT_TRUE(a->update(states, ids_of(corrected)));
     const auto truth = reference_in([](double) { return Isometry3d::Identity(); });
-    for (std::size_t j = 0; j < a->trajectory().size(); ++j)
-      error[tied_to_plan ? 0 : 1] =
-          std::max(error[tied_to_plan ? 0 : 1], (a->trajectory()[j].position - truth[j].position).norm());
+    error[tied_to_plan ? 0 : 1] = max_position_error(a->trajectory(), truth);
   }
   RecordProperty("untied_max_error_m", std::to_string(error[1]));
   EXPECT_LT(error[0], 1e-9);

@@ -226,12 +226,12 @@ struct VisualInertialOdometry::Impl {
   // prediction is a wrong one (repeated bark texture), and the matches the prediction
   // itself explains are kept instead. A well-supported consensus seeds the optimisation.
   Tracking arbitrate_matches(const std::vector<LandmarkMatch>& pairs, const std::vector<Keypoint>& keypoints,
-                             const Eigen::Isometry3d& T_WS_predicted) const {
+                             const Eigen::Isometry3d& T_WS_predicted,
+                             const Eigen::Isometry3d& T_CW_predicted) const {
     Tracking t;
     t.T_WS_initial = T_WS_predicted;
     if (pairs.size() < 6) return t;
     const StereoCamera& camera = options.camera;
-    const Eigen::Isometry3d T_CW_predicted = (T_WS_predicted * options.T_SC).inverse();
     std::vector<cv::Point3d> object;
     std::vector<cv::Point2d> image;
     for (const auto& [lid, k] : pairs) {
@@ -474,9 +474,9 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
   m.frontend.refine_stereo(left, right, keypoints);
   update.stereo_matches = static_cast<int>(
       std::count_if(keypoints.begin(), keypoints.end(), [](const Keypoint& k) { return k.has_stereo(); }));
-  const std::vector<LandmarkMatch> pairs =
-      m.match_landmarks((prediction->T_WS * options_.T_SC).inverse(), keypoints);
-  const Tracking tracked = m.arbitrate_matches(pairs, keypoints, prediction->T_WS);
+  const Eigen::Isometry3d T_CW_predicted = (prediction->T_WS * options_.T_SC).inverse();
+  const std::vector<LandmarkMatch> pairs = m.match_landmarks(T_CW_predicted, keypoints);
+  const Tracking tracked = m.arbitrate_matches(pairs, keypoints, prediction->T_WS, T_CW_predicted);
   update.timings.match_ms = ms_since(match_start);
   update.tracked = static_cast<int>(tracked.inliers.size());
   update.keypoints = static_cast<int>(keypoints.size());
