@@ -49,6 +49,8 @@ std::string read_file(const std::string& path) {
 
 std::string forest_rig_file() { return CANOPY_FOREST_RIG; }
 
+std::string graph_fixture(const std::string& name) { return CANOPY_SOURCE_DIR "/tests/graphs/" + name; }
+
 std::string write_rig(const TempDir& dir, const CameraChange& camera, const std::string& name) {
   std::string rig = read_file(forest_rig_file());
   const auto set = [&rig](const std::string& key, const std::string& value) {
@@ -111,6 +113,7 @@ ProcessResult run_process(const std::string& program, const std::vector<std::str
     dup2(out, 1);
     dup2(err, 2);
     for (const auto& [name, value] : env) setenv(name.c_str(), value.c_str(), 1);
+    if (chdir(CANOPY_SOURCE_DIR) != 0) _exit(126);
     std::vector<char*> argv;
     std::string binary = program;
     argv.push_back(binary.data());

@@ -16,6 +16,14 @@
 
 namespace canopy::test {
 
+// The top-level settings of a deterministic test run: simulated time, lockstep, as fast
+// as the machine goes.
+inline constexpr const char* kLockstepSettings = "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\n";
+
+// A shared fixture graph of tests/graphs/ (e.g. "forest_mapping.yaml"), as an absolute
+// path for `include:`.
+std::string graph_fixture(const std::string& name);
+
 // A fresh folder under the system temp dir, removed when the object dies.
 class TempDir {
  public:
@@ -46,8 +54,9 @@ struct ProcessResult {
   double seconds_after_signal = 0;  // SIGINT to exit, when interrupted
 };
 
-// Runs build/bin/canopy with `args`, the test plugins on CANOPY_PLUGIN_PATH and
-// this test's own DDS domain. `interrupt_after_s` >= 0 sends SIGINT after that many
+// Runs build/bin/canopy with `args` from the repository's root (where a user runs the
+// graphs of launch/, so relative paths in graphs mean the same), the test plugins on
+// CANOPY_PLUGIN_PATH and this test's own DDS domain. `interrupt_after_s` >= 0 sends SIGINT after that many
 // seconds; `probe`, when given, is called once with the child's pid after `probe_after_s`.
 ProcessResult run_canopy(const std::vector<std::string>& args, double interrupt_after_s = -1,
                          double timeout_s = 60, const std::function<void(int pid)>& probe = {},

@@ -16,58 +16,39 @@ using ::testing::Not;
 // A flight takes 10–30 s of wall time on a free core; CI runs two tests at once.
 constexpr double kFlightTimeout_s = 240;
 
-std::string mission_graph(const std::string& mission, const std::string& planner_params) {
-  return R"(clock: sim
-executor: lockstep
-realtime_factor: 0
-components:
-  sim:
-    type: sim.forest
-    owns_clock: true
-    params: {duration_s: 90, forest.seed: 3, rig: )" CANOPY_SMALL_RIG R"(}
-    inputs: {command: /control/command}
-    outputs: {stereo: /cam/stereo, truth: /sim/truth, depth: /sim/depth, status: /sim/status, tf_static: /tf_static}
-  depth:
-    type: depth.truth
-    params: {max_depth_m: 6.5, frame_stride: 3}
-    inputs: {truth: /sim/depth}
-    outputs: {depth: /depth}
-  estimator:
-    type: estimator.truth
-    inputs: {truth: /sim/truth, frames: /cam/stereo, tf_static: /tf_static}
-    outputs: {odometry: /estimator/odometry, update: /estimator/update}
-  submapper:
-    type: submapper.octomap
-    inputs: {depth: /depth, update: /estimator/update, tf_static: /tf_static}
-    outputs: {submaps: /map/submaps, poses: /map/submap_poses}
-  planner:
-    type: planner.ompl
-    params: {)" +
-         planner_params +
-         R"(}
-    inputs: {goal: /mission/goal, odometry: /estimator/odometry, update: /estimator/update,
-             submaps: /map/submaps, submap_poses: /map/submap_poses}
-    outputs: {trajectory: /planner/trajectory, status: /planner/status}
-  controller:
-    type: mpc.linear
-    inputs: {odometry: /estimator/odometry, trajectory: /planner/trajectory}
-    outputs: {command: /control/command}
-  mission:
-    )" + mission +
-         R"(
+// The fixture's flight (forest_flight.yaml: true depth and state, planner.ompl, mpc.linear)
+// in forest 3 for up to 90 s, towards the goals of `mission` (an instance's YAML body, as
+// under `mission:`). `except` leaves out fixture instances that `extra` defines its own way.
+std::string mission_graph(const std::string& mission, const std::vector<std::string>& except = {},
+                          const std::string& extra = "") {
+  std::string excepted;
+  for (const auto& name : except) excepted += (excepted.empty() ? "" : ", ") + name;
+  return std::string(test::kLockstepSettings) +
+         "include: [{file: " + test::graph_fixture("forest_flight.yaml") + ", except: [" + excepted +
+         "]}]\ncomponents:\n  mission:\n    " + mission + R"(
     inputs: {odometry: /estimator/odometry, sim_status: /sim/status}
     outputs: {goal: /mission/goal, status: /mission/status}
-)";
+)" + extra;
+}
+
+// `canopy COMMAND graph_file` with the flight's settings and `sets` (INSTANCE.PARAM=VALUE).
+test::ProcessResult canopy(const std::string& command, const std::string& graph_file,
+                           const std::vector<std::string>& sets) {
+  std::vector<std::string> args = {command, graph_file};
+  for (const std::string& set :
+       std::vector<std::string>{"sim.duration_s=90", "sim.forest.seed=3", "depth.frame_stride=3"})
+    args.insert(args.end(), {"--set", set});
+  for (const std::string& set : sets) args.insert(args.end(), {"--set", set});
+  return test::run_canopy(args, -1, kFlightTimeout_s);
 }
 
 TEST(ClosedLoop, FliesASeededMissionThroughTheForest) {
   test::TempDir dir;
-  const auto r = test::run_canopy(
-      {"run",
-       dir.write("mission.yaml",
-                 mission_graph("type: mission.waypoints\n    params: {waypoints: [15, 4, 1.5, 25, -6, 1.5]}",
-                               "iterations: 1500"))},
-      -1, kFlightTimeout_s);
+  const auto r =
+      canopy("run",
+             dir.write("mission.yaml", mission_graph("type: mission.waypoints\n"
+                                                     "    params: {waypoints: [15, 4, 1.5, 25, -6, 1.5]}")),
+             {"planner.iterations=1500"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("mission completed: 2 of 2 goals reached"));
   EXPECT_THAT(r.err, Not(HasSubstr("contact with")));
@@ -79,22 +60,31 @@ TEST(ClosedLoop, FliesASeededMissionThroughTheForest) {
 // reference move with them.
 TEST(ClosedLoop, FliesThroughALoopClosureWithAnchoring) {
   test::TempDir dir;
-  std::string graph = mission_graph(
-      "type: mission.out_and_back\n    params: {distance_m: 10, legs: 3, spacing_m: 5}", "iterations: 1500");
-  const std::string truth = "type: estimator.truth";
-  graph.replace(graph.find(truth), truth.size(), "type: estimator.drift\n    params: {drift_fraction: 0.03}");
-  graph.replace(graph.find("inputs: {odometry: /estimator/odometry, trajectory: /planner/trajectory}"), 72,
-                "inputs: {reference: /control/reference}");
-  // The planner checks and continues the trajectory as anchoring moved it.
-  const std::string poses = "submap_poses: /map/submap_poses}";
-  graph.replace(graph.find(poses), poses.size(),
-                "submap_poses: /map/submap_poses, anchored: /anchor/trajectory}");
-  graph +=
-      "  anchor:\n    type: anchor.elastic\n"
-      "    inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: "
-      "/estimator/odometry}\n"
-      "    outputs: {reference: /control/reference, anchored: /anchor/trajectory}\n";
-  const auto r = test::run_canopy({"run", dir.write("loop.yaml", graph)}, -1, kFlightTimeout_s);
+  // The planner checks and continues the trajectory as anchoring moved it; the controller
+  // flies the anchored reference.
+  const std::string graph =
+      mission_graph("type: mission.out_and_back\n    params: {distance_m: 10, legs: 3, spacing_m: 5}",
+                    {"estimator", "planner", "controller"}, R"(  estimator:
+    type: estimator.drift
+    params: {drift_fraction: 0.03}
+    inputs: {truth: /sim/truth, frames: /cam/stereo, tf_static: /tf_static}
+    outputs: {odometry: /estimator/odometry, update: /estimator/update}
+  planner:
+    type: planner.ompl
+    params: {iterations: 1500}
+    inputs: {goal: /mission/goal, odometry: /estimator/odometry, update: /estimator/update,
+             submaps: /map/submaps, submap_poses: /map/submap_poses, anchored: /anchor/trajectory}
+    outputs: {trajectory: /planner/trajectory, status: /planner/status}
+  anchor:
+    type: anchor.elastic
+    inputs: {trajectory: /planner/trajectory, update: /estimator/update, odometry: /estimator/odometry}
+    outputs: {reference: /control/reference, anchored: /anchor/trajectory}
+  controller:
+    type: mpc.linear
+    inputs: {reference: /control/reference}
+    outputs: {command: /control/command}
+)");
+  const auto r = canopy("run", dir.write("loop.yaml", graph), {});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("mission completed: 6 of 6 goals reached"));
   EXPECT_THAT(r.err, Not(HasSubstr("contact with")));
@@ -108,11 +98,11 @@ TEST(ClosedLoop, SeededFlightsRepeatExactly) {
   std::string flights[2];
   for (std::string& flight : flights) {
     const std::string log = (dir.path() / "truth.txt").string();
-    std::string graph =
-        mission_graph("type: mission.waypoints\n    params: {waypoints: [15, 4, 1.5]}", "iterations: 800");
-    graph.replace(graph.find("duration_s: 90"), 14, "duration_s: 8");
-    graph += "  log: {type: test.truth_log, params: {path: " + log + "}, inputs: {in: /sim/truth}}\n";
-    const auto r = test::run_canopy({"run", dir.write("flight.yaml", graph)}, -1, kFlightTimeout_s);
+    const std::string graph = mission_graph(
+        "type: mission.waypoints\n    params: {waypoints: [15, 4, 1.5]}", {},
+        "  log: {type: test.truth_log, params: {path: " + log + "}, inputs: {in: /sim/truth}}\n");
+    const auto r =
+        canopy("run", dir.write("flight.yaml", graph), {"planner.iterations=800", "sim.duration_s=8"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     flight = dir.read("truth.txt");
   }
@@ -123,26 +113,25 @@ TEST(ClosedLoop, SeededFlightsRepeatExactly) {
 TEST(ClosedLoop, AMissionThatCannotFinishFailsTheRun) {
   test::TempDir dir;
   // The goal lies inside a trunk-free but never observable place: underground.
-  const auto r = test::run_canopy(
-      {"run",
-       dir.write("mission.yaml", mission_graph("type: mission.waypoints\n    params: {waypoints: [5, 0, -3], "
-                                               "goal_timeout_s: 5, on_timeout: fail}",
-                                               "iterations: 500"))},
-      -1, kFlightTimeout_s);
+  const auto r =
+      canopy("run",
+             dir.write("mission.yaml", mission_graph("type: mission.waypoints\n    params: {waypoints: "
+                                                     "[5, 0, -3], goal_timeout_s: 5, on_timeout: fail}")),
+             {"planner.iterations=500"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, HasSubstr("mission failed: goal 0 timed out"));
 }
 
 TEST(ClosedLoop, BadParametersAreClearErrors) {
   test::TempDir dir;
-  const auto planner = test::run_canopy(
-      {"check", dir.write("a.yaml", mission_graph("type: mission.waypoints", "planner: RRTfast"))});
+  const auto planner = canopy("check", dir.write("a.yaml", mission_graph("type: mission.waypoints")),
+                              {"planner.planner=RRTfast"});
   EXPECT_NE(planner.exit_code, 0);
   EXPECT_THAT(planner.err, HasSubstr("RRTfast"));
   EXPECT_THAT(planner.err, HasSubstr("InformedRRTstar"));
-  const auto waypoints = test::run_canopy(
-      {"check",
-       dir.write("b.yaml", mission_graph("type: mission.waypoints\n    params: {waypoints: [1, 2]}", ""))});
+  const auto waypoints = canopy(
+      "check", dir.write("b.yaml", mission_graph("type: mission.waypoints\n    params: {waypoints: [1, 2]}")),
+      {});
   EXPECT_NE(waypoints.exit_code, 0);
   EXPECT_THAT(waypoints.err, ::testing::ContainsRegex("b.yaml:[0-9]+:[0-9]+: error: parameter 'waypoints' of "
                                                       "instance 'mission' \\(type mission.waypoints\\) must "

@@ -12,15 +12,11 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string flight_graph(const test::TempDir& dir, double duration_s) {
+// The fixture's simulator flown by a pattern of attitudes, its truth and frames logged.
+std::string flight_graph(const test::TempDir& dir) {
   std::ostringstream yaml;
-  yaml << "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
-       << "  sim:\n    type: sim.forest\n    owns_clock: true\n"
-       << "    params: {duration_s: " << duration_s
-       << ", forest.size_m: 40, rig: " CANOPY_SMALL_RIG ", camera.pixel_noise: 2, export_dir: "
-       << (dir.path() / "world").string() << "}\n"
-       << "    inputs: {command: /control/command}\n"
-       << "    outputs: {stereo: /cam/stereo, truth: /sim/truth, status: /sim/status}\n"
+  yaml << test::kLockstepSettings << "include: " << test::graph_fixture("forest_sim.yaml")
+       << "\ncomponents:\n"
        << "  pilot: {type: test.attitude_pattern, outputs: {out: /control/command}}\n"
        << "  truth: {type: test.truth_log, params: {path: " << (dir.path() / "truth.txt").string()
        << "}, inputs: {in: /sim/truth}}\n"
@@ -36,9 +32,11 @@ struct Flight {
 
 Flight fly(double duration_s) {
   test::TempDir dir;
-  const auto graph = dir.write("flight.yaml", flight_graph(dir, duration_s));
+  const auto graph = dir.write("flight.yaml", flight_graph(dir));
   Flight f;
-  f.result = test::run_canopy({"run", graph});
+  f.result = test::run_canopy({"run", graph, "--set", "sim.duration_s=" + std::to_string(duration_s), "--set",
+                               "sim.forest.size_m=40", "--set", "sim.camera.pixel_noise=2", "--set",
+                               "sim.export_dir=" + (dir.path() / "world").string()});
   f.truth = dir.read("truth.txt");
   f.frames = dir.read("frames.txt");
   EXPECT_THAT(dir.read("world/trees.csv"), HasSubstr("x,y,radius,height\n"));
@@ -118,19 +116,16 @@ components:
 // Flying into a trunk is detected, reported, and can end the run.
 TEST(ForestSim, CollisionEndsTheRun) {
   test::TempDir dir;
-  const auto graph = dir.write("crash.yaml", R"(clock: sim
-executor: lockstep
-realtime_factor: 0
-components:
-  sim:
-    type: sim.forest
-    owns_clock: true
-    params: {duration_s: 60, stop_on_collision: true, forest.trees_per_hectare: 1500, forest.min_spacing_m: 1.0,
-             forest.clear_radius_m: 0.5, rig: )" CANOPY_SMALL_RIG R"(}
-    inputs: {command: /control/command}
-  pilot: {type: test.attitude_pattern, params: {pitch_deg: 15}, outputs: {out: /control/command}}
-)");
-  const auto r = test::run_canopy({"run", graph});
+  const auto graph =
+      dir.write("crash.yaml",
+                std::string(test::kLockstepSettings) + "include: " + test::graph_fixture("forest_sim.yaml") +
+                    "\ncomponents:\n"
+                    "  pilot: {type: test.attitude_pattern, params: {pitch_deg: 15}, outputs: {out: "
+                    "/control/command}}\n");
+  const auto r =
+      test::run_canopy({"run", graph, "--set", "sim.duration_s=60", "--set", "sim.stop_on_collision=true",
+                        "--set", "sim.forest.trees_per_hectare=1500", "--set", "sim.forest.min_spacing_m=1.0",
+                        "--set", "sim.forest.clear_radius_m=0.5"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, ::testing::ContainsRegex("ended: sim: contact with (tree [0-9]+|ground)"));
 }
@@ -138,16 +133,9 @@ components:
 // The reference pipeline: the simulator feeding depth.truth and estimator.drift.
 TEST(ForestSim, FeedsReferenceDepthAndEstimator) {
   test::TempDir dir;
-  const auto graph = dir.write("reference.yaml", R"(clock: sim
-executor: lockstep
-realtime_factor: 0
+  const auto graph = dir.write("reference.yaml", std::string(test::kLockstepSettings) + "include: " +
+                                                     test::graph_fixture("forest_sim.yaml") + R"(
 components:
-  sim:
-    type: sim.forest
-    owns_clock: true
-    params: {duration_s: 3, rig: )" CANOPY_SMALL_RIG R"(}
-    inputs: {command: /control/command}
-    outputs: {truth: /sim/truth, depth: /sim/depth}
   pilot: {type: test.attitude_pattern, outputs: {out: /control/command}}
   depth: {type: depth.truth, params: {stddev_per_m2: 0.01, max_depth_m: 6.5}, inputs: {truth: /sim/depth}, outputs: {depth: /depth}}
   images: {type: test.depth_sink, inputs: {in: /depth}}
@@ -155,7 +143,7 @@ components:
   truth: {type: test.truth_log, params: {path: )" + (dir.path() / "estimate.txt").string() +
                                                      R"(}, inputs: {in: /estimator/odometry}}
 )");
-  const auto r = test::run_canopy({"run", graph});
+  const auto r = test::run_canopy({"run", graph, "--set", "sim.duration_s=3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, ::testing::ContainsRegex("/depth +45 "));  // 15 Hz for 3 s
   EXPECT_THAT(r.err, ::testing::ContainsRegex("/estimator/update +45 "));
