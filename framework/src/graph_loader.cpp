@@ -170,11 +170,14 @@ class GraphLoader {
     if (!expect_map(*root, path, "a graph file")) return;
     include_stack_.push_back(canonical);
 
-    static const std::vector<std::string> top_keys = {"graph",           "clock",      "executor",
-                                                      "realtime_factor", "on_error",   "stop_timeout_s",
-                                                      "include",         "components", "dds"};
+    static const std::vector<std::string> top_keys = {
+        "graph",          "clock",   "executor", "realtime_factor", "on_error",
+        "stop_timeout_s", "extends", "include",  "components",      "dds"};
     static const std::vector<std::string> include_keys = {"include", "components"};
     const auto& allowed = top_level ? top_keys : include_keys;
+    // The graph extended comes first, whatever the key order: this file's settings
+    // override its settings, and this file's components join its components.
+    if (top_level && root->IsMap() && (*root)["extends"]) load_extends((*root)["extends"], path, graph);
 
     for_each_entry(
         *root, path, "key", [&](const std::string& key, const YAML::Node& key_node, const YAML::Node& value) {
@@ -211,6 +214,8 @@ class GraphLoader {
                                     {"restart", ErrorPolicy::restart},
                                     {"ignore", ErrorPolicy::ignore}},
                                    &graph.on_error);
+          } else if (key == "extends") {
+            // loaded first, above
           } else if (key == "include") {
             load_includes(value, path, graph);
           } else if (key == "components") {
@@ -308,7 +313,7 @@ class GraphLoader {
     }
     for (const auto& item : items) {
       if (item.IsMap()) {
-        load_include_except(item, path, graph);
+        load_except(item, path, graph, /*top_level=*/false);
         continue;
       }
       if (!item.IsScalar()) {
@@ -321,29 +326,47 @@ class GraphLoader {
     }
   }
 
+  // extends: F or {file: F, except: [a, b]}: the whole top-level graph F (its settings,
+  // includes and components; without instances a and b), which this graph then changes —
+  // an experiment's variant of a launch graph says only what differs.
+  void load_extends(const YAML::Node& value, const std::string& path, GraphSpec& graph) {
+    if (value.IsScalar()) {
+      load_file((fs::path(path).parent_path() / value.Scalar()).string(), graph, /*top_level=*/true,
+                location_of(value, path));
+    } else if (value.IsMap()) {
+      load_except(value, path, graph, /*top_level=*/true);
+    } else {
+      diagnostics_.error(location_of(value, path),
+                         "'extends' must be a graph file or {file: F, except: [instances]}");
+    }
+  }
+
   // {file: F, except: [a, b]}: F's components without the named ones, which the including
-  // graph then defines its own way (e.g. another estimator with other parameters).
-  void load_include_except(const YAML::Node& item, const std::string& path, GraphSpec& graph) {
+  // graph then defines its own way (e.g. another estimator with other parameters). F is a
+  // top-level graph (extends) or components only (include).
+  void load_except(const YAML::Node& item, const std::string& path, GraphSpec& graph, bool top_level) {
+    const std::string what = top_level ? "extends" : "include";
+    const std::string form = what + ": a file name or {file: F, except: [instances]}";
     std::string file;
     std::vector<std::pair<std::string, SourceLocation>> excepted;
-    for_each_entry(
-        item, path, "key", [&](const std::string& key, const YAML::Node& key_node, const YAML::Node& v) {
-          if (key == "file" && v.IsScalar()) {
-            file = v.Scalar();
-          } else if (key == "except" && v.IsSequence()) {
-            for (const auto& name : v) excepted.emplace_back(name.Scalar(), location_of(name, path));
-          } else {
-            diagnostics_.error(location_of(key_node, path), "unknown or malformed include key '" + key + "'",
-                               "an include is a file name or {file: F, except: [instances]}");
-          }
-        });
+    for_each_entry(item, path, "key",
+                   [&](const std::string& key, const YAML::Node& key_node, const YAML::Node& v) {
+                     if (key == "file" && v.IsScalar()) {
+                       file = v.Scalar();
+                     } else if (key == "except" && v.IsSequence()) {
+                       for (const auto& name : v)
+                         excepted.emplace_back(name.Scalar(), location_of(name, path));
+                     } else {
+                       diagnostics_.error(location_of(key_node, path),
+                                          "unknown or malformed " + what + " key '" + key + "'", form);
+                     }
+                   });
     if (file.empty()) {
-      diagnostics_.error(location_of(item, path), "include without 'file'", "{file: F, except: [instances]}");
+      diagnostics_.error(location_of(item, path), what + " without 'file'", form);
       return;
     }
     const std::size_t before = graph.components.size();
-    load_file((fs::path(path).parent_path() / file).string(), graph, /*top_level=*/false,
-              location_of(item, path));
+    load_file((fs::path(path).parent_path() / file).string(), graph, top_level, location_of(item, path));
     for (const auto& [name, where] : excepted) {
       const auto it =
           std::find_if(graph.components.begin() + static_cast<std::ptrdiff_t>(before), graph.components.end(),

@@ -67,13 +67,12 @@ TEST(Cli, CheckReportsEveryError) {
 }
 
 // Every graph a user is pointed to in launch/ passes `canopy check`, run from the
-// repository root as the README does (paths in the graphs are relative to it). Graphs
-// that read the reference data are skipped, by name, when ../shared/data is absent.
+// repository root as the README does (test::run_canopy runs there; paths in the graphs
+// are relative to it). Graphs that read the reference data are skipped, by name, when
+// ../shared/data is absent.
 TEST(Cli, EveryLaunchGraphChecks) {
   const std::filesystem::path root(CANOPY_SOURCE_DIR);
   const bool have_data = std::filesystem::is_directory(root / "../shared/data");
-  const std::filesystem::path previous = std::filesystem::current_path();
-  std::filesystem::current_path(root);
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(root / "launch")) {
     if (entry.path().extension() != ".yaml") continue;
@@ -87,7 +86,6 @@ TEST(Cli, EveryLaunchGraphChecks) {
     EXPECT_THAT(r.out, HasSubstr(relative + ": ok (")) << r.out;
     ++checked;
   }
-  std::filesystem::current_path(previous);
   EXPECT_GE(checked, 10);
 }
 

@@ -131,6 +131,39 @@ TEST(LoadGraph, IncludeExceptLeavesOutNamedInstancesForTheIncluderToDefine) {
               HasSubstr("error: unknown or malformed include key 'only'"));
 }
 
+// A variant of a whole graph: its settings (overridable), includes and components, less
+// the instances the variant defines its own way.
+TEST(LoadGraph, ExtendsAWholeGraphAndChangesWhatItNames) {
+  test::TempDir dir;
+  dir.write("part.yaml", "components:\n  b: {type: y}\n");
+  dir.write(
+      "base.yaml",
+      "graph: base\nclock: system\nstop_timeout_s: 2\ninclude: part.yaml\ncomponents:\n  a: {type: x}\n");
+  const auto graph = load_graph(
+      dir.write("variant.yaml",
+                "stop_timeout_s: 5\ncomponents:\n  b: {type: z}\nextends: {file: base.yaml, except: [b]}\n"));
+  EXPECT_EQ(graph.name, "base");
+  EXPECT_EQ(graph.stop_timeout, std::chrono::seconds(5));
+  ASSERT_EQ(graph.components.size(), 2u);
+  EXPECT_EQ(graph.components[0].name, "a");
+  EXPECT_EQ(graph.components[1].type, "z");
+  EXPECT_EQ(load_graph(dir.write("plain.yaml", "extends: base.yaml\n")).components.size(), 2u);
+  EXPECT_THAT(
+      load_errors(dir, "extends: base.yaml\ncomponents:\n  a: {type: w}\n"),
+      ContainsRegex("graph.yaml:3:3: error: duplicate instance 'a'\n    first defined at .*base.yaml:6:3"));
+  EXPECT_THAT(load_errors(dir, "extends: {file: base.yaml, except: [c]}\n"),
+              HasSubstr("error: except: base.yaml has no instance 'c'"));
+  EXPECT_THAT(load_errors(dir, "extends: {file: base.yaml, only: [a]}\n"),
+              HasSubstr("error: unknown or malformed extends key 'only'"));
+  EXPECT_THAT(load_errors(dir, "extends: [base.yaml]\n"), HasSubstr("error: 'extends' must be a graph file"));
+  dir.write("part2.yaml", "extends: base.yaml\n");
+  EXPECT_THAT(
+      load_errors(dir, "include: part2.yaml\n"),
+      HasSubstr("part2.yaml:1:1: error: 'extends' is a graph setting, not allowed in an included file"));
+  dir.write("loop.yaml", "extends: graph.yaml\n");
+  EXPECT_THAT(load_errors(dir, "extends: loop.yaml\n"), HasSubstr("error: include cycle"));
+}
+
 TEST(LoadGraph, MissingIncludeAndParamsFile) {
   test::TempDir dir;
   const auto errors =

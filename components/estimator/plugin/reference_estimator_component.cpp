@@ -203,7 +203,7 @@ class ReferenceEstimatorComponent : public Component {
   }
 
   void publish_update(const EstimateUpdate& u, const std_msgs::msg::Header& header) {
-    if (u.loop_closure)  // when, for evaluation (tools/flight_diagnosis.py)
+    if (u.loop_closure)  // when, for evaluation (tools/diagnose)
       ctx_->log().info("loop closure: ", u.changed.size(), " states re-estimated, drift now ",
                        estimator_->current_drift_m(), " m");
     canopy_msgs::msg::EstimatorUpdate m;

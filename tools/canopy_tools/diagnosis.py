@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Why one flight failed, and how far the drone was from its reference after each loop closure.
 
-    tools/flight_diagnosis.py RUN_DIR [RUN_DIR...]    prints one JSON object per run
+    tools/diagnose RUN_DIR [RUN_DIR...]    prints one JSON object per run
 
 Reads a `tools/fly` folder: run.log (the simulator's contacts, the estimator's loop
 closures, the planner's warnings, the anchor's deformation count), metrics.json,
@@ -32,9 +31,8 @@ import os
 import re
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # graphs' relative paths start here
-from report import read_tum  # noqa: E402  (rows of t, x, y, z)
+from canopy_tools import ROOT
+from canopy_tools.report import read_tum  # rows of t, x, y, z
 
 AFTER_CORRECTION_S = 10.0
 WINDOW_AFTER_LOOP_S = 5.0
@@ -91,10 +89,10 @@ def body_radius(run_dir):
     try:
         text = open(path).read()
     except OSError as e:
-        sys.exit(f"flight_diagnosis: cannot read the run's rig file '{rig}': {e}")
+        sys.exit(f"tools/diagnose: cannot read the run's rig file '{rig}': {e}")
     body = re.search(r"^body:\s*\n(?:\s+.*\n)*?\s+radius_m:\s*([0-9.eE+-]+)", text, re.MULTILINE)
     if not body:
-        sys.exit(f"flight_diagnosis: the rig file '{path}' has no body.radius_m")
+        sys.exit(f"tools/diagnose: the rig file '{path}' has no body.radius_m")
     return float(body.group(1))
 
 
@@ -170,12 +168,9 @@ def diagnose(run_dir):
             "speed_mean": metrics["speed"]["mean"], "loop_closures": after_loops, "deformations": deformations}
 
 
-def main():
-    if len(sys.argv) < 2:
+def main(argv):
+    if not argv:
         sys.exit(__doc__)
-    for run_dir in sys.argv[1:]:
+    for run_dir in argv:
         print(json.dumps(diagnose(run_dir)))
-
-
-if __name__ == "__main__":
-    main()
+    return 0

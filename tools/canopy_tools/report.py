@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Evaluates one flight's folder (written by `tools/fly`): metrics.json, plots, report.html.
 
-    tools/report.py RUN_DIR [--no-mesh] [--no-plots]
+    tools/report RUN_DIR [--no-mesh] [--no-plots]
 
 Reads what the run left there — flight.json and the TUM trajectories (recorder.flight),
 stats.json (`canopy run --stats-json`), trees.csv and world.ply (sim.forest export_dir),
@@ -18,8 +17,9 @@ import re
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EVAL = os.path.join(ROOT, "build", "bin", "canopy-eval")
+from canopy_tools import BIN
+
+EVAL = os.path.join(BIN, "canopy-eval")
 
 # Per-stage mean times [ms], as the paper's Table III lists them. Every stage a
 # component times (ctx.time_stage("submap pose update")) is reported under its own
@@ -30,7 +30,7 @@ STAGE_TIMER = re.compile(r"stage '(.+)'")
 
 
 def fail(message):
-    sys.exit(f"tools/report.py: {message}")
+    sys.exit(f"tools/report: {message}")
 
 
 def load_json(path):
@@ -154,7 +154,7 @@ def mapped_range(instances):
     limits += [i["params"].get("max_range_m", 0) for i in instances if i["type"].startswith("submapper.")]
     limits = [v for v in limits if v and v > 0]
     if not limits:
-        raise SystemExit("report.py: neither the depth stage nor the submapper gives the map's range")
+        fail("neither the depth stage nor the submapper gives the map's range")
     return min(limits)
 
 
@@ -170,7 +170,7 @@ def line_plot(plt, path, xs, ys, xlabel, ylabel, title, color):
     plt.close(fig)
 
 
-def plots(run):
+def draw_plots(run):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -267,22 +267,26 @@ map.ply, run.log.</p>
 """)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def evaluate(run, mesh=True, plots=True):
+    """Writes run/metrics.json (the map's accuracy too when `mesh`), and the plots and
+    report.html when `plots`; returns the metrics."""
+    if not os.path.isdir(run):
+        fail(f"{run} is not a folder")
+    metrics = metrics_of(run, mesh)
+    with open(os.path.join(run, "metrics.json"), "w") as f:
+        json.dump(metrics, f, indent=2)
+        f.write("\n")
+    if plots:
+        draw_plots(run)
+        report_html(run, metrics)
+    return metrics
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="tools/report", description=__doc__.split("\n")[0])
     parser.add_argument("run", help="the run's folder")
     parser.add_argument("--no-mesh", action="store_true", help="skip the map accuracy and completeness")
     parser.add_argument("--no-plots", action="store_true", help="skip the plots and report.html")
-    args = parser.parse_args()
-    if not os.path.isdir(args.run):
-        fail(f"{args.run} is not a folder")
-    metrics = metrics_of(args.run, not args.no_mesh)
-    with open(os.path.join(args.run, "metrics.json"), "w") as f:
-        json.dump(metrics, f, indent=2)
-        f.write("\n")
-    if not args.no_plots:
-        plots(args.run)
-        report_html(args.run, metrics)
-
-
-if __name__ == "__main__":
-    main()
+    args = parser.parse_args(argv)
+    evaluate(args.run, mesh=not args.no_mesh, plots=not args.no_plots)
+    return 0

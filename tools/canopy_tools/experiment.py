@@ -1,0 +1,338 @@
+"""Runs one of the paper's experiments in simulation and writes its table beside the paper's.
+
+    tools/experiment anchoring [--seeds N] [--first-seed N] [--distance M] [--drift F] [--yaw-drift DEG]
+                               [--depth truth|sgbm] [--strategies anchor.none,anchor.rigid,anchor.elastic]
+                                                     (Table I; every failure classified, tools/diagnose)
+    tools/experiment mapping   [--seeds N]                   (Table II)
+    tools/experiment timing    [--seeds N]                   (Table III)
+    common: [--out DIR] [--jobs J] [--first-seed N] [--set INSTANCE.PARAM=VALUE]...
+
+Each run flies (canopy_tools.fly) a variant of a launch/forest_*.yaml graph: a graph
+file in the run's folder that `extends` the launch graph, leaving out the instances it
+swaps and defining them anew (the launch graph's own definition with its type changed,
+or a ground-truth stage), with the run's seeds (forest, sensor noise, drift, planner)
+set by --set. Results: DIR (default results/experiment-NAME-<time>/) with one folder per
+run, table.md and table.json. Defaults finish in tens of minutes on 2 cores; the paper's
+scale is `anchoring --seeds 20 --distance 80` and `mapping --seeds 5` (hours).
+"""
+import argparse
+import concurrent.futures
+import datetime
+import json
+import math
+import os
+import subprocess
+import sys
+
+import yaml
+
+from canopy_tools import BIN, ROOT, diagnosis
+from canopy_tools.fly import fly as fly_graph
+
+EXTRA_SETS = []  # --set: applied to every run
+LAUNCH = os.path.join(ROOT, "launch")
+
+PAPER_TABLE_I = {"anchor.none": 40, "anchor.rigid": 75, "anchor.elastic": 95}
+PAPER_TABLE_II = {  # mission → configuration → (RMSE m, completeness 20 cm %, 50 cm %, ATE m)
+    "lawnmower": {"gt": (0.058, 34.60, 51.97, None), "vio": (0.284, 24.23, 44.28, 1.33),
+                  "slam": (0.178, 25.55, 46.59, 0.74)},
+    "lawnmower_modified": {"gt": (0.058, 36.71, 54.65, None), "vio": (0.334, 24.90, 46.38, 1.26),
+                           "slam": (0.118, 30.91, 50.13, 0.51)},
+}
+PAPER_TABLE_III = [  # stage, our metrics.json key, paper's mean ms (Jetson Orin NX, learned depth, OKVIS2)
+    ("Depth inference", "depth", 217),
+    ("Depth integration", "integration", 56),
+    ("Trajectory anchoring", "anchoring", 0.19),
+    ("Submap pose updates", "submap_pose_update", 0.002),
+    ("Keypoint detection", "keypoint_detection", 13),
+    ("Landmark matching", "matching", 39),
+    ("Graph optimization", "optimisation", 52),
+    ("Planning (not in the paper's table)", "planning", None),
+    ("Free-space grid per submap (ours)", "free_space_grid", None),
+    ("Trajectory update on estimator updates (ours)", "trajectory_update", None),
+    ("MPC (ours)", "control", None),
+]
+
+# The simulator's rendered depth instead of stereo, at depth.sgbm's 5 Hz.
+DEPTH_TRUTH = {"type": "depth.truth", "process": "autonomy", "params": {"max_depth_m": 6.5, "frame_stride": 3},
+               "inputs": {"truth": "/sim/depth"}, "outputs": {"depth": "/depth"}}
+
+# estimator.vislam in the loop as launch/forest_vio_mission.yaml flies it: VIO from the
+# simulator's stereo pair and IMU (which the mission graph's simulator must then publish).
+VIO_GRAPH = os.path.join(LAUNCH, "forest_vio_mission.yaml")
+
+
+def included_files(path, graph):
+    """The files a graph file includes or extends, as paths."""
+    refs = []
+    for key in ("extends", "include"):
+        value = graph.get(key)
+        for item in value if isinstance(value, list) else [value] if value else []:
+            refs.append(item["file"] if isinstance(item, dict) else item)
+    return [os.path.join(os.path.dirname(path), ref) for ref in refs]
+
+
+def instance(path, name):
+    """The definition of instance `name` in the graph file `path` or a file it includes."""
+    with open(path) as f:
+        graph = yaml.safe_load(f)
+    if name in (graph.get("components") or {}):
+        return graph["components"][name]
+    for included in included_files(path, graph):
+        found = instance(included, name)
+        if found is not None:
+            return found
+    return None
+
+
+def variant(run_dir, graph, anchor=None, estimator=None, truth_depth=False):
+    """run_dir/<graph>.yaml: launch/<graph>.yaml with the named stages swapped."""
+    base = os.path.join(LAUNCH, graph + ".yaml")
+
+    def own(name, graph_file=base):
+        body = instance(graph_file, name)
+        if body is None:
+            sys.exit(f"tools/experiment: no instance '{name}' in {graph_file} or its includes")
+        return body
+
+    swapped = {}
+    if anchor:
+        swapped["anchor"] = dict(own("anchor"), type=anchor)
+    if estimator == "estimator.vislam":
+        sim = own("sim")
+        swapped["sim"] = dict(sim, outputs=dict(sim["outputs"], imu="/imu"))
+        swapped["estimator"] = own("estimator", VIO_GRAPH)
+    elif estimator:
+        body = dict(own("estimator"), type=estimator)
+        if estimator == "estimator.truth":
+            body.pop("params", None)  # the drift stand-in's parameters
+        swapped["estimator"] = body
+    if truth_depth:
+        swapped["depth"] = DEPTH_TRUTH
+    swaps = ", ".join(f"{name} {body['type']}" for name, body in swapped.items())
+    text = (f"# tools/experiment: {graph}.yaml with {swaps}\n"
+            + yaml.safe_dump({"extends": {"file": base, "except": list(swapped)}}, default_flow_style=None,
+                             sort_keys=False)
+            + yaml.safe_dump({"components": swapped}, default_flow_style=None, sort_keys=False))
+    path = os.path.join(run_dir, graph + ".yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def estimator_seeded(estimator):
+    return estimator == "estimator.drift"
+
+
+def fly(run_dir, graph_path, seed, sets=(), mesh=True, seed_estimator=True):
+    """One run of the experiment, its output in run_dir/fly.log; its metrics or None."""
+    seeds = [f"sim.forest.seed={seed}", f"sim.seed={seed}", f"planner.seed={seed}"]
+    if seed_estimator:
+        seeds.append(f"estimator.seed={seed}")
+    with open(os.path.join(run_dir, "fly.log"), "w") as log:
+        try:
+            fly_graph(graph_path, run_dir, mesh=mesh, plots=False, sets=seeds + list(sets) + EXTRA_SETS, echo=log)
+        except (SystemExit, OSError, ValueError, KeyError) as e:  # a failed evaluation fails this run only
+            log.write(f"tools/experiment: the run's evaluation failed: {e}\n")
+    try:
+        with open(os.path.join(run_dir, "metrics.json")) as f:
+            return json.load(f)
+    except (FileNotFoundError, json.JSONDecodeError):
+        return None
+
+
+def run_all(jobs, tasks):
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+        return list(pool.map(lambda t: (t[0], t[1]()), tasks))
+
+
+def clear_origin_y(seed, args, out):
+    """The out-and-back's lateral offset (≤ 5 m) that keeps every goal 1 m clear of the
+    trunks of this seed's forest, so a mission fails by flying, not by an unreachable goal."""
+    world = os.path.join(out, f"world-seed{seed}")
+    subprocess.run([os.path.join(BIN, "canopy-world"), "--out", world, "--seed", str(seed),
+                    "--size", str(args.forest_size), "--trees-per-hectare", "378"],
+                   check=True, capture_output=True)
+    with open(os.path.join(world, "trees.csv")) as f:
+        trees = [tuple(float(v) for v in line.split(",")[:3]) for line in list(f)[1:]]
+    xs = [k * 20.0 for k in range(int(args.distance // 20) + 1)] + [args.distance]
+    for step in range(0, 41):
+        y = (step + 1) // 2 * 0.25 * (1 if step % 2 else -1)
+        if all(math.hypot(tx - x, ty - y) >= r + 1.0 for x in xs for tx, ty, r in trees):
+            return y
+    sys.exit(f"tools/experiment: no clear out-and-back line within 5 m for seed {seed}")
+
+
+def anchoring(args, out):
+    tasks = []
+    seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    origins = {seed: clear_origin_y(seed, args, out) for seed in seeds}
+    strategies = [s for s in PAPER_TABLE_I if s in args.strategies]
+    for strategy in strategies:
+        for seed in seeds:
+            run_dir = os.path.join(out, f"{strategy}-seed{seed}")
+            os.makedirs(run_dir, exist_ok=True)
+            graph = variant(run_dir, "forest_out_and_back", anchor=strategy, truth_depth=args.depth == "truth")
+            sets = [f"mission.distance_m={args.distance}", f"mission.origin.y={origins[seed]}", f"estimator.drift_fraction={args.drift}",
+                    f"estimator.yaw_drift_deg_per_m={args.yaw_drift}", f"sim.forest.size_m={args.forest_size}"]
+            tasks.append(((strategy, seed), lambda r=run_dir, g=graph, s=seed, x=sets: fly(r, g, s, x, mesh=False)))
+    results = run_all(args.jobs, tasks)
+    rows, table = [], {}
+    for strategy in strategies:
+        paper = PAPER_TABLE_I[strategy]
+        runs = []
+        for (s, seed), m in results:
+            if s != strategy:
+                continue
+            run_dir = os.path.join(out, f"{strategy}-seed{seed}")
+            if m is None:
+                runs.append({"seed": seed, "completed": False, "collisions": 0, "cause": "run_failed",
+                             "detail": f"no metrics.json: see {run_dir}/fly.log"})
+                continue
+            d = diagnosis.diagnose(run_dir)
+            d["seed"] = seed
+            runs.append(d)
+        done = [r for r in runs if r["completed"]]
+        collisions = sum(r["collisions"] for r in runs)
+        errors = [lc for r in runs for lc in r.get("loop_closures", [])]
+        causes = {}
+        for r in runs:
+            if not r["completed"]:
+                causes[r["cause"]] = causes.get(r["cause"], 0) + 1
+        pct = 100.0 * len(done) / len(runs)
+        mean_err = sum(e["mean_m"] for e in errors) / len(errors) if errors else None
+        max_err = max((e["max_m"] for e in errors), default=None)
+        deformations = sum(r.get("deformations") or 0 for r in runs)
+        speed_max = max((r.get("speed_max", 0) for r in runs), default=0)
+        table[strategy] = {"completed_pct": pct, "runs": len(runs), "completed": len(done),
+                           "with_collision": sum(1 for r in runs if r["collisions"] > 0), "collisions": collisions,
+                           "failure_causes": causes, "deformations": deformations,
+                           "error_after_loop_closure_mean_m": mean_err, "error_after_loop_closure_max_m": max_err,
+                           "loop_closures": len(errors), "speed_max": speed_max,
+                           "paper_completed_pct": paper, "per_run": runs}
+        fmt = lambda v: "–" if v is None else f"{v:.2f}"
+        cause_text = ", ".join(f"{k} {v}" for k, v in sorted(causes.items())) or "–"
+        rows.append(f"| {strategy} | {pct:.0f} ({len(done)}/{len(runs)}) | {collisions} | {cause_text} | "
+                    f"{fmt(mean_err)} / {fmt(max_err)} | {deformations} | {speed_max:.2f} | {paper} |")
+    md = ["| strategy | completed missions % (ours) | collisions | failure causes | error to the reference "
+          "after loop closures, mean / max m | deformations | peak speed m/s | paper Table I % |",
+          "|---|---|---|---|---|---|---|---|"] + rows
+    settings = (f"out-and-back {args.distance} m × 3 legs in a {args.forest_size} m forest of 378 trees/ha, "
+                f"estimator.drift {args.drift * 100:.1f} % of distance + {args.yaw_drift} deg/m yaw, loop closures "
+                f"on return, depth.{args.depth}, seeds {seeds[0]}–{seeds[-1]}, each seed's line offset sideways to "
+                f"keep goals clear of trunks; errors over the {diagnosis.WINDOW_AFTER_LOOP_S:.0f} s after each "
+                f"loop closure" + (f"; every run with {' '.join(EXTRA_SETS)}" if EXTRA_SETS else ""))
+    return table, md, settings
+
+
+def mapping(args, out):
+    configs = {"gt": dict(estimator="estimator.truth", truth_depth=True),
+               "drift": dict(estimator="estimator.drift", truth_depth=False),
+               "vio": dict(estimator="estimator.vislam", truth_depth=False)}
+    tasks = []
+    for mission, graph in (("lawnmower", "forest_mission"), ("lawnmower_modified", "forest_lawnmower_modified")):
+        for name, config in configs.items():
+            for seed in range(args.first_seed, args.first_seed + args.seeds):
+                run_dir = os.path.join(out, f"{mission}-{name}-seed{seed}")
+                os.makedirs(run_dir, exist_ok=True)
+                g = variant(run_dir, graph, **config)
+                tasks.append(((mission, name, seed), lambda r=run_dir, g=g, s=seed, c=config: fly(
+                    r, g, s, seed_estimator=estimator_seeded(c["estimator"]))))
+    results = run_all(args.jobs, tasks)
+    md = ["| mission | poses + depth | map RMSE m | compl. 20 cm % | compl. 50 cm % | ATE m | paper (RMSE, 20 cm, 50 cm, ATE) |",
+          "|---|---|---|---|---|---|---|"]
+    table = {}
+    for (mission, name, seed), m in results:
+        paper = PAPER_TABLE_II[mission]["gt" if name == "gt" else "vio"]
+        key = f"{mission}/{name}/seed{seed}"
+        if not m or "rmse_m" not in m["map"]:
+            table[key] = {"error": "run or evaluation failed"}
+            md.append(f"| {mission} | {name} | – | – | – | – | {paper} |")
+            continue
+        entry = {"map_rmse_m": m["map"]["rmse_m"], "completeness_0.2": m["map"]["completeness_0.2"],
+                 "completeness_0.5": m["map"]["completeness_0.5"], "ate_m": m["ate"]["rmse_m"],
+                 "completed": m["mission"]["completed"], "collisions": m["mission"]["collisions"],
+                 "paper": paper}
+        table[key] = entry
+        label = {"gt": "ground-truth poses + ground-truth depth", "drift": "estimator.drift + depth.sgbm",
+                 "vio": "estimator.vislam (VIO) + depth.sgbm"}[name]
+        paper_label = "GT" if name == "gt" else "VIO"
+        md.append(f"| {mission} (seed {seed}) | {label} | {entry['map_rmse_m']:.3f} | "
+                  f"{100 * entry['completeness_0.2']:.1f} | {100 * entry['completeness_0.5']:.1f} | "
+                  f"{entry['ate_m']:.3f} | {paper_label}: {paper[0]}, {paper[1]}, {paper[2]}, {paper[3] or '–'} |")
+    for mission, rows in PAPER_TABLE_II.items():
+        slam = rows["slam"]
+        md.append(f"| {mission} | SLAM | – | – | – | – | SLAM: {slam[0]}, {slam[1]}, {slam[2]}, {slam[3]} |")
+    settings = ("0.1 m voxels, 30 m × 20 m lawnmower (3 lanes), 378 trees/ha; SLAM rows wait for estimator.vislam's "
+                "loop closure")
+    return table, md, settings
+
+
+def timing(args, out):
+    tasks = []
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        run_dir = os.path.join(out, f"forest_mission-seed{seed}")
+        os.makedirs(run_dir, exist_ok=True)
+        g = variant(run_dir, "forest_mission", estimator="estimator.vislam")
+        tasks.append((seed, lambda r=run_dir, g=g, s=seed: fly(r, g, s, mesh=False, seed_estimator=False)))
+    results = [m for _, m in run_all(args.jobs, tasks) if m]
+    md = ["| stage | ours, mean ms | paper Table III, mean ms |", "|---|---|---|"]
+    table = {}
+    for stage, key, paper in PAPER_TABLE_III:
+        values = [m["timing_ms"][key] for m in results if key and key in m["timing_ms"]]
+        ours = sum(values) / len(values) if values else None
+        table[stage] = {"ours_ms": ours, "paper_ms": paper}
+        md.append(f"| {stage} | {f'{ours:.3f}' if ours is not None else '–'} | "
+                  f"{paper if paper is not None else '–'} |")
+    settings = ("launch/forest_mission.yaml with estimator.vislam in the loop, on this machine's CPU (depth.sgbm + "
+                "WLS at 320×240 instead of a learned network on a GPU), lockstep, means over every call")
+    return table, md, settings
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="tools/experiment", description=__doc__.split("\n")[0])
+    parser.add_argument("name", choices=["anchoring", "mapping", "timing"])
+    parser.add_argument("--seeds", type=int, default=None, help="runs per configuration")
+    parser.add_argument("--first-seed", type=int, default=1, help="the seeds are N … N+seeds−1 (held-out seeds: any other N)")
+    parser.add_argument("--distance", type=float, default=40, help="anchoring: out-and-back distance [m]")
+    parser.add_argument("--drift", type=float, default=0.01, help="anchoring: position drift per metre")
+    parser.add_argument("--yaw-drift", type=float, default=0.005,
+                        help="anchoring: heading drift [deg/m], which bends the estimated track too")
+    parser.add_argument("--forest-size", type=float, default=200,
+                        help="anchoring: side of the forest [m] (the legs must stay inside it)")
+    parser.add_argument("--strategies", type=lambda text: text.split(","), default=list(PAPER_TABLE_I),
+                        help="anchoring: comma-separated subset of " + ",".join(PAPER_TABLE_I))
+    parser.add_argument("--depth", choices=["truth", "sgbm"], default="truth",
+                        help="anchoring: depth.truth isolates trajectory adaptation from depth errors")
+    parser.add_argument("--jobs", type=int, default=1, help="runs at a time")
+    parser.add_argument("--set", action="append", default=[], metavar="INSTANCE.PARAM=VALUE",
+                        help="a parameter for every run (a variant to measure), repeatable")
+    parser.add_argument("--bench", action="store_true",
+                        help="anchoring: also print one JSON line per strategy (tools/bench anchoring_missions)")
+    parser.add_argument("--out", help="results folder")
+    args = parser.parse_args(argv)
+    EXTRA_SETS.extend(args.set)
+    unknown = [s for s in args.strategies if s not in PAPER_TABLE_I]
+    if unknown:
+        sys.exit(f"tools/experiment: unknown strategy {', '.join(unknown)}; valid: {', '.join(PAPER_TABLE_I)}")
+    if args.seeds is None:
+        args.seeds = {"anchoring": 3, "mapping": 1, "timing": 1}[args.name]
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    out = os.path.abspath(args.out or os.path.join(ROOT, "results", f"experiment-{args.name}-{stamp}"))
+    os.makedirs(out, exist_ok=True)
+    table, md, settings = {"anchoring": anchoring, "mapping": mapping, "timing": timing}[args.name](args, out)
+    with open(os.path.join(out, "table.json"), "w") as f:
+        json.dump({"experiment": args.name, "settings": settings, "rows": table}, f, indent=2)
+        f.write("\n")
+    text = f"# Experiment: {args.name}\n\n{settings}\n\n" + "\n".join(md) + "\n"
+    with open(os.path.join(out, "table.md"), "w") as f:
+        f.write(text)
+    print(text + f"\ntools/experiment: {out}")
+    if args.bench and args.name == "anchoring":  # the lines tools/bench collects
+        for strategy, row in table.items():
+            print(json.dumps({"bench": "anchoring_missions", "strategy": strategy, "depth": args.depth,
+                              "seeds": args.seeds, "first_seed": args.first_seed, "distance_m": args.distance,
+                              "runs": row["runs"], "completed": row["completed"], "collisions": row["collisions"],
+                              "speed_max": row["speed_max"], "failure_causes": row["failure_causes"],
+                              "error_after_loop_closure_max_m": row["error_after_loop_closure_max_m"]}))
+    return 0
