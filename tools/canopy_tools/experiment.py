@@ -271,21 +271,30 @@ def mapping(args, out):
 def timing(args, out):
     tasks = []
     for seed in range(args.first_seed, args.first_seed + args.seeds):
-        run_dir = os.path.join(out, f"forest_mission-seed{seed}")
+        run_dir = os.path.join(out, f"forest_vio_mission-seed{seed}")
         os.makedirs(run_dir, exist_ok=True)
-        g = variant(run_dir, "forest_mission", estimator="estimator.vislam")
-        tasks.append((seed, lambda r=run_dir, g=g, s=seed: fly(r, g, s, mesh=False, seed_estimator=False)))
+        tasks.append((seed, lambda r=run_dir, s=seed: fly(r, VIO_GRAPH, s, mesh=False, seed_estimator=False)))
     results = [m for _, m in run_all(args.jobs, tasks) if m]
+    if not results:
+        sys.exit(f"tools/experiment: no run of {VIO_GRAPH} was evaluated; see the fly.log files in {out}")
+    # The stages are named by the components that time them (timing_ms.<stage>): a row
+    # whose stage no run timed is a renamed or lost stage, said so rather than left blank.
+    timed = sorted({key for m in results for key in m["timing_ms"]})
+    missing = [key for _, key, _ in PAPER_TABLE_III if key not in timed]
+    if missing:
+        print(f"tools/experiment: no run timed the stage(s) {', '.join(missing)}; the runs timed: "
+              f"{', '.join(timed)}", file=sys.stderr)
     md = ["| stage | ours, mean ms | paper Table III, mean ms |", "|---|---|---|"]
     table = {}
     for stage, key, paper in PAPER_TABLE_III:
-        values = [m["timing_ms"][key] for m in results if key and key in m["timing_ms"]]
+        values = [m["timing_ms"][key] for m in results if key in m["timing_ms"]]
         ours = sum(values) / len(values) if values else None
-        table[stage] = {"ours_ms": ours, "paper_ms": paper}
-        md.append(f"| {stage} | {f'{ours:.3f}' if ours is not None else '–'} | "
+        table[stage] = {"stage": key, "ours_ms": ours, "paper_ms": paper}
+        md.append(f"| {stage} (`{key}`) | {f'{ours:.3f}' if ours is not None else 'not timed'} | "
                   f"{paper if paper is not None else '–'} |")
-    settings = ("launch/forest_mission.yaml with estimator.vislam in the loop, on this machine's CPU (depth.sgbm + "
-                "WLS at 320×240 instead of a learned network on a GPU), lockstep, means over every call")
+    settings = ("launch/forest_vio_mission.yaml (the default mission with estimator.vislam in the loop), on this "
+                "machine's CPU (depth.sgbm + WLS at 320×240 instead of a learned network on a GPU), lockstep, means "
+                "over every call")
     return table, md, settings
 
 
