@@ -47,6 +47,7 @@ add_subdirectory(idl)
 add_subdirectory(framework)
 add_subdirectory(components)
 add_subdirectory(tools/eval)
+add_subdirectory(tools/vocab)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -116,6 +116,7 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/cost_functions_test.cpp
   estimator/sliding_window_test.cpp
   estimator/stereo_frontend_test.cpp
+  estimator/vocabulary_test.cpp
   LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
 
@@ -128,6 +129,11 @@ canopy_add_test(estimator_vio_integration_tests integration SOURCES
   estimator/euroc_vio_test.cpp
   LINK canopy_vio_sequences canopy_dataset_core)
 canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp LINK canopy_vio_sequences)
+canopy_add_test(estimator_vocabulary_tests integration SOURCES estimator/vocabulary_training_test.cpp
+  LINK canopy_vocab_views)
+add_dependencies(estimator_vocabulary_tests canopy-vocab canopy_default_vocabulary)
+target_compile_definitions(estimator_vocabulary_tests PRIVATE CANOPY_VOCAB="$<TARGET_FILE:canopy-vocab>"
+                           CANOPY_DEFAULT_VOCABULARY="${CANOPY_DEFAULT_VOCABULARY}")
 
 add_executable(vio_bench bench/vio_bench.cpp)
 target_link_libraries(vio_bench PRIVATE canopy_vio_sequences canopy_dataset_core)

@@ -174,13 +174,7 @@ class ForestSimComponent final : public Component {
 
   void apply_rig(const rig::Rig& rig) {
     SimulatorOptions& o = options_;
-    o.camera.camera.width = rig.stereo.width;
-    o.camera.camera.height = rig.stereo.height;
-    o.camera.camera.fx = o.camera.camera.fy = rig.stereo.focal_px;
-    o.camera.camera.cx = (rig.stereo.width - 1) / 2.0;
-    o.camera.camera.cy = (rig.stereo.height - 1) / 2.0;
-    o.camera.baseline_m = rig.stereo.baseline_m;
-    o.camera.T_SC1 = rig.stereo.T_SC1;
+    o.camera = StereoRig::from(rig.stereo);
     o.camera_rate_hz = rig.stereo.rate_hz;
     o.imu_rate_hz = rig.imu.rate_hz;
     o.imu.gyro_noise_density = rig.imu.gyro_noise_density;

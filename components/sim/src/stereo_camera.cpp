@@ -18,6 +18,18 @@ bool PinholeCamera::IsValid(std::string* error) const {
 
 Eigen::Isometry3d StereoRig::T_SC2() const { return T_SC1 * Eigen::Translation3d(baseline_m, 0, 0); }
 
+StereoRig StereoRig::from(const rig::StereoCameraRig& stereo) {
+  StereoRig r;
+  r.camera.width = stereo.width;
+  r.camera.height = stereo.height;
+  r.camera.fx = r.camera.fy = stereo.focal_px;
+  r.camera.cx = (stereo.width - 1) / 2.0;
+  r.camera.cy = (stereo.height - 1) / 2.0;
+  r.baseline_m = stereo.baseline_m;
+  r.T_SC1 = stereo.T_SC1;
+  return r;
+}
+
 void render_view(const World& world, const PinholeCamera& camera, const Eigen::Isometry3d& T_WC,
                  const RenderOptions& options, std::uint8_t* image, float* depth, std::uint64_t noise_seed) {
   const Eigen::Matrix3d R = T_WC.rotation();

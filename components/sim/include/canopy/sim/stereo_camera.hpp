@@ -29,6 +29,8 @@ struct StereoRig {
   // forward from S's origin; a vehicle's mount comes from its rig file.
   Eigen::Isometry3d T_SC1 = rig::camera_mount(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   Eigen::Isometry3d T_SC2() const;
+  // A rig file's stereo camera: fx = fy, the principal point at the image centre.
+  static StereoRig from(const rig::StereoCameraRig& stereo);
 };
 
 struct RenderOptions {
