@@ -117,6 +117,7 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/sliding_window_test.cpp
   estimator/stereo_frontend_test.cpp
   estimator/vocabulary_test.cpp
+  estimator/keyframe_database_test.cpp
   LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
 
@@ -130,7 +131,8 @@ canopy_add_test(estimator_vio_integration_tests integration SOURCES
   LINK canopy_vio_sequences canopy_dataset_core)
 canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp LINK canopy_vio_sequences)
 canopy_add_test(estimator_vocabulary_tests integration SOURCES estimator/vocabulary_training_test.cpp
-  LINK canopy_vocab_views)
+  estimator/place_recognition_test.cpp
+  LINK canopy_vocab_views canopy_vio_sequences)
 add_dependencies(estimator_vocabulary_tests canopy-vocab canopy_default_vocabulary)
 target_compile_definitions(estimator_vocabulary_tests PRIVATE CANOPY_VOCAB="$<TARGET_FILE:canopy-vocab>"
                            CANOPY_DEFAULT_VOCABULARY="${CANOPY_DEFAULT_VOCABULARY}")
