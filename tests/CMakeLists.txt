@@ -118,6 +118,7 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/stereo_frontend_test.cpp
   estimator/vocabulary_test.cpp
   estimator/keyframe_database_test.cpp
+  estimator/loop_verification_test.cpp
   LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
 
@@ -128,6 +129,7 @@ target_link_libraries(canopy_vio_sequences PUBLIC canopy_estimator_vio_core cano
 canopy_add_test(estimator_vio_integration_tests integration SOURCES
   estimator/visual_inertial_odometry_test.cpp
   estimator/euroc_vio_test.cpp
+  estimator/loop_verification_euroc_test.cpp
   LINK canopy_vio_sequences canopy_dataset_core)
 canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp LINK canopy_vio_sequences)
 canopy_add_test(estimator_vocabulary_tests integration SOURCES estimator/vocabulary_training_test.cpp
