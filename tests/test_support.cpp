@@ -49,6 +49,10 @@ std::string read_file(const std::string& path) {
 
 std::string forest_rig_file() { return CANOPY_FOREST_RIG; }
 
+std::filesystem::path euroc_slice() {
+  return std::filesystem::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
+}
+
 std::string graph_fixture(const std::string& name) { return CANOPY_SOURCE_DIR "/tests/graphs/" + name; }
 
 std::string write_rig(const TempDir& dir, const CameraChange& camera, const std::string& name) {

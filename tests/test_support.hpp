@@ -72,6 +72,10 @@ int isolate_dds_domain();
 
 std::string read_file(const std::string& path);
 
+// The EuRoC V1_01 slice of the reference data (../shared/data/euroc_v1_01_micro: mav0/ and
+// its ground truths); tests that use it skip when it is absent.
+std::filesystem::path euroc_slice();
+
 // The simulated vehicle's rig file, configs/rigs/forest_stereo.yaml (CANOPY_FOREST_RIG).
 std::string forest_rig_file();
 // A copy of it in `dir` with another camera (the IMU and body unchanged; give every

@@ -14,7 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const fs::path kSlice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
+const fs::path kSlice = test::euroc_slice();
 
 TEST(EurocGraph, EstimatesTheSliceToAFewMillimetres) {
   if (!fs::exists(kSlice / "mav0"))

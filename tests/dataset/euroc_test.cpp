@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const fs::path kSlice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
+const fs::path kSlice = test::euroc_slice();
 
 #define SKIP_WITHOUT_SLICE()                                                       \
   if (!fs::exists(kSlice / "mav0")) {                                              \

@@ -7,19 +7,14 @@
 
 #include "canopy/dataset/euroc.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
+#include "test_support.hpp"
 #include "vio_evaluation.hpp"
 
 namespace canopy::estimator::vio {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kSlice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
-
-const dataset::EurocGroundTruth& nearest(const std::vector<dataset::EurocGroundTruth>& gt, std::int64_t t) {
-  return *std::min_element(gt.begin(), gt.end(), [&](const auto& a, const auto& b) {
-    return std::abs(a.stamp_ns - t) < std::abs(b.stamp_ns - t);
-  });
-}
+const fs::path kSlice = ::canopy::test::euroc_slice();
 
 TEST(EurocVio, InitialisesTracksAndHoldsStillOnTheSlice) {
   if (!fs::exists(kSlice / "mav0"))
@@ -32,7 +27,7 @@ TEST(EurocVio, InitialisesTracksAndHoldsStillOnTheSlice) {
 
   // Gravity in S: the estimate's and the ground truth's, at the first frame.
   const auto& first = run.updates.front().latest;
-  const auto& gt_first = nearest(run.sequence.ground_truth, run.stamps.front());
+  const auto& gt_first = test::nearest_ground_truth(run.sequence.ground_truth, run.stamps.front());
   const Eigen::Vector3d up_est = first.T_WS.linear().transpose() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d up_gt =
       gt_first.orientation.toRotationMatrix().transpose() * Eigen::Vector3d::UnitZ();
@@ -42,7 +37,7 @@ TEST(EurocVio, InitialisesTracksAndHoldsStillOnTheSlice) {
 
   // Gyroscope bias: static initialisation and after the slice, against vicon2gt's.
   const auto& last = run.updates.back().latest;
-  const auto& gt_last = nearest(run.sequence.ground_truth, run.stamps.back());
+  const auto& gt_last = test::nearest_ground_truth(run.sequence.ground_truth, run.stamps.back());
   RecordProperty("gyro_bias_error_first", std::to_string((first.gyro_bias - gt_first.gyro_bias).norm()));
   RecordProperty("gyro_bias_error_last", std::to_string((last.gyro_bias - gt_last.gyro_bias).norm()));
   EXPECT_LT((first.gyro_bias - gt_first.gyro_bias).cwiseAbs().maxCoeff(), 0.003);

@@ -8,18 +8,14 @@
 #include "canopy/dataset/euroc.hpp"
 #include "canopy/estimator/slam/loop_verification.hpp"
 #include "canopy/rig/euroc_calibration.hpp"
+#include "test_support.hpp"
+#include "vio_evaluation.hpp"
 
 namespace canopy::estimator::slam {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kSlice = fs::path(CANOPY_SOURCE_DIR) / "../shared/data/euroc_v1_01_micro";
-
-const dataset::EurocGroundTruth& nearest(const std::vector<dataset::EurocGroundTruth>& gt, std::int64_t t) {
-  return *std::min_element(gt.begin(), gt.end(), [&](const auto& a, const auto& b) {
-    return std::abs(a.stamp_ns - t) < std::abs(b.stamp_ns - t);
-  });
-}
+const fs::path kSlice = test::euroc_slice();
 
 TEST(EurocLoopVerification, RecoversTheRelativePoseOfTheSlicesEnds) {
   if (!fs::exists(kSlice / "mav0"))
@@ -49,7 +45,7 @@ TEST(EurocLoopVerification, RecoversTheRelativePoseOfTheSlicesEnds) {
                             << " inliers";
 
   auto T_WC = [&](std::int64_t stamp) {
-    const auto& g = nearest(sequence.ground_truth, stamp);
+    const auto& g = vio::test::nearest_ground_truth(sequence.ground_truth, stamp);
     Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
     T_WB.linear() = g.orientation.toRotationMatrix();
     T_WB.translation() = g.position;

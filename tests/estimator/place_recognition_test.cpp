@@ -9,6 +9,7 @@
 
 #include "canopy/estimator/slam/keyframe_database.hpp"
 #include "simulated_sequence.hpp"
+#include "training_views.hpp"
 
 namespace canopy::estimator::slam {
 namespace {
@@ -37,9 +38,8 @@ TEST(PlaceRecognition, FindsTheRevisitedKeyframeInTheTopFiveOnTheFigureEight) {
     if ((T_WC.translation() - last).norm() < 0.5) continue;
     last = T_WC.translation();
     const auto images = sequence.render(f);
-    const vio::GrayImage left{options.width, options.height, options.width, images.left.data()};
-    std::vector<Descriptor> descriptors;
-    for (const auto& k : frontend.detect_keypoints(left)) descriptors.push_back(k.descriptor);
+    const auto descriptors =
+        vocab::descriptors_of(frontend, {options.width, options.height, options.width, images.left.data()});
     keyframes.push_back(
         {keyframes.size(), t, T_WC.translation(), T_WC.linear().col(2), vocabulary.transform(descriptors)});
   }

@@ -1,5 +1,7 @@
 #include "vio_evaluation.hpp"
 
+#include <algorithm>
+
 #include "canopy/eval/trajectory.hpp"
 
 namespace canopy::estimator::vio::test {
@@ -85,6 +87,13 @@ EurocRun run_euroc(const std::string& mav0, const std::string& ground_truth_csv)
   }
   run.counters = vio.counters();
   return run;
+}
+
+const dataset::EurocGroundTruth& nearest_ground_truth(
+    const std::vector<dataset::EurocGroundTruth>& ground_truth, std::int64_t stamp_ns) {
+  return *std::min_element(ground_truth.begin(), ground_truth.end(), [&](const auto& a, const auto& b) {
+    return std::abs(a.stamp_ns - stamp_ns) < std::abs(b.stamp_ns - stamp_ns);
+  });
 }
 
 }  // namespace canopy::estimator::vio::test

@@ -32,4 +32,8 @@ struct EurocRun {
 };
 EurocRun run_euroc(const std::string& mav0, const std::string& ground_truth_csv);
 
+// The ground-truth state nearest in time to `stamp_ns`.
+const dataset::EurocGroundTruth& nearest_ground_truth(
+    const std::vector<dataset::EurocGroundTruth>& ground_truth, std::int64_t stamp_ns);
+
 }  // namespace canopy::estimator::vio::test

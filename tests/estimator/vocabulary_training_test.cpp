@@ -38,7 +38,7 @@ TEST(VocabularyTraining, TheSameArgumentsWriteTheSameBytes) {
 
 // Real texture beside the rendered: every 5th left image of the EuRoC slice (19 of 95).
 TEST(VocabularyTraining, AddsEurocImagesWhenTheSliceIsHere) {
-  const std::string slice = CANOPY_SOURCE_DIR "/../shared/data/euroc_v1_01_micro/mav0";
+  const std::string slice = (test::euroc_slice() / "mav0").string();
   if (!std::filesystem::is_directory(slice)) GTEST_SKIP() << "reference data not found: " << slice;
   test::TempDir dir;
   const auto r =

@@ -7,6 +7,13 @@
 
 namespace canopy::vocab {
 
+std::vector<estimator::slam::Descriptor> descriptors_of(const estimator::vio::StereoFrontend& frontend,
+                                                        const estimator::vio::GrayImage& image) {
+  std::vector<estimator::slam::Descriptor> descriptors;
+  for (const auto& k : frontend.detect_keypoints(image)) descriptors.push_back(k.descriptor);
+  return descriptors;
+}
+
 ViewCamera::ViewCamera(const std::string& rig_file)
     : rig_(sim::StereoRig::from(rig::read_rig_file(rig_file).stereo)) {
   camera_.fx = rig_.camera.fx;
@@ -23,10 +30,7 @@ std::vector<estimator::slam::Descriptor> ViewCamera::describe(const sim::World& 
                                                               const Eigen::Isometry3d& T_WS,
                                                               std::uint64_t frame_seed) const {
   const auto frame = sim::render_stereo(world, rig_, T_WS, {}, frame_seed);
-  const estimator::vio::GrayImage left{camera_.width, camera_.height, camera_.width, frame.left.data()};
-  std::vector<estimator::slam::Descriptor> descriptors;
-  for (const auto& k : frontend_->detect_keypoints(left)) descriptors.push_back(k.descriptor);
-  return descriptors;
+  return descriptors_of(*frontend_, {camera_.width, camera_.height, camera_.width, frame.left.data()});
 }
 
 Eigen::Isometry3d free_pose(const sim::Forest& forest, std::mt19937_64& rng) {
@@ -58,10 +62,7 @@ std::vector<std::vector<estimator::slam::Descriptor>> describe_euroc(const std::
   std::vector<std::vector<estimator::slam::Descriptor>> images;
   for (std::size_t i = 0; i < sequence.frames.size(); i += static_cast<std::size_t>(stride)) {
     const auto pixels = dataset::load_mono8(sequence.frames[i].left_path, camera.width, camera.height);
-    const estimator::vio::GrayImage left{camera.width, camera.height, camera.width, pixels.data()};
-    std::vector<estimator::slam::Descriptor> descriptors;
-    for (const auto& k : frontend.detect_keypoints(left)) descriptors.push_back(k.descriptor);
-    images.push_back(std::move(descriptors));
+    images.push_back(descriptors_of(frontend, {camera.width, camera.height, camera.width, pixels.data()}));
   }
   return images;
 }

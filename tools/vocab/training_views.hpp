@@ -15,6 +15,10 @@
 
 namespace canopy::vocab {
 
+// The frontend's ORB descriptors of one image (its keypoints' descriptors).
+std::vector<estimator::slam::Descriptor> descriptors_of(const estimator::vio::StereoFrontend& frontend,
+                                                        const estimator::vio::GrayImage& image);
+
 // The stereo camera of a rig file, as the simulator renders it and the frontend reads it.
 class ViewCamera {
  public:
