@@ -190,6 +190,31 @@ TEST(Replanner, ReplansWhenAnObstacleAppears) {
   EXPECT_TRUE(planner.trajectory_valid(kSecond / 5));
 }
 
+// The replan for an obstacle far ahead starts where the reference is, at its velocity,
+// not at the vehicle's estimate: a reference that jumped to the estimate and lost the
+// speed across the path would make the vehicle brake for nothing.
+TEST(Replanner, AReplanForAnObstacleAheadJoinsTheReferenceWithoutAStep) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  planner.set_goal({11, 0, 1.5});
+  ASSERT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+  const std::int64_t now = 2 * kSecond;
+  const TrajectoryState reference = planner.trajectory()->at(now);
+  ASSERT_GT(reference.velocity.x(), 2.0);
+  const Eigen::Vector2d pillar(reference.position.x() + 3.5, 0);
+  planner.space().set_submap(0, 0, 2, Eigen::Isometry3d::Identity(), free_box({pillar}));
+  // The vehicle lags 0.3 m behind its reference, slower and drifting sideways.
+  const Vector3d estimate = reference.position + Vector3d(-0.3, 0.1, 0);
+  const auto report = planner.step(now, estimate, Vector3d(1.8, 0.4, 0), 0);
+  ASSERT_TRUE(report.has_value());
+  ASSERT_EQ(report->reason, ReplanReason::invalid);
+  ASSERT_TRUE(report->accepted);
+  const TrajectoryState joined = planner.trajectory()->at(now);
+  EXPECT_LT((joined.position - reference.position).norm(), 1e-6);
+  EXPECT_LT((joined.velocity - reference.velocity).norm(), 0.1);
+  EXPECT_GT(clearance_to(*planner.trajectory(), pillar), 0.3 + 0.35);
+}
+
 // The ablations of Table I. `never`: the planner believes its trajectory until the next
 // periodic plan, as a system without re-checks would.
 TEST(Replanner, NeverRevalidatingFliesOnThroughAnObstacleThatAppeared) {

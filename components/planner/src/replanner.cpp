@@ -294,7 +294,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   // Continue from where the reference is now, so that the new trajectory joins the old one.
   Eigen::Vector3d start = position, start_velocity = velocity;
   double start_yaw = yaw;
-  if (trajectory_ && !trajectory_->holding && report.reason != ReplanReason::invalid) {
+  if (trajectory_ && !trajectory_->holding) {
     const TrajectoryState now = trajectory_->at(now_ns);
     if (space_.point_valid(now.position)) {
       start = now.position;
