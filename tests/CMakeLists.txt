@@ -135,6 +135,7 @@ canopy_add_test(estimator_vio_integration_tests integration SOURCES
 canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp LINK canopy_vio_sequences)
 canopy_add_test(estimator_vocabulary_tests integration SOURCES estimator/vocabulary_training_test.cpp
   estimator/place_recognition_test.cpp
+  estimator/loop_closer_test.cpp
   LINK canopy_vocab_views canopy_vio_sequences)
 add_dependencies(estimator_vocabulary_tests canopy-vocab canopy_default_vocabulary)
 target_compile_definitions(estimator_vocabulary_tests PRIVATE CANOPY_VOCAB="$<TARGET_FILE:canopy-vocab>"

@@ -22,7 +22,8 @@ add_library(canopy_estimator_vio_core STATIC
   src/slam/vocabulary.cpp
   src/slam/keyframe_database.cpp
   src/slam/loop_verification.cpp
-  src/slam/loop_correction.cpp)
+  src/slam/loop_correction.cpp
+  src/slam/loop_closer.cpp)
 target_include_directories(canopy_estimator_vio_core PUBLIC include PRIVATE src)
 target_link_libraries(canopy_estimator_vio_core PUBLIC Eigen3::Eigen canopy::base Ceres::ceres PRIVATE ${OpenCV_LIBS})
 set_target_properties(canopy_estimator_vio_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

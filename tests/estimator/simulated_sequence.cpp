@@ -98,6 +98,7 @@ SimulatedSequence::SimulatedSequence(const SequenceOptions& options) : options_(
 sim::StereoImages SimulatedSequence::render(std::size_t frame) const {
   sim::RenderOptions ro;
   ro.pixel_noise_stddev = 2.0;
+  ro.texture_seed = options_.seed;  // as sim.forest: another forest has another ground
   return sim::render_stereo(*world_, rig_, T_WS(frame_stamps_[frame] * 1e-9), ro, frame + 1);
 }
 

@@ -1,0 +1,129 @@
+// Loop closing over the keyframes an estimator hands over (issue 18): every keyframe is
+// kept with its bag of words and its own stereo landmarks; a new keyframe queries the
+// database for places it may revisit — not the recent ones (the window sees those) and
+// only where the drift budget allows the estimate to be — verifies the best candidates
+// geometrically, and a loop is accepted only when the following keyframe verifies
+// against the same place too (a single detection is how false loops get in). An accepted
+// loop bends the keyframe chain since the revisited keyframe in closed form
+// (correct_loop), and the closer reports every keyframe it moved.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "canopy/estimator/slam/keyframe_database.hpp"
+#include "canopy/estimator/slam/loop_correction.hpp"
+#include "canopy/estimator/slam/loop_verification.hpp"
+#include "canopy/estimator/slam/vocabulary.hpp"
+#include "canopy/fields.hpp"
+
+namespace canopy::estimator::slam {
+
+struct LoopCloserOptions {
+  double min_age_s = 20;         // a candidate is at least this much older than the query
+  int max_candidates = 3;        // verified per keyframe, best score first
+  double view_distance_m = 4.0;  // a revisit sees the place from up to this far
+  // Two detections of the same place: the revisited keyframes' centres this close.
+  double same_place_m = 2.0;
+  int consistent_detections = 2;
+  // A moved keyframe is reported when it moved more than this.
+  double moved_position_m = 0.001;
+  double moved_rotation_deg = 0.05;
+  LoopVerificationOptions verification;
+  LoopCorrectionOptions correction;
+  bool IsValid(std::string* error) const;
+  template <class Visit>
+  void visit_fields(Visit&& visit) {
+    visit(field("min_age_s", min_age_s, "loop candidates: at least this much older than the keyframe [s]",
+                Bounds::range(0, 1e6)));
+    visit(field("max_candidates", max_candidates, "loop candidates verified per keyframe",
+                Bounds::range(1, 100)));
+    visit(field("view_distance_m", view_distance_m,
+                "loop candidates: farthest a revisit sees the place from, beyond the drift budget [m]",
+                Bounds::range(0, 100)));
+    visit(field("same_place_m", same_place_m,
+                "consistent detections: revisited keyframes at most this far apart [m]",
+                Bounds::range(0, 100)));
+    visit(field("consistent_detections", consistent_detections,
+                "consecutive keyframes that must verify against the same place", Bounds::range(1, 10)));
+    verification.visit_fields(visit);
+    correction.visit_fields(visit);
+  }
+};
+
+// What an estimator hands over of a keyframe: its pose as estimated and its keypoints
+// with their stereo matches (the landmarks verification needs come from these).
+struct KeyframeObservation {
+  std::uint64_t id = 0;  // increasing
+  double t_s = 0;
+  Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+  std::vector<vio::Keypoint> keypoints;
+};
+
+struct LoopClosure {
+  std::uint64_t revisited = 0, current = 0;  // keyframe ids
+  LoopVerification verification;             // of the current against the revisited
+  LoopCorrection correction;
+  std::vector<std::pair<std::uint64_t, Eigen::Isometry3d>> moved;  // keyframes and their new T_WS
+  bool accepted() const { return correction.accepted; }
+};
+
+struct LoopCloserCounters {
+  std::uint64_t queries = 0, candidates = 0, verifications = 0, verified = 0;
+  std::uint64_t accepted = 0, refused_by_budget = 0;
+};
+
+class LoopCloser {
+ public:
+  // `T_SC`: camera 1 in the body frame S; `camera`: the rectified pair the keypoints are
+  // in. Throws std::invalid_argument on invalid options or camera.
+  LoopCloser(const LoopCloserOptions& options, Vocabulary vocabulary, const vio::StereoCamera& camera,
+             const Eigen::Isometry3d& T_SC);
+
+  // Looks for a loop from `keyframe`, then keeps it: a closure when the place was
+  // detected consistently (refused, with the reason, when the drift budget cannot explain
+  // its error). Throws std::invalid_argument when its id is not greater than the last one's.
+  std::optional<LoopClosure> add_keyframe(const KeyframeObservation& keyframe);
+  // The estimator refined a kept keyframe (while it was in its window). Unknown ids are
+  // ignored: a keyframe the closer never saw has nothing to move.
+  void set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WS);
+
+  std::optional<Eigen::Isometry3d> pose(std::uint64_t id) const;
+  // The kept keyframe the last added one verified against, if any (confirmed or not).
+  const std::optional<std::uint64_t>& last_verified_place() const { return last_verified_place_; }
+  std::size_t keyframes() const { return keyframes_.size(); }
+  const LoopCloserCounters& counters() const { return counters_; }
+
+ private:
+  struct Kept {
+    double t_s = 0;
+    Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+    double travelled_m = 0;  // along the kept chain, from the first keyframe
+    std::vector<Landmark3d> landmarks;
+  };
+  struct Detection {
+    std::uint64_t revisited = 0;
+    int count = 0;
+  };
+  // The place `keyframe` sees verified against the best eligible candidate, if any.
+  std::optional<std::pair<std::uint64_t, LoopVerification>> verified_place(
+      const KeyframeObservation& keyframe, const BowVector& bow, double travelled_m);
+  LoopClosure close(std::uint64_t revisited, const KeyframeObservation& keyframe,
+                    const LoopVerification& verification);
+
+  LoopCloserOptions options_;
+  Vocabulary vocabulary_;
+  vio::StereoCamera camera_;
+  Eigen::Isometry3d T_SC_;
+  KeyframeDatabase database_;
+  std::map<std::uint64_t, Kept> keyframes_;  // ordered: the chain in the order flown
+  std::optional<Detection> pending_;         // a detection waiting for its confirmation
+  std::optional<std::uint64_t> last_verified_place_;
+  LoopCloserCounters counters_;
+};
+
+}  // namespace canopy::estimator::slam

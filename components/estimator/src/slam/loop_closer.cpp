@@ -1,0 +1,147 @@
+#include "canopy/estimator/slam/loop_closer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "canopy/estimator/vio/so3.hpp"
+
+namespace canopy::estimator::slam {
+
+bool LoopCloserOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const char* what, auto value) {
+    return invalid(error, "LoopCloserOptions: ", what, ", got ", value);
+  };
+  if (!(min_age_s >= 0)) return fail("min_age_s must be >= 0", min_age_s);
+  if (max_candidates < 1) return fail("max_candidates must be >= 1", max_candidates);
+  if (!(view_distance_m >= 0)) return fail("view_distance_m must be >= 0", view_distance_m);
+  if (!(same_place_m >= 0)) return fail("same_place_m must be >= 0", same_place_m);
+  if (consistent_detections < 1) return fail("consistent_detections must be >= 1", consistent_detections);
+  if (!(moved_position_m >= 0)) return fail("moved_position_m must be >= 0", moved_position_m);
+  if (!(moved_rotation_deg >= 0)) return fail("moved_rotation_deg must be >= 0", moved_rotation_deg);
+  return verification.IsValid(error) && correction.IsValid(error);
+}
+
+LoopCloser::LoopCloser(const LoopCloserOptions& options, Vocabulary vocabulary,
+                       const vio::StereoCamera& camera, const Eigen::Isometry3d& T_SC)
+    : options_(options), vocabulary_(std::move(vocabulary)), camera_(camera), T_SC_(T_SC) {
+  std::string error;
+  if (!options.IsValid(&error) || !camera.IsValid(&error)) throw std::invalid_argument(error);
+}
+
+std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& keyframe) {
+  if (!keyframes_.empty() && keyframe.id <= keyframes_.rbegin()->first)
+    throw std::invalid_argument("LoopCloser::add_keyframe: keyframe " + std::to_string(keyframe.id) +
+                                " is not newer than keyframe " + std::to_string(keyframes_.rbegin()->first));
+  Kept kept{keyframe.t_s, keyframe.T_WS, 0.0, {}};
+  if (!keyframes_.empty()) {
+    const Kept& last = keyframes_.rbegin()->second;
+    kept.travelled_m = last.travelled_m + (keyframe.T_WS.translation() - last.T_WS.translation()).norm();
+  }
+  std::vector<vio::Descriptor> descriptors;
+  descriptors.reserve(keyframe.keypoints.size());
+  for (const vio::Keypoint& k : keyframe.keypoints) {
+    descriptors.push_back(k.descriptor);
+    if (!k.has_stereo()) continue;
+    const Eigen::Vector3d p_C = vio::triangulate(camera_, k.uv, k.right_u);
+    if (p_C.allFinite() && p_C.z() > 0) kept.landmarks.push_back({p_C, k.descriptor});
+  }
+  const BowVector bow = vocabulary_.transform(descriptors);
+  const double travelled_m = kept.travelled_m;
+  keyframes_.emplace(keyframe.id, std::move(kept));
+
+  std::optional<LoopClosure> closure;
+  const auto place = verified_place(keyframe, bow, travelled_m);
+  last_verified_place_.reset();
+  if (place) last_verified_place_ = place->first;
+  if (!place) {
+    pending_.reset();
+  } else {
+    const auto centre = [this](std::uint64_t id) -> Eigen::Vector3d {
+      return (keyframes_.at(id).T_WS * T_SC_).translation();
+    };
+    const bool same_place =
+        pending_ && (centre(pending_->revisited) - centre(place->first)).norm() <= options_.same_place_m;
+    pending_ = Detection{place->first, same_place ? pending_->count + 1 : 1};
+    if (pending_->count >= options_.consistent_detections) {
+      closure = close(place->first, keyframe, place->second);
+      pending_.reset();
+    }
+  }
+  database_.add(keyframe.id, bow);
+  return closure;
+}
+
+std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_place(
+    const KeyframeObservation& keyframe, const BowVector& bow, double travelled_m) {
+  ++counters_.queries;
+  const Eigen::Vector3d centre = (keyframe.T_WS * T_SC_).translation();
+  const LoopCorrectionOptions& budget = options_.correction;
+  // Old enough, and where the drift since then lets the estimate be.
+  auto eligible = [&](std::uint64_t id) {
+    const Kept& old = keyframes_.at(id);
+    if (old.t_s > keyframe.t_s - options_.min_age_s) return false;
+    const double drift_m =
+        std::max(budget.min_position_m, budget.max_drift_fraction * (travelled_m - old.travelled_m));
+    return ((old.T_WS * T_SC_).translation() - centre).norm() <= drift_m + options_.view_distance_m;
+  };
+  const auto candidates = database_.query(bow, static_cast<std::size_t>(options_.max_candidates), eligible);
+  counters_.candidates += candidates.size();
+  for (const PlaceCandidate& c : candidates) {
+    ++counters_.verifications;
+    const LoopVerification v =
+        verify_loop(keyframes_.at(c.keyframe).landmarks, keyframe.keypoints, camera_, options_.verification);
+    if (!v.accepted()) continue;
+    ++counters_.verified;
+    return std::make_pair(c.keyframe, v);
+  }
+  return std::nullopt;
+}
+
+LoopClosure LoopCloser::close(std::uint64_t revisited, const KeyframeObservation& keyframe,
+                              const LoopVerification& verification) {
+  LoopClosure closure;
+  closure.revisited = revisited;
+  closure.current = keyframe.id;
+  closure.verification = verification;
+  const Eigen::Isometry3d T_WS_measured =
+      keyframes_.at(revisited).T_WS * T_SC_ * verification.T_ColdCnew * T_SC_.inverse();
+  std::vector<std::uint64_t> ids;
+  std::vector<Eigen::Isometry3d> chain;
+  for (auto it = keyframes_.find(revisited); it != keyframes_.end(); ++it) {
+    ids.push_back(it->first);
+    chain.push_back(it->second.T_WS);
+  }
+  closure.correction = correct_loop(chain, T_WS_measured, options_.correction);
+  if (!closure.correction.accepted) {
+    ++counters_.refused_by_budget;
+    return closure;
+  }
+  ++counters_.accepted;
+  for (std::size_t k = 1; k < ids.size(); ++k) {
+    Kept& kept = keyframes_.at(ids[k]);
+    const Eigen::Isometry3d& corrected = closure.correction.chain[k];
+    const double moved_m = (corrected.translation() - kept.T_WS.translation()).norm();
+    const double turned_deg =
+        vio::log_so3(corrected.linear() * kept.T_WS.linear().transpose()).norm() * 180 / M_PI;
+    kept.T_WS = corrected;
+    kept.travelled_m =
+        keyframes_.at(ids[k - 1]).travelled_m + (corrected.translation() - chain[k - 1].translation()).norm();
+    if (moved_m > options_.moved_position_m || turned_deg > options_.moved_rotation_deg)
+      closure.moved.emplace_back(ids[k], corrected);
+  }
+  return closure;
+}
+
+void LoopCloser::set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WS) {
+  const auto it = keyframes_.find(id);
+  if (it != keyframes_.end()) it->second.T_WS = T_WS;
+}
+
+std::optional<Eigen::Isometry3d> LoopCloser::pose(std::uint64_t id) const {
+  const auto it = keyframes_.find(id);
+  if (it == keyframes_.end()) return std::nullopt;
+  return it->second.T_WS;
+}
+
+}  // namespace canopy::estimator::slam
