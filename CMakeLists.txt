@@ -42,6 +42,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(framework/cmake/CanopyPlugin.cmake)
 include(framework/cmake/CanopyFamily.cmake)
 
+# The place-recognition vocabulary the build trains (tools/vocab) and estimator.vislam loads.
+set(CANOPY_DEFAULT_VOCABULARY ${CMAKE_BINARY_DIR}/share/canopy/forest_orb.voc)
 add_subdirectory(framework/base)
 add_subdirectory(idl)
 add_subdirectory(framework)

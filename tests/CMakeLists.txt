@@ -132,7 +132,10 @@ canopy_add_test(estimator_vio_integration_tests integration SOURCES
   estimator/euroc_vio_test.cpp
   estimator/loop_verification_euroc_test.cpp
   LINK canopy_vio_sequences canopy_dataset_core)
-canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp LINK canopy_vio_sequences)
+canopy_add_test(estimator_vio_e2e_tests e2e SOURCES estimator/vio_forest_flight_test.cpp
+  estimator/slam_backend_test.cpp LINK canopy_vio_sequences)
+add_dependencies(estimator_vio_e2e_tests canopy_default_vocabulary)
+target_compile_definitions(estimator_vio_e2e_tests PRIVATE CANOPY_DEFAULT_VOCABULARY="${CANOPY_DEFAULT_VOCABULARY}")
 canopy_add_test(estimator_vocabulary_tests integration SOURCES estimator/vocabulary_training_test.cpp
   estimator/place_recognition_test.cpp
   estimator/loop_closer_test.cpp

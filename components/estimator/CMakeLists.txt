@@ -23,7 +23,8 @@ add_library(canopy_estimator_vio_core STATIC
   src/slam/keyframe_database.cpp
   src/slam/loop_verification.cpp
   src/slam/loop_correction.cpp
-  src/slam/loop_closer.cpp)
+  src/slam/loop_closer.cpp
+  src/slam/slam_backend.cpp)
 target_include_directories(canopy_estimator_vio_core PUBLIC include PRIVATE src)
 target_link_libraries(canopy_estimator_vio_core PUBLIC Eigen3::Eigen canopy::base Ceres::ceres PRIVATE ${OpenCV_LIBS})
 set_target_properties(canopy_estimator_vio_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -31,3 +32,5 @@ set_target_properties(canopy_estimator_vio_core PROPERTIES POSITION_INDEPENDENT_
 canopy_add_plugin(canopy_estimator_vislam
   SOURCES plugin/vislam_component.cpp
   LINK canopy_estimator_vio_core canopy_rig canopy::msgs)
+target_compile_definitions(canopy_estimator_vislam PRIVATE CANOPY_DEFAULT_VOCABULARY="${CANOPY_DEFAULT_VOCABULARY}")
+add_dependencies(canopy_estimator_vislam canopy_default_vocabulary)  # mode slam's default

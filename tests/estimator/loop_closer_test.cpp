@@ -24,16 +24,6 @@ struct TrueKeyframe {
   std::vector<vio::Keypoint> keypoints;
 };
 
-vio::test::SequenceOptions sequence_options(std::uint64_t forest_seed, double duration_s) {
-  vio::test::SequenceOptions options;
-  options.duration_s = duration_s;
-  options.width = 320;
-  options.height = 240;
-  options.focal_px = 190;
-  options.seed = forest_seed;
-  return options;
-}
-
 // A keyframe every 0.5 m of the camera's path, with its stereo keypoints.
 std::vector<TrueKeyframe> keyframes_of(const vio::test::SimulatedSequence& sequence) {
   const auto& options = sequence.options();
@@ -56,7 +46,8 @@ std::vector<TrueKeyframe> keyframes_of(const vio::test::SimulatedSequence& seque
 class FigureEight : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    sequence_ = new vio::test::SimulatedSequence(sequence_options(1, 95));  // two laps and a bit
+    sequence_ =
+        new vio::test::SimulatedSequence(vio::test::mission_camera_options(95));  // two laps and a bit
     *keyframes_ = keyframes_of(*sequence_);
   }
   static void TearDownTestSuite() {
@@ -171,7 +162,7 @@ namespace {
 // places, and none may be accepted.
 TEST_F(FigureEight, AnotherForestAlongTheSamePathClosesNoLoop) {
   // Forest 2's first lap up to where it would revisit its own start.
-  const vio::test::SimulatedSequence other(sequence_options(2, 40));
+  const vio::test::SimulatedSequence other(vio::test::mission_camera_options(40, 2));
   const auto others = keyframes_of(other);
   LoopCloser closer({}, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), sequence_->camera(), sequence_->T_SC());
   const double lap_s = 40;  // forest 1's first lap, before it revisits anything

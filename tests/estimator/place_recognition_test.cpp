@@ -22,11 +22,7 @@ struct Keyframe {
 };
 
 TEST(PlaceRecognition, FindsTheRevisitedKeyframeInTheTopFiveOnTheFigureEight) {
-  vio::test::SequenceOptions options;
-  options.duration_s = 95;  // two laps and a bit
-  options.width = 320;
-  options.height = 240;
-  options.focal_px = 190;
+  const auto options = vio::test::mission_camera_options(95);  // two laps and a bit
   const vio::test::SimulatedSequence sequence(options);
   const Vocabulary vocabulary = Vocabulary::load(CANOPY_DEFAULT_VOCABULARY);
   const vio::StereoFrontend frontend({}, sequence.camera());

@@ -49,6 +49,16 @@ double SimulatedSequence::distance_m(double t0, double t1) const {
   return d;
 }
 
+SequenceOptions mission_camera_options(double duration_s, std::uint64_t forest_seed) {
+  SequenceOptions options;
+  options.duration_s = duration_s;
+  options.width = 320;
+  options.height = 240;
+  options.focal_px = 190;
+  options.seed = forest_seed;
+  return options;
+}
+
 SimulatedSequence::SimulatedSequence(const SequenceOptions& options) : options_(options) {
   // Speed along the path at u: |dp/du| ω; the mean of |dp/du| over a lap sets ω.
   double mean_speed_per_rad = 0;

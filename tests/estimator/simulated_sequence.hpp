@@ -28,6 +28,10 @@ struct SequenceOptions {
   std::uint64_t seed = 1;
 };
 
+// The sequence at the simulator's forward rig resolution (320 x 240, f = 190 px), as the
+// forest missions fly it.
+SequenceOptions mission_camera_options(double duration_s, std::uint64_t forest_seed = 1);
+
 class SimulatedSequence {
  public:
   explicit SimulatedSequence(const SequenceOptions& options);

@@ -1,17 +1,19 @@
 #include "vio_evaluation.hpp"
 
 #include <algorithm>
+#include <map>
 
 #include "canopy/eval/trajectory.hpp"
 
 namespace canopy::estimator::vio::test {
 
-VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
+VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, slam::SlamBackend* slam) {
   VisualInertialOdometry vio(options);
   const auto& imu = sequence.imu();
   std::size_t next_imu = 0;
   VioRun run;
   eval::Trajectory truth, estimate;
+  std::map<std::uint64_t, VioState> keyframes;  // as last estimated
   std::optional<Eigen::Isometry3d> first_truth, first_estimate;
   Eigen::Isometry3d last_truth = Eigen::Isometry3d::Identity(), last_estimate = Eigen::Isometry3d::Identity();
   double first_t = 0, last_t = 0;
@@ -20,8 +22,14 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
     const std::int64_t stamp = sequence.frame_stamps()[f];
     while (next_imu < imu.size() && imu[next_imu].stamp_ns <= stamp) vio.add_imu(imu[next_imu++]);
     const auto images = sequence.render(f);
-    const auto update = vio.add_frame(stamp, {w, h, w, images.left.data()}, {w, h, w, images.right.data()});
+    auto update = vio.add_frame(stamp, {w, h, w, images.left.data()}, {w, h, w, images.right.data()});
     if (!update) continue;
+    if (slam != nullptr) {
+      const auto closure = slam->process(vio, *update);
+      run.loops += closure && closure->accepted();
+    }
+    for (const VioState& s : update->changed)
+      if (s.keyframe) keyframes[s.id] = s;
     ++run.frames;
     run.lost += update->status == TrackingStatus::kLost;
     run.mean_detect_ms += update->timings.detect_ms;
@@ -53,6 +61,19 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options) {
   }
   run.distance_m = sequence.distance_m(first_t, last_t);
   run.ate_m = eval::absolute_position_error(truth, estimate, eval::Alignment::se3, 1e-3).rmse;
+  eval::Trajectory keyframe_truth, keyframe_estimate;
+  for (const auto& [id, s] : keyframes) {
+    const double t = static_cast<double>(s.stamp_ns) * 1e-9;
+    const Eigen::Isometry3d T_true = sequence.T_WS(t);
+    keyframe_truth.stamps.push_back(t);
+    keyframe_truth.positions.push_back(T_true.translation());
+    keyframe_truth.orientations.emplace_back(T_true.linear());
+    keyframe_estimate.stamps.push_back(t);
+    keyframe_estimate.positions.push_back(s.T_WS.translation());
+    keyframe_estimate.orientations.emplace_back(s.T_WS.linear());
+  }
+  run.keyframe_ate_m =
+      eval::absolute_position_error(keyframe_truth, keyframe_estimate, eval::Alignment::se3, 1e-3).rmse;
   const Eigen::Isometry3d aligned_end = *first_truth * first_estimate->inverse() * last_estimate;
   run.drift_pct = 100 * (aligned_end.translation() - last_truth.translation()).norm() / run.distance_m;
   return run;

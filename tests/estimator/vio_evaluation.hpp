@@ -1,26 +1,31 @@
 // Runs the estimator over a simulated sequence and measures it against the truth: ATE
-// (SE(3)-aligned RMSE over the frames), drift (end position error with the first pose
-// aligned, per distance flown) and per-stage frame timings.
+// (SE(3)-aligned RMSE over the frames as estimated online, and over the keyframes as
+// last estimated — what loop closures correct), drift (end position error with the
+// first pose aligned, per distance flown) and per-stage frame timings.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "canopy/dataset/euroc.hpp"
+#include "canopy/estimator/slam/slam_backend.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
 #include "simulated_sequence.hpp"
 
 namespace canopy::estimator::vio::test {
 
 struct VioRun {
-  double distance_m = 0, ate_m = 0, drift_pct = 0;
+  double distance_m = 0, ate_m = 0, keyframe_ate_m = 0, drift_pct = 0;
+  int loops = 0;  // accepted, with a SlamBackend
   int frames = 0, lost = 0;
   double mean_detect_ms = 0, mean_match_ms = 0, mean_optimise_ms = 0, mean_total_ms = 0;
   std::vector<double> total_ms;  // per frame
   VioCounters counters;
 };
 
-VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options);
+// With `slam`, every update goes through it (estimator.vislam's mode slam).
+VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options,
+               slam::SlamBackend* slam = nullptr);
 
 // The estimator over an EuRoC folder, rectified as dataset.euroc does, with its
 // calibration's T_SC and IMU noise: every update with its frame's stamp.

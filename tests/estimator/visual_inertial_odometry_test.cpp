@@ -76,5 +76,54 @@ TEST(VisualInertialOdometry, CountsAndSurvivesBadInput) {
   EXPECT_LT(error_m, 0.3);
 }
 
+// A loop closure moves the window rigidly: the estimator goes on from there as if W had
+// been moved under it — each later estimate the unmoved one's, moved (up to what the
+// matching and the bounded optimisation make of rounding: measured up to 6 cm and 0.6°,
+// against a move of 0.58 m and 5.7° that a window snapping back would show) — and hands
+// out the new keyframes' keypoints for the loop closer.
+TEST(VisualInertialOdometry, AMovedWindowGoesOnWhereItWasMoved) {
+  const test::SequenceOptions so = test::mission_camera_options(6);
+  const test::SimulatedSequence sequence(so);
+  VioOptions options = options_for(sequence);
+  options.max_optimisation_time_s = 0;  // the same iterations in both
+  VisualInertialOdometry moved(options), unmoved(options);
+  Eigen::Isometry3d T_WnewW = Eigen::Isometry3d::Identity();
+  T_WnewW.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_WnewW.translation() = Eigen::Vector3d(0.5, -0.3, 0.1);
+  const int w = so.width, h = so.height;
+  std::size_t next = 0;
+  int keyframes_with_keypoints = 0, compared = 0;
+  for (std::size_t f = 0; f < sequence.frame_stamps().size(); ++f) {
+    const std::int64_t stamp = sequence.frame_stamps()[f];
+    for (; next < sequence.imu().size() && sequence.imu()[next].stamp_ns <= stamp; ++next) {
+      moved.add_imu(sequence.imu()[next]);
+      unmoved.add_imu(sequence.imu()[next]);
+    }
+    const auto images = sequence.render(f);
+    const GrayImage left{w, h, w, images.left.data()}, right{w, h, w, images.right.data()};
+    const auto a = moved.add_frame(stamp, left, right);
+    const auto b = unmoved.add_frame(stamp, left, right);
+    ASSERT_EQ(a.has_value(), b.has_value());
+    if (!a) continue;
+    if (a->latest.keyframe && a->changed.back().id == a->latest.id) {
+      keyframes_with_keypoints += !a->keyframe_keypoints.empty();
+    }
+    if (f == 45) {
+      moved.move_window(T_WnewW);
+      const VioState p = *moved.propagated(), q = *unmoved.propagated();
+      EXPECT_TRUE(p.T_WS.isApprox(T_WnewW * q.T_WS, 1e-9));
+      EXPECT_TRUE(p.velocity_W.isApprox(T_WnewW.linear() * q.velocity_W, 1e-9));
+    }
+    if (f > 45) {
+      const Eigen::Isometry3d expected = T_WnewW * b->latest.T_WS;
+      EXPECT_LT((a->latest.T_WS.translation() - expected.translation()).norm(), 0.1) << "frame " << f;
+      EXPECT_LT(Eigen::AngleAxisd(a->latest.T_WS.linear().transpose() * expected.linear()).angle(), 0.02);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 30);
+  EXPECT_GT(keyframes_with_keypoints, 2);
+}
+
 }  // namespace
 }  // namespace canopy::estimator::vio

@@ -7,7 +7,6 @@ add_executable(canopy-vocab canopy_vocab.cpp)
 target_link_libraries(canopy-vocab PRIVATE canopy_vocab_views)
 
 # The default vocabulary, trained by the build (the same bytes on every machine).
-set(CANOPY_DEFAULT_VOCABULARY ${CMAKE_BINARY_DIR}/share/canopy/forest_orb.voc CACHE INTERNAL "")
 add_custom_command(OUTPUT ${CANOPY_DEFAULT_VOCABULARY}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/canopy
   COMMAND canopy-vocab --out ${CANOPY_DEFAULT_VOCABULARY} --rig ${CMAKE_SOURCE_DIR}/configs/rigs/forest_stereo.yaml

@@ -1,12 +1,15 @@
 // estimator.vislam — stereo visual-inertial odometry (OKVIS2-like sliding window; see
-//                    canopy/estimator/vio/visual_inertial_odometry.hpp). mode: vio.
+//                    canopy/estimator/vio/visual_inertial_odometry.hpp). mode: vio, or
+//                    slam: the same with loop closures (canopy/estimator/slam/slam_backend.hpp)
+//                    that move the window and the past keyframes.
 //   inputs:  stereo (canopy_msgs/msg/StereoFrame, rectified mono8; intrinsics and baseline
 //            from its CameraInfo P matrices), imu (sensor_msgs/msg/Imu, in S)
 //            tf_static (tf2_msgs/msg/TFMessage): camera 1's mount in S (frames wait for it)
 //   outputs: odometry (nav_msgs/msg/Odometry) per IMU sample: the latest optimised state
 //            propagated with the IMU (pose of S in W, twist in S)
 //            update (canopy_msgs/msg/EstimatorUpdate) per frame: latest and changed states,
-//            keyframe flags, covisibility, tracking quality and status
+//            keyframe flags, covisibility, tracking quality and status; with a loop
+//            closure, loop_closure set, every moved state and the loop edge
 //   The IMU noise densities are parameters, or come from an EuRoC calibration folder
 //   (calibration.euroc: mav0/).
 #include <cmath>
@@ -16,6 +19,7 @@
 #include <stdexcept>
 
 #include "canopy/component.hpp"
+#include "canopy/estimator/slam/slam_backend.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
@@ -66,8 +70,12 @@ class VislamComponent final : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    ctx.param("mode", "vio", "vio: odometry without loop closure (the only mode so far)",
-              Bounds::one_of({"vio"}));
+    slam_mode_ = ctx.param("mode", "vio", "vio: odometry without loop closure; slam: with loop closures",
+                           Bounds::one_of({"vio", "slam"})) == "slam";
+    vocabulary_path_ = ctx.param("loop.vocabulary", std::string(CANOPY_DEFAULT_VOCABULARY),
+                                 "bag-of-words vocabulary file of mode slam (canopy-vocab)");
+    ctx.params(loop_options_, "loop.");
+    if (slam_mode_) vocabulary_.emplace(slam::Vocabulary::load(vocabulary_path_));
     VioOptions& o = options_;
     const std::string euroc = ctx.param(
         "calibration.euroc", "", "EuRoC mav0/ folder: IMU noise from its imu0/sensor.yaml ('' = imu.*)");
@@ -113,6 +121,12 @@ class VislamComponent final : public Component {
       ctx_->log().warn("no frame was processed: the estimator never started (", frames_rejected_,
                        " frames rejected)");
       return;
+    }
+    if (slam_) {
+      const slam::LoopCloserCounters& l = slam_->loop_closer().counters();
+      ctx_->log().info("loop closing: ", l.queries, " keyframes queried, ", l.candidates, " candidates, ",
+                       l.verified, " verified, ", l.accepted, " loops closed, ", l.refused_by_budget,
+                       " refused by the drift budget");
     }
     const VioCounters& c = vio_->counters();
     ctx_->log().info(
@@ -175,6 +189,7 @@ class VislamComponent final : public Component {
       return false;
     }
     vio_ = std::make_unique<VisualInertialOdometry>(options_);
+    if (vocabulary_) slam_.emplace(loop_options_, std::move(*vocabulary_), options_.camera, options_.T_SC);
     for (const auto& s : early_imu_) vio_->add_imu(s);
     early_imu_.clear();
     ctx_->log().info("camera ", options_.camera.width, "×", options_.camera.height, ", f ",
@@ -206,8 +221,16 @@ class VislamComponent final : public Component {
     };
     const GrayImage l{cam.width, cam.height, step(*left), left->row(0).data()};
     const GrayImage r{cam.width, cam.height, step(*right), right->row(0).data()};
-    const auto update = vio_->add_frame(stamp, l, r);
+    auto update = vio_->add_frame(stamp, l, r);
     if (!update) return;
+    std::optional<slam::LoopClosure> loop;
+    if (slam_) {
+      slam::SlamTimings timings;
+      loop = slam_->process(*vio_, *update, &timings);
+      if (!update->keyframe_keypoints.empty())
+        ctx_->record_stage_time("loop closing", timings.loop_closing_ms * 1e-3);
+      if (loop) log_loop(*loop);
+    }
     ctx_->record_stage_time("keypoint detection", update->timings.detect_ms * 1e-3);
     ctx_->record_stage_time("matching", update->timings.match_ms * 1e-3);
     ctx_->record_stage_time("optimisation", update->timings.optimise_ms * 1e-3);
@@ -218,7 +241,20 @@ class VislamComponent final : public Component {
       ctx_->log().info("tracking recovered at ", to_string(Time{stamp}), ": ", update->tracked, " matches");
     }
     was_lost_ = update->status == TrackingStatus::kLost;
-    publish_update(*update, stamp);
+    publish_update(*update, stamp, loop && loop->accepted());
+  }
+
+  void log_loop(const slam::LoopClosure& loop) {
+    if (!loop.accepted()) {
+      ctx_->log().warn("loop from keyframe ", loop.current, " to ", loop.revisited,
+                       " refused: ", loop.correction.refusal);
+      return;
+    }
+    ctx_->log().info("loop closed from keyframe ", loop.current, " to ", loop.revisited, ": ",
+                     loop.verification.inliers, " of ", loop.verification.matches,
+                     " matches agree, corrected ", loop.correction.position_error_m, " m and ",
+                     loop.correction.rotation_error_deg, " deg after ", loop.correction.distance_m, " m, ",
+                     loop.moved.size(), " keyframes moved");
   }
 
   void reject(const std::string& why) {
@@ -226,7 +262,7 @@ class VislamComponent final : public Component {
       ctx_->log().warn("dropped a ", why, " (", frames_rejected_, " frames dropped so far)");
   }
 
-  void publish_update(const VioUpdate& u, std::int64_t stamp) {
+  void publish_update(const VioUpdate& u, std::int64_t stamp, bool loop_closure) {
     canopy_msgs::msg::EstimatorUpdate m;
     m.header().stamp(msgs::to_msg(Time{stamp}));
     m.header().frame_id("W");
@@ -239,7 +275,7 @@ class VislamComponent final : public Component {
       edge.shared_landmarks(e.shared_landmarks);
       m.covisibility().push_back(edge);
     }
-    m.loop_closure(false);
+    m.loop_closure(loop_closure);
     m.tracking_quality(u.tracking_quality);
     m.status(status_constant(u.status));
     update_.publish(std::move(m));
@@ -259,6 +295,11 @@ class VislamComponent final : public Component {
   Context* ctx_ = nullptr;
   VioOptions options_;
   std::unique_ptr<VisualInertialOdometry> vio_;
+  bool slam_mode_ = false;
+  std::string vocabulary_path_;
+  slam::LoopCloserOptions loop_options_;
+  std::optional<slam::Vocabulary> vocabulary_;  // until the estimator starts
+  std::optional<slam::SlamBackend> slam_;
   double mount_timeout_s_ = 5;
   std::optional<msgs::StaticTransforms> mounts_;
   std::deque<ImuMeasurement> early_imu_;

@@ -125,8 +125,8 @@ LoopClosure LoopCloser::close(std::uint64_t revisited, const KeyframeObservation
     const double turned_deg =
         vio::log_so3(corrected.linear() * kept.T_WS.linear().transpose()).norm() * 180 / M_PI;
     kept.T_WS = corrected;
-    kept.travelled_m =
-        keyframes_.at(ids[k - 1]).travelled_m + (corrected.translation() - chain[k - 1].translation()).norm();
+    kept.travelled_m = keyframes_.at(ids[k - 1]).travelled_m +
+                       (corrected.translation() - closure.correction.chain[k - 1].translation()).norm();
     if (moved_m > options_.moved_position_m || turned_deg > options_.moved_rotation_deg)
       closure.moved.emplace_back(ids[k], corrected);
   }

@@ -8,6 +8,13 @@
 
 namespace canopy::estimator::slam {
 
+namespace {
+
+// The heading of the body's x axis about W's z.
+double yaw_of(const Eigen::Matrix3d& R_WS) { return std::atan2(R_WS(1, 0), R_WS(0, 0)); }
+
+}  // namespace
+
 bool LoopCorrectionOptions::IsValid(std::string* error) const {
   if (!(max_drift_fraction >= 0))
     return invalid(error, "LoopCorrectionOptions: max_drift_fraction must be >= 0, got ", max_drift_fraction);
@@ -33,8 +40,13 @@ LoopCorrection correct_loop(const std::vector<Eigen::Isometry3d>& chain,
   for (std::size_t k = 1; k <= n; ++k)
     travelled[k] = travelled[k - 1] + (chain[k].translation() - chain[k - 1].translation()).norm();
   c.distance_m = travelled[n];
-  const Eigen::Vector3d rotation_error = vio::log_so3(T_WS_current.linear() * chain[n].linear().transpose());
-  c.position_error_m = (T_WS_current.translation() - chain[n].translation()).norm();
+  // Yaw and position only: roll and pitch are not the loop's to correct (see the header).
+  const Eigen::Vector3d rotation_error(
+      0, 0, std::remainder(yaw_of(T_WS_current.linear()) - yaw_of(chain[n].linear()), 2 * M_PI));
+  Eigen::Isometry3d target = chain[n];
+  target.linear() = vio::exp_so3(rotation_error) * chain[n].linear();
+  target.translation() = T_WS_current.translation();
+  c.position_error_m = (target.translation() - chain[n].translation()).norm();
   c.rotation_error_deg = rotation_error.norm() * 180 / M_PI;
   const double position_budget = std::max(options.min_position_m, options.max_drift_fraction * c.distance_m);
   const double rotation_budget =
@@ -57,12 +69,12 @@ LoopCorrection correct_loop(const std::vector<Eigen::Isometry3d>& chain,
   }
   // What is left of the position error, by distance travelled (by index on a chain that
   // did not move).
-  const Eigen::Vector3d rest = T_WS_current.translation() - c.chain[n].translation();
+  const Eigen::Vector3d rest = target.translation() - c.chain[n].translation();
   for (std::size_t k = 1; k <= n; ++k) {
     const double share = c.distance_m > 0 ? travelled[k] / c.distance_m : double(k) / double(n);
     c.chain[k].translation() += share * rest;
   }
-  c.chain[n] = T_WS_current;  // exactly, not up to rounding
+  c.chain[n] = target;  // exactly, not up to rounding
   c.accepted = true;
   return c;
 }

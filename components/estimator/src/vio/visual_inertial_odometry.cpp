@@ -446,6 +446,24 @@ bool VisualInertialOdometry::imu_covers(std::int64_t stamp_ns) const {
 
 std::optional<VioState> VisualInertialOdometry::propagated() const { return impl_->propagation; }
 
+void VisualInertialOdometry::move_window(const Eigen::Isometry3d& T_WnewW) {
+  Window& w = impl_->window;
+  const Eigen::Matrix3d R = T_WnewW.linear();
+  for (auto& [id, state] : w.states) {
+    state.set_T_WS(T_WnewW * state.T_WS());
+    state.velocity() = R * state.velocity();
+  }
+  for (auto& [id, landmark] : w.landmarks) {
+    const Eigen::Vector3d p = T_WnewW * landmark.position();
+    std::copy(p.data(), p.data() + 3, landmark.p_W);
+  }
+  if (w.gauge) w.gauge->second = T_WnewW * w.gauge->second;
+  if (auto& p = impl_->propagation) {
+    p->T_WS = T_WnewW * p->T_WS;
+    p->velocity_W = R * p->velocity_W;
+  }
+}
+
 std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns, const GrayImage& left,
                                                            const GrayImage& right) {
   const auto start = Clock::now();
@@ -492,13 +510,15 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
   const auto optimise_start = Clock::now();
   if (!first) m.optimise();
   update.timings.optimise_ms = ms_since(optimise_start);
-  if (added.keyframe) {
+  const bool new_keyframe = added.keyframe;
+  if (new_keyframe) {
     ++counters_.keyframes;
     m.triangulate_landmarks(added, keypoints, tracked.inliers);
   }
   m.slide_window();
 
   m.publish_window(update);
+  if (new_keyframe) update.keyframe_keypoints = std::move(keypoints);
   update.status = tracking ? TrackingStatus::kTracking : TrackingStatus::kLost;
   update.tracking_quality =
       first ? 1.0f

@@ -3,8 +3,11 @@
 // current one is bent so that the current state lands where the loop measured it — the
 // rotation error spread evenly over the states, each step of the path turned by the
 // share it has reached, and the remaining position error spread by distance travelled.
-// A loop whose error exceeds what drift can explain over the distance travelled is
-// refused: a false loop would otherwise tear the map apart.
+// Only yaw and position are corrected, the four directions visual-inertial odometry
+// drifts in; roll and pitch, which gravity makes observable, stay the estimator's (the
+// loop's own noise there, about a degree, would otherwise bend the whole chain about a
+// horizontal axis on every loop). A loop whose error exceeds what drift can explain over
+// the distance travelled is refused: a false loop would otherwise tear the map apart.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -41,13 +44,13 @@ struct LoopCorrection {
   bool accepted = false;
   std::string refusal;                   // why not, in words (empty when accepted)
   std::vector<Eigen::Isometry3d> chain;  // the corrected states (when accepted)
-  double position_error_m = 0, rotation_error_deg = 0, distance_m = 0;
+  double position_error_m = 0, rotation_error_deg = 0, distance_m = 0;  // rotation: the yaw error
 };
 
 // `chain`: the states' poses T_WS from the revisited keyframe (first, fixed) to the
 // current state (last), in the order flown; `T_WS_current`: where the loop puts the
-// current state. Throws std::invalid_argument for a chain of fewer than two states or
-// invalid options.
+// current state (its position and yaw are taken). Throws std::invalid_argument for a chain of fewer than two
+// states or invalid options.
 LoopCorrection correct_loop(const std::vector<Eigen::Isometry3d>& chain,
                             const Eigen::Isometry3d& T_WS_current, const LoopCorrectionOptions& options);
 

@@ -116,6 +116,9 @@ struct VioUpdate {
   VioState latest;
   std::vector<VioState> changed;              // every state in the window (all re-optimised), incl. latest
   std::vector<VioCovisibility> covisibility;  // among the window's keyframes
+  // When the latest state is a new keyframe: its keypoints with their stereo matches
+  // (what a loop closer keeps of it); empty otherwise.
+  std::vector<Keypoint> keyframe_keypoints;
   FrameTimings timings;
   int keypoints = 0, stereo_matches = 0, tracked = 0, landmarks = 0;
 };
@@ -145,6 +148,10 @@ class VisualInertialOdometry {
   std::optional<VioState> propagated() const;
   // Whether IMU samples reach the given time (a frame can then be processed without holding).
   bool imu_covers(std::int64_t stamp_ns) const;
+  // Moves the whole window rigidly by T_W'W — states, velocities, landmarks, the gauge
+  // and the propagated state — as a loop closure corrects where it is in W; what the
+  // window knows of itself stays as it was.
+  void move_window(const Eigen::Isometry3d& T_WnewW);
 
   const VioCounters& counters() const { return counters_; }
   const VioOptions& options() const { return options_; }
