@@ -1,7 +1,7 @@
 // The closed-form correction a verified loop applies before any optimisation (OKVIS2's
 // first step): the chain of states from the revisited keyframe (held fixed) to the
 // current one is bent so that the current state lands where the loop measured it — the
-// rotation error spread evenly over the states, each step of the path turned by the
+// yaw error spread evenly over the states, each step of the path turned by the
 // share it has reached, and the remaining position error spread by distance travelled.
 // Only yaw and position are corrected, the four directions visual-inertial odometry
 // drifts in; roll and pitch, which gravity makes observable, stay the estimator's (the
@@ -49,8 +49,8 @@ struct LoopCorrection {
 
 // `chain`: the states' poses T_WS from the revisited keyframe (first, fixed) to the
 // current state (last), in the order flown; `T_WS_current`: where the loop puts the
-// current state (its position and yaw are taken). Throws std::invalid_argument for a chain of fewer than two
-// states or invalid options.
+// current state (its position and yaw are taken). Throws std::invalid_argument for a
+// chain of fewer than two states or invalid options.
 LoopCorrection correct_loop(const std::vector<Eigen::Isometry3d>& chain,
                             const Eigen::Isometry3d& T_WS_current, const LoopCorrectionOptions& options);
 
