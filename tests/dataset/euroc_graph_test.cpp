@@ -73,5 +73,32 @@ TEST(EurocGraph, NamesAMissingDataset) {
   EXPECT_THAT(run.err, HasSubstr("/nonexistent/mav0: not a folder"));
 }
 
+// mode slam over the slice: 5.7 s is too short for a place to be old enough to revisit
+// (20 s), so its keyframes are queried, none closes a loop, and the estimate is VIO's.
+TEST(EurocGraph, SlamModeQueriesEveryKeyframeAndClosesNoLoopOnAShortSlice) {
+  if (!fs::exists(kSlice / "mav0"))
+    GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
+  test::TempDir dir;
+  const std::string mav0 = (kSlice / "mav0").string();
+  const auto run = test::run_canopy(
+      {"run", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "dataset.path=" + mav0, "--set",
+       "dataset.ground_truth=" + (kSlice / "gt_V1_01_easy_vicon2gt_openvins.csv").string(), "--set",
+       "estimator.calibration.euroc=" + mav0, "--set", "recorder.directory=" + dir.path().string(), "--set",
+       "estimator.mode=slam"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("dataset played to the end"));
+  EXPECT_THAT(run.err, ::testing::ContainsRegex("loop closing: [1-9][0-9]* keyframes queried"));
+  EXPECT_THAT(run.err, HasSubstr(" 0 loops closed"));
+}
+
+TEST(EurocGraph, NamesAMissingVocabulary) {
+  const auto run =
+      test::run_canopy({"check", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "estimator.mode=slam",
+                        "--set", "estimator.loop.vocabulary=/nonexistent/forest.voc"});
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_THAT(run.err, HasSubstr("vocabulary /nonexistent/forest.voc: cannot open it"));
+  EXPECT_THAT(run.err, HasSubstr("1 error"));
+}
+
 }  // namespace
 }  // namespace canopy

@@ -75,7 +75,6 @@ class VislamComponent final : public Component {
     vocabulary_path_ = ctx.param("loop.vocabulary", std::string(CANOPY_DEFAULT_VOCABULARY),
                                  "bag-of-words vocabulary file of mode slam (canopy-vocab)");
     ctx.params(loop_options_, "loop.");
-    if (slam_mode_) vocabulary_.emplace(slam::Vocabulary::load(vocabulary_path_));
     VioOptions& o = options_;
     const std::string euroc = ctx.param(
         "calibration.euroc", "", "EuRoC mav0/ folder: IMU noise from its imu0/sensor.yaml ('' = imu.*)");
@@ -107,6 +106,8 @@ class VislamComponent final : public Component {
     ctx.subscribe<tf2_msgs::msg::TFMessage>(
         "tf_static", [this](const tf2_msgs::msg::TFMessage& m) { mounts_->add(m); },
         SubscribeOptions{.queue_depth = 10, .policy = QueuePolicy::block, .description = "camera 1's mount"});
+    // Last, so that a missing vocabulary is the one error reported.
+    if (slam_mode_) vocabulary_.emplace(slam::Vocabulary::load(vocabulary_path_));
   }
 
   void start() override {
