@@ -226,10 +226,13 @@ class VislamComponent final : public Component {
     if (!update) return;
     std::optional<slam::LoopClosure> loop;
     if (slam_) {
-      slam::SlamTimings timings;
+      std::optional<slam::LoopClosingTimings> timings;
       loop = slam_->process(*vio_, *update, &timings);
-      if (!update->keyframe_keypoints.empty())
-        ctx_->record_stage_time("loop closing", timings.loop_closing_ms * 1e-3);
+      if (timings) {
+        ctx_->record_stage_time("place recognition", timings->recognition_ms * 1e-3);
+        ctx_->record_stage_time("loop verification", timings->verification_ms * 1e-3);
+        if (loop) ctx_->record_stage_time("loop correction", timings->correction_ms * 1e-3);
+      }
       if (loop) log_loop(*loop);
     }
     ctx_->record_stage_time("keypoint detection", update->timings.detect_ms * 1e-3);

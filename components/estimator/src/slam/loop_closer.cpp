@@ -1,5 +1,6 @@
 #include "canopy/estimator/slam/loop_closer.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -7,6 +8,15 @@
 #include "canopy/estimator/vio/so3.hpp"
 
 namespace canopy::estimator::slam {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+}  // namespace
 
 bool LoopCloserOptions::IsValid(std::string* error) const {
   const auto fail = [error](const char* what, auto value) {
@@ -33,6 +43,8 @@ std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& k
   if (!keyframes_.empty() && keyframe.id <= keyframes_.rbegin()->first)
     throw std::invalid_argument("LoopCloser::add_keyframe: keyframe " + std::to_string(keyframe.id) +
                                 " is not newer than keyframe " + std::to_string(keyframes_.rbegin()->first));
+  timings_ = {};
+  const auto recognition_start = Clock::now();
   Kept kept{keyframe.t_s, keyframe.T_WS, 0.0, {}};
   if (!keyframes_.empty()) {
     const Kept& last = keyframes_.rbegin()->second;
@@ -47,6 +59,7 @@ std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& k
     if (p_C.allFinite() && p_C.z() > 0) kept.landmarks.push_back({p_C, k.descriptor});
   }
   const BowVector bow = vocabulary_.transform(descriptors);
+  timings_.recognition_ms = ms_since(recognition_start);
   const double travelled_m = kept.travelled_m;
   keyframes_.emplace(keyframe.id, std::move(kept));
 
@@ -64,7 +77,9 @@ std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& k
         pending_ && (centre(pending_->revisited) - centre(place->first)).norm() <= options_.same_place_m;
     pending_ = Detection{place->first, same_place ? pending_->count + 1 : 1};
     if (pending_->count >= options_.consistent_detections) {
+      const auto correction_start = Clock::now();
       closure = close(place->first, keyframe, place->second);
+      timings_.correction_ms = ms_since(correction_start);
       pending_.reset();
     }
   }
@@ -85,12 +100,16 @@ std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_p
         std::max(budget.min_position_m, budget.max_drift_fraction * (travelled_m - old.travelled_m));
     return ((old.T_WS * T_SC_).translation() - centre).norm() <= drift_m + options_.view_distance_m;
   };
+  const auto query_start = Clock::now();
   const auto candidates = database_.query(bow, static_cast<std::size_t>(options_.max_candidates), eligible);
+  timings_.recognition_ms += ms_since(query_start);
   counters_.candidates += candidates.size();
   for (const PlaceCandidate& c : candidates) {
     ++counters_.verifications;
+    const auto verification_start = Clock::now();
     const LoopVerification v =
         verify_loop(keyframes_.at(c.keyframe).landmarks, keyframe.keypoints, camera_, options_.verification);
+    timings_.verification_ms += ms_since(verification_start);
     if (!v.accepted()) continue;
     ++counters_.verified;
     return std::make_pair(c.keyframe, v);

@@ -1,6 +1,5 @@
 #include "canopy/estimator/slam/slam_backend.hpp"
 
-#include <chrono>
 #include <set>
 #include <utility>
 
@@ -20,7 +19,7 @@ SlamBackend::SlamBackend(const LoopCloserOptions& options, Vocabulary vocabulary
     : closer_(options, std::move(vocabulary), camera, T_SC) {}
 
 std::optional<LoopClosure> SlamBackend::process(vio::VisualInertialOdometry& vio, vio::VioUpdate& update,
-                                                SlamTimings* timings) {
+                                                std::optional<LoopClosingTimings>* timings) {
   for (const vio::VioState& s : update.changed) {
     if (!s.keyframe) continue;
     keyframes_[s.id] = s;
@@ -29,13 +28,10 @@ std::optional<LoopClosure> SlamBackend::process(vio::VisualInertialOdometry& vio
   // A keyframe of a lost frame has no pose worth keeping as a place.
   if (update.keyframe_keypoints.empty() || update.status != vio::TrackingStatus::kTracking)
     return std::nullopt;
-  const auto start = std::chrono::steady_clock::now();
   const vio::VioState& latest = update.latest;
   std::optional<LoopClosure> closure = closer_.add_keyframe(
       {latest.id, static_cast<double>(latest.stamp_ns) * 1e-9, latest.T_WS, update.keyframe_keypoints});
-  if (timings != nullptr)
-    timings->loop_closing_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (timings != nullptr) *timings = closer_.last_timings();
   if (!closure || !closure->accepted()) return closure;
 
   // The window follows its newest keyframe rigidly: what it knows of itself holds.

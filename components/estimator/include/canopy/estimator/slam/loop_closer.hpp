@@ -72,6 +72,13 @@ struct LoopClosure {
   bool accepted() const { return correction.accepted; }
 };
 
+// The stages of the last keyframe added [ms].
+struct LoopClosingTimings {
+  double recognition_ms = 0;   // keeping the keyframe (words, landmarks) and the query
+  double verification_ms = 0;  // of every candidate verified
+  double correction_ms = 0;    // of an accepted or refused loop
+};
+
 struct LoopCloserCounters {
   std::uint64_t queries = 0, candidates = 0, verifications = 0, verified = 0;
   std::uint64_t accepted = 0, refused_by_budget = 0;
@@ -97,6 +104,7 @@ class LoopCloser {
   const std::optional<std::uint64_t>& last_verified_place() const { return last_verified_place_; }
   std::size_t keyframes() const { return keyframes_.size(); }
   const LoopCloserCounters& counters() const { return counters_; }
+  const LoopClosingTimings& last_timings() const { return timings_; }
 
  private:
   struct Kept {
@@ -124,6 +132,7 @@ class LoopCloser {
   std::optional<Detection> pending_;         // a detection waiting for its confirmation
   std::optional<std::uint64_t> last_verified_place_;
   LoopCloserCounters counters_;
+  LoopClosingTimings timings_;
 };
 
 }  // namespace canopy::estimator::slam

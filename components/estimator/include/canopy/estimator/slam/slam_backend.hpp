@@ -14,10 +14,6 @@
 
 namespace canopy::estimator::slam {
 
-struct SlamTimings {
-  double loop_closing_ms = 0;  // query, verification and correction of one keyframe
-};
-
 class SlamBackend {
  public:
   // Throws std::invalid_argument on invalid options or camera (see LoopCloser).
@@ -27,9 +23,10 @@ class SlamBackend {
   // After `vio` produced `update`: the closure of this frame's keyframe, if any. An
   // accepted one has moved `vio`'s window and rewritten `update` (latest and changed
   // states moved, the past keyframes it moved appended to `changed`, the loop edge
-  // appended to `covisibility`).
+  // appended to `covisibility`). `timings`, when given, gets the stages' times when the
+  // frame's keyframe was handed to the loop closer.
   std::optional<LoopClosure> process(vio::VisualInertialOdometry& vio, vio::VioUpdate& update,
-                                     SlamTimings* timings = nullptr);
+                                     std::optional<LoopClosingTimings>* timings = nullptr);
 
   const LoopCloser& loop_closer() const { return closer_; }
 
