@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -16,15 +18,24 @@ using ::testing::HasSubstr;
 
 const fs::path kSlice = test::euroc_slice();
 
+// launch/euroc_vio.yaml over the slice, results into `results`, with `extra` arguments.
+test::ProcessResult run_slice(const fs::path& results, std::vector<std::string> extra = {}) {
+  const std::string mav0 = (kSlice / "mav0").string();
+  std::vector<std::string> args{
+      "run",   CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml",
+      "--set", "dataset.path=" + mav0,
+      "--set", "dataset.ground_truth=" + (kSlice / "gt_V1_01_easy_vicon2gt_openvins.csv").string(),
+      "--set", "estimator.calibration.euroc=" + mav0,
+      "--set", "recorder.directory=" + results.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return test::run_canopy(args);
+}
+
 TEST(EurocGraph, EstimatesTheSliceToAFewMillimetres) {
   if (!fs::exists(kSlice / "mav0"))
     GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
   test::TempDir dir;
-  const std::string mav0 = (kSlice / "mav0").string();
-  const auto run = test::run_canopy(
-      {"run", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "dataset.path=" + mav0, "--set",
-       "dataset.ground_truth=" + (kSlice / "gt_V1_01_easy_vicon2gt_openvins.csv").string(), "--set",
-       "estimator.calibration.euroc=" + mav0, "--set", "recorder.directory=" + dir.path().string()});
+  const auto run = run_slice(dir.path());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.err, HasSubstr("dataset played to the end"));
   EXPECT_THAT(run.err, HasSubstr("94 frames"));  // the first one initialises
@@ -79,12 +90,7 @@ TEST(EurocGraph, SlamModeQueriesEveryKeyframeAndClosesNoLoopOnAShortSlice) {
   if (!fs::exists(kSlice / "mav0"))
     GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
   test::TempDir dir;
-  const std::string mav0 = (kSlice / "mav0").string();
-  const auto run = test::run_canopy(
-      {"run", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "dataset.path=" + mav0, "--set",
-       "dataset.ground_truth=" + (kSlice / "gt_V1_01_easy_vicon2gt_openvins.csv").string(), "--set",
-       "estimator.calibration.euroc=" + mav0, "--set", "recorder.directory=" + dir.path().string(), "--set",
-       "estimator.mode=slam"});
+  const auto run = run_slice(dir.path(), {"--set", "estimator.mode=slam"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.err, HasSubstr("dataset played to the end"));
   EXPECT_THAT(run.err, ::testing::ContainsRegex("loop closing: [1-9][0-9]* keyframes queried"));
