@@ -7,6 +7,16 @@
 
 namespace canopy::estimator::vio::test {
 
+namespace {
+
+void append_pose(eval::Trajectory& trajectory, double t, const Eigen::Isometry3d& T) {
+  trajectory.stamps.push_back(t);
+  trajectory.positions.push_back(T.translation());
+  trajectory.orientations.emplace_back(T.linear());
+}
+
+}  // namespace
+
 VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, slam::SlamBackend* slam) {
   VisualInertialOdometry vio(options);
   const auto& imu = sequence.imu();
@@ -39,12 +49,8 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, sla
     run.total_ms.push_back(update->timings.total_ms);
     const double t = stamp * 1e-9;
     const Eigen::Isometry3d T_true = sequence.T_WS(t);
-    truth.stamps.push_back(t);
-    truth.positions.push_back(T_true.translation());
-    truth.orientations.emplace_back(T_true.linear());
-    estimate.stamps.push_back(t);
-    estimate.positions.push_back(update->latest.T_WS.translation());
-    estimate.orientations.emplace_back(update->latest.T_WS.linear());
+    append_pose(truth, t, T_true);
+    append_pose(estimate, t, update->latest.T_WS);
     if (!first_truth) {
       first_truth = T_true;
       first_estimate = update->latest.T_WS;
@@ -64,13 +70,8 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, sla
   eval::Trajectory keyframe_truth, keyframe_estimate;
   for (const auto& [id, s] : keyframes) {
     const double t = static_cast<double>(s.stamp_ns) * 1e-9;
-    const Eigen::Isometry3d T_true = sequence.T_WS(t);
-    keyframe_truth.stamps.push_back(t);
-    keyframe_truth.positions.push_back(T_true.translation());
-    keyframe_truth.orientations.emplace_back(T_true.linear());
-    keyframe_estimate.stamps.push_back(t);
-    keyframe_estimate.positions.push_back(s.T_WS.translation());
-    keyframe_estimate.orientations.emplace_back(s.T_WS.linear());
+    append_pose(keyframe_truth, t, sequence.T_WS(t));
+    append_pose(keyframe_estimate, t, s.T_WS);
   }
   run.keyframe_ate_m =
       eval::absolute_position_error(keyframe_truth, keyframe_estimate, eval::Alignment::se3, 1e-3).rmse;
