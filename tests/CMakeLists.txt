@@ -11,13 +11,25 @@ function(canopy_add_test name label)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINK;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main canopy_test_support ${ARG_LINK})
+  target_precompile_headers(${name} REUSE_FROM canopy_test_support)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 30)
 endfunction()
 
 add_library(canopy_test_support STATIC test_support.cpp)
 target_include_directories(canopy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(canopy_test_support PUBLIC canopy_framework_internals yaml-cpp GTest::gtest)
+target_link_libraries(canopy_test_support PUBLIC canopy_framework_internals yaml-cpp GTest::gtest GTest::gmock
+                      Eigen3::Eigen)
+# What nearly every test file includes, parsed once for all test executables instead of
+# once per file: a fresh build (what a new user waits for) spends most of its time in tests.
+# GCC uses a precompiled header only where it was built with the same code model: the
+# executables' -fPIE, not a library's -fPIC (this library is linked into executables only).
+set_target_properties(canopy_test_support PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+target_compile_options(canopy_test_support PRIVATE -fPIE)
+target_precompile_headers(canopy_test_support PRIVATE
+  <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry>
+  <algorithm> <array> <chrono> <cmath> <cstdint> <filesystem> <fstream> <functional> <map> <memory>
+  <optional> <random> <sstream> <string> <thread> <vector>)
 target_compile_definitions(canopy_test_support PUBLIC
   CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   CANOPY_BINARY="$<TARGET_FILE:canopy>"
