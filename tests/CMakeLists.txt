@@ -223,7 +223,7 @@ add_dependencies(euroc_recording_tests canopy canopy-eval canopy_sim canopy_dept
 canopy_add_test(forest_slam_flight_tests e2e SOURCES e2e/forest_slam_flight_test.cpp)
 add_dependencies(forest_slam_flight_tests canopy canopy_sim canopy_depth canopy_estimator_vislam
                  canopy_default_vocabulary canopy_submapper canopy_planner canopy_anchor canopy_mpc
-                 canopy_mission canopy_recorder)
+                 canopy_mission canopy_recorder canopy_test_components)
 
 # On the wall clock: alone, so that parallel tests do not starve it.
 canopy_add_test(forest_two_process_tests e2e SOURCES e2e/forest_two_process_test.cpp PROPERTIES RUN_SERIAL TRUE)

@@ -7,6 +7,8 @@
 //   test.text_sink   in: std::string (a second message type, for type checks)
 //   test.stopper     in: ScalarStamped, ends the run after `count` messages (passed: each of them,
 //                    the last one with the stop request)
+//   test.loop_log    in: odometry, estimator update, submap poses, anchored trajectory: one line
+//                    each, in the order they arrive (the SLAM update contract's graph test)
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -24,7 +26,9 @@
 #include "canopy/msgs/all.hpp"
 #include "canopy/msgs/canopy_msgs/AttitudeThrust.hpp"
 #include "canopy/msgs/canopy_msgs/DepthFrame.hpp"
+#include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
+#include "canopy/msgs/canopy_msgs/SubmapPoses.hpp"
 #include "canopy/msgs/canopy_msgs/Trajectory.hpp"
 #include "canopy/msgs/eigen.hpp"
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
@@ -296,6 +300,76 @@ class TruthLog final : public Component {
   LineWriter out_;
 };
 
+// Lines, in arrival order:
+//   odometry <stamp ns> <x> <y> <z>
+//   update <stamp ns> <loop 0|1> <changed keyframe ids, comma-separated> <edges from-to, comma-separated>
+//   submaps <stamp ns> <id:x:y:z, comma-separated>
+//   anchored <stamp ns> <plan id> <x> <y> <z> of its last state
+class LoopLog final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    path_ = ctx.param("path", "loop_log.txt", "output file");
+    const SubscribeOptions all{.queue_depth = 1000, .policy = QueuePolicy::block, .description = "every one"};
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "odometry",
+        [this](const nav_msgs::msg::Odometry& o) {
+          const auto& p = o.pose().pose().position();
+          line("odometry " + ns(o.header().stamp()) + " " + number(p.x()) + " " + number(p.y()) + " " +
+               number(p.z()));
+        },
+        all);
+    ctx.subscribe<canopy_msgs::msg::EstimatorUpdate>(
+        "update",
+        [this](const canopy_msgs::msg::EstimatorUpdate& u) {
+          std::string keyframes, edges;
+          for (const auto& state : u.changed_states())
+            if (state.keyframe()) keyframes += (keyframes.empty() ? "" : ",") + std::to_string(state.id());
+          for (const auto& e : u.covisibility())
+            edges +=
+                (edges.empty() ? "" : ",") + std::to_string(e.from_id()) + "-" + std::to_string(e.to_id());
+          line("update " + ns(u.header().stamp()) + " " + (u.loop_closure() ? "1 " : "0 ") +
+               (keyframes.empty() ? "-" : keyframes) + " " + (edges.empty() ? "-" : edges));
+        },
+        all);
+    ctx.subscribe<canopy_msgs::msg::SubmapPoses>(
+        "submap_poses",
+        [this](const canopy_msgs::msg::SubmapPoses& poses) {
+          std::string submaps;
+          for (const auto& m : poses.submaps()) {
+            const auto& p = m.pose().position();
+            submaps += (submaps.empty() ? "" : ",") + std::to_string(m.id()) + ":" + number(p.x()) + ":" +
+                       number(p.y()) + ":" + number(p.z());
+          }
+          line("submaps " + ns(poses.header().stamp()) + " " + (submaps.empty() ? "-" : submaps));
+        },
+        all);
+    ctx.subscribe<canopy_msgs::msg::Trajectory>(
+        "anchored",
+        [this](const canopy_msgs::msg::Trajectory& t) {
+          if (t.states().empty()) return;
+          const auto& p = t.states().back().position();
+          line("anchored " + ns(t.header().stamp()) + " " + std::to_string(t.plan_id()) + " " +
+               number(p.x()) + " " + number(p.y()) + " " + number(p.z()));
+        },
+        all);
+  }
+  void start() override { out_.open(path_); }
+
+ private:
+  static std::string ns(const builtin_interfaces::msg::Time& stamp) {
+    return std::to_string(msgs::from_msg(stamp).ns);
+  }
+  static std::string number(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    return text;
+  }
+  void line(const std::string& text) { out_.write((text + "\n").c_str()); }
+
+  std::string path_;
+  LineWriter out_;
+};
+
 class FrameDigest final : public Component {
  public:
   void configure(Context& ctx) override {
@@ -375,6 +449,8 @@ CANOPY_REGISTER_COMPONENT(canopy::testing::Faulty, "test.faulty", "Throws on eve
 CANOPY_REGISTER_COMPONENT(canopy::testing::SlowStop, "test.slow_stop", "stop() takes a while");
 CANOPY_REGISTER_COMPONENT(canopy::testing::TextSink, "test.text_sink", "Subscribes to std::string");
 CANOPY_REGISTER_COMPONENT(canopy::testing::Stopper, "test.stopper", "Ends the run after N messages");
+CANOPY_REGISTER_COMPONENT(canopy::testing::LoopLog, "test.loop_log",
+                          "Logs odometry, estimator updates, submap poses and anchored trajectories");
 CANOPY_REGISTER_COMPONENT(canopy::testing::ImageSink, "test.image_sink", "Logs the images it receives");
 CANOPY_REGISTER_COMPONENT(canopy::testing::DepthSink, "test.depth_sink", "Logs the depth frames it receives");
 CANOPY_REGISTER_COMPONENT(canopy::testing::BooleanTypesSink, "test.boolean_types_sink",

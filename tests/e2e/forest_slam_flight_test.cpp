@@ -1,12 +1,20 @@
 // A closed-loop flight on estimator.vislam in mode slam (tests/graphs/forest_slam_flight.yaml,
-// out, back and out again over 12 m legs): the second outbound leg closes a loop, and two
-// runs of the same seeds in lockstep give the same bytes — loop closing included (seeded
-// RANSAC, ordered containers, ties broken by id, single-threaded optimisation).
+// out, back and out again over 12 m legs, with test.loop_log on the estimator's, the
+// submapper's and the anchor's outputs). The second outbound leg closes a loop, and the
+// update contract holds: the loop's update names the moved keyframes and the loop edge,
+// submaps move and the anchored trajectory deforms after it, and no odometry from the
+// corrected estimate comes before it. Two runs of the same seeds in lockstep give the same
+// bytes, loop closing included (seeded RANSAC, ordered containers, ties broken by id,
+// single-threaded optimisation).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
 
 #include "test_support.hpp"
 
@@ -19,23 +27,121 @@ using ::testing::HasSubstr;
 constexpr double kFlightTimeout_s = 300;  // about 25 s on an idle 2-core machine
 
 test::ProcessResult fly(const fs::path& out) {
-  return test::run_program(
-      CANOPY_SOURCE_DIR "/tools/fly",
-      {CANOPY_SOURCE_DIR "/tests/graphs/forest_slam_flight.yaml", "--out", out.string(), "--no-mesh",
-       "--no-plots", "--set", "mission.distance_m=12", "--set", "estimator.loop.min_age_s=8"},
-      {}, kFlightTimeout_s);
+  fs::create_directories(out);
+  const fs::path graph = out / "graph.yaml";
+  std::ofstream(graph) << "extends: " CANOPY_SOURCE_DIR "/tests/graphs/forest_slam_flight.yaml\n"
+                       << "components:\n"
+                          "  loop_log:\n"
+                          "    type: test.loop_log\n"
+                          "    process: autonomy\n"
+                          "    params: {path: "
+                       << (out / "loop_log.txt").string()
+                       << "}\n"
+                          "    inputs: {odometry: /estimator/odometry, update: /estimator/update,\n"
+                          "             submap_poses: /map/submap_poses, anchored: /anchor/trajectory}\n";
+  return test::run_program(CANOPY_SOURCE_DIR "/tools/fly",
+                           {graph.string(), "--out", out.string(), "--no-mesh", "--no-plots", "--set",
+                            "mission.distance_m=12", "--set", "estimator.loop.min_age_s=8"},
+                           {{"CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR}}, kFlightTimeout_s);
 }
 
-// The lines of the log that report closed loops.
-std::vector<std::string> loop_lines(const std::string& log) {
-  std::vector<std::string> lines;
-  const std::regex loop("estimator: loop closed from keyframe [^\n]*");
+struct LoopLine {
+  std::string current, revisited;  // keyframe ids
+  double corrected_m = 0;
+};
+
+// The lines of the estimator's log that report closed loops.
+std::vector<LoopLine> loops_in(const std::string& log) {
+  std::vector<LoopLine> loops;
+  const std::regex loop(
+      "estimator: loop closed from keyframe ([0-9]+) to ([0-9]+): [^,]*, corrected ([0-9.e-]+) m");
   for (auto it = std::sregex_iterator(log.begin(), log.end(), loop); it != std::sregex_iterator(); ++it)
-    lines.push_back(it->str());
+    loops.push_back({(*it)[1], (*it)[2], std::stod((*it)[3])});
+  return loops;
+}
+
+std::vector<std::string> split(const std::string& text, char by) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, by);) parts.push_back(part);
+  return parts;
+}
+
+// test.loop_log's lines, each split at spaces.
+std::vector<std::vector<std::string>> log_lines(const fs::path& path) {
+  std::vector<std::vector<std::string>> lines;
+  for (const std::string& line : split(test::read_file(path.string()), '\n'))
+    if (!line.empty()) lines.push_back(split(line, ' '));
   return lines;
 }
 
-TEST(ForestSlamFlight, ClosesALoopAndTwoLockstepRunsGiveTheSameBytes) {
+Eigen::Vector3d position(const std::vector<std::string>& fields, std::size_t first) {
+  return {std::stod(fields[first]), std::stod(fields[first + 1]), std::stod(fields[first + 2])};
+}
+
+// Submap id → position, of a `submaps` line.
+std::map<std::string, Eigen::Vector3d> submap_positions(const std::vector<std::string>& fields) {
+  std::map<std::string, Eigen::Vector3d> out;
+  if (fields[2] == "-") return out;
+  for (const std::string& submap : split(fields[2], ',')) {
+    const auto parts = split(submap, ':');
+    out[parts[0]] = {std::stod(parts[1]), std::stod(parts[2]), std::stod(parts[3])};
+  }
+  return out;
+}
+
+// The update contract of the first loop closure, from test.loop_log's lines.
+void expect_update_contract(const std::vector<std::vector<std::string>>& lines, const LoopLine& loop) {
+  std::size_t update = lines.size();
+  for (std::size_t i = 0; i < lines.size() && update == lines.size(); ++i)
+    if (lines[i][0] == "update" && lines[i][2] == "1") update = i;
+  ASSERT_LT(update, lines.size()) << "no update with loop_closure set";
+  const std::vector<std::string> moved = split(lines[update][3], ',');
+  EXPECT_GT(moved.size(), 10u) << "the loop moved only the keyframes " << lines[update][3];
+  EXPECT_THAT(moved, ::testing::Contains(loop.current));
+  const std::vector<std::string> edges = split(lines[update][4], ',');
+  EXPECT_TRUE(std::find(edges.begin(), edges.end(), loop.current + "-" + loop.revisited) != edges.end() ||
+              std::find(edges.begin(), edges.end(), loop.revisited + "-" + loop.current) != edges.end())
+      << "no loop edge " << loop.current << "-" << loop.revisited << " in " << lines[update][4];
+
+  // Odometry jumps by the correction once, after the update: never before it.
+  const double jump_m = 0.5 * loop.corrected_m;
+  std::optional<Eigen::Vector3d> previous;
+  std::size_t first_jump = lines.size();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i][0] != "odometry") continue;
+    const Eigen::Vector3d p = position(lines[i], 2);
+    if (previous && (p - *previous).norm() > jump_m && first_jump == lines.size()) first_jump = i;
+    previous = p;
+  }
+  ASSERT_LT(first_jump, lines.size())
+      << "the odometry never jumped by half the " << loop.corrected_m << " m correction";
+  EXPECT_GT(first_jump, update) << "corrected odometry came before the loop's update";
+
+  // The next submap poses move submaps; the anchored trajectory of the plan under way deforms.
+  std::map<std::string, Eigen::Vector3d> before;
+  std::optional<std::vector<std::string>> anchored_before;
+  for (std::size_t i = 0; i < update; ++i) {
+    if (lines[i][0] == "submaps") before = submap_positions(lines[i]);
+    if (lines[i][0] == "anchored") anchored_before = lines[i];
+  }
+  ASSERT_FALSE(before.empty());
+  ASSERT_TRUE(anchored_before.has_value());
+  bool submaps_moved = false, deformed = false;
+  for (std::size_t i = update + 1; i < lines.size(); ++i) {
+    if (lines[i][0] == "submaps" && !submaps_moved) {
+      for (const auto& [id, p] : submap_positions(lines[i]))
+        if (before.contains(id) && (p - before[id]).norm() > 0.01) submaps_moved = true;
+    }
+    if (lines[i][0] == "anchored" && lines[i][2] == (*anchored_before)[2] &&
+        (position(lines[i], 3) - position(*anchored_before, 3)).norm() > 0.01)
+      deformed = true;
+  }
+  EXPECT_TRUE(submaps_moved) << "no submap moved after the loop closure";
+  EXPECT_TRUE(deformed) << "anchor.elastic did not move the end of plan " << (*anchored_before)[2];
+}
+
+TEST(ForestSlamFlight, ClosesALoopUnderTheUpdateContractAndTwoLockstepRunsGiveTheSameBytes) {
   test::TempDir dir;
   const fs::path a = dir.path() / "a", b = dir.path() / "b";
   const auto first = fly(a);
@@ -43,13 +149,13 @@ TEST(ForestSlamFlight, ClosesALoopAndTwoLockstepRunsGiveTheSameBytes) {
   const std::string metrics = test::read_file((a / "metrics.json").string());
   EXPECT_THAT(metrics, HasSubstr("\"completed\": true"));
   EXPECT_THAT(metrics, HasSubstr("\"collisions\": 0,"));
-  const std::vector<std::string> loops = loop_lines(test::read_file((a / "run.log").string()));
-  ASSERT_FALSE(loops.empty()) << "no loop closed: the runs below would not compare loop closing";
+  const std::vector<LoopLine> loops = loops_in(test::read_file((a / "run.log").string()));
+  ASSERT_FALSE(loops.empty()) << "no loop closed: nothing below would test loop closing";
+  expect_update_contract(log_lines(a / "loop_log.txt"), loops.front());
 
   const auto second = fly(b);
   ASSERT_EQ(second.exit_code, 0) << second.err;
-  EXPECT_EQ(loop_lines(test::read_file((b / "run.log").string())), loops);
-  for (const char* file : {"estimate.tum", "truth.tum", "reference.tum"}) {
+  for (const char* file : {"estimate.tum", "truth.tum", "reference.tum", "loop_log.txt"}) {
     EXPECT_EQ(test::read_file((a / file).string()), test::read_file((b / file).string()))
         << file << " differs between two runs of the same seeds";
   }
