@@ -161,6 +161,12 @@ target_link_libraries(vio_bench PRIVATE canopy_vio_sequences canopy_dataset_core
 set_target_properties(vio_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(vio_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 target_compile_definitions(vio_bench PRIVATE CANOPY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(slam_bench bench/slam_bench.cpp)
+target_link_libraries(slam_bench PRIVATE canopy_vio_sequences)
+set_target_properties(slam_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(slam_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
+add_dependencies(slam_bench canopy_default_vocabulary)
+target_compile_definitions(slam_bench PRIVATE CANOPY_DEFAULT_VOCABULARY="${CANOPY_DEFAULT_VOCABULARY}")
 
 canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp depth/learned_stereo_test.cpp
   depth/stereo_matcher_test.cpp

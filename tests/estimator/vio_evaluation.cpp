@@ -1,7 +1,9 @@
 #include "vio_evaluation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <map>
+#include <optional>
 
 #include "canopy/eval/trajectory.hpp"
 
@@ -35,11 +37,22 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, sla
     auto update = vio.add_frame(stamp, {w, h, w, images.left.data()}, {w, h, w, images.right.data()});
     if (!update) continue;
     if (slam != nullptr) {
-      const auto closure = slam->process(vio, *update);
-      run.loops += closure && closure->accepted();
+      std::optional<slam::LoopClosingTimings> timings;
+      const auto began = std::chrono::steady_clock::now();
+      const auto closure = slam->process(vio, *update, &timings);
+      run.slam_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count());
+      if (timings) run.loop_timings.push_back(*timings);
+      if (closure && closure->accepted()) {
+        ++run.loops;
+        run.closures.push_back(*closure);
+      }
     }
-    for (const VioState& s : update->changed)
-      if (s.keyframe) keyframes[s.id] = s;
+    for (const VioState& s : update->changed) {
+      if (!s.keyframe) continue;
+      keyframes[s.id] = s;
+      run.keyframe_stamps_ns[s.id] = s.stamp_ns;
+    }
     ++run.frames;
     run.lost += update->status == TrackingStatus::kLost;
     run.mean_detect_ms += update->timings.detect_ms;
@@ -47,7 +60,7 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, sla
     run.mean_optimise_ms += update->timings.optimise_ms;
     run.mean_total_ms += update->timings.total_ms;
     run.total_ms.push_back(update->timings.total_ms);
-    const double t = stamp * 1e-9;
+    const double t = static_cast<double>(stamp) * 1e-9;
     const Eigen::Isometry3d T_true = sequence.T_WS(t);
     append_pose(truth, t, T_true);
     append_pose(estimate, t, update->latest.T_WS);

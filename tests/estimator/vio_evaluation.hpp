@@ -4,6 +4,8 @@
 // first pose aligned, per distance flown) and per-stage frame timings.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,12 @@ struct VioRun {
   double mean_detect_ms = 0, mean_match_ms = 0, mean_optimise_ms = 0, mean_total_ms = 0;
   std::vector<double> total_ms;  // per frame
   VioCounters counters;
+  // With a SlamBackend: the loop-closing stage times of each keyframe handed to it, the
+  // time each frame spent in it [ms], and the accepted closures.
+  std::vector<slam::LoopClosingTimings> loop_timings;
+  std::vector<double> slam_ms;
+  std::vector<slam::LoopClosure> closures;
+  std::map<std::uint64_t, std::int64_t> keyframe_stamps_ns;  // of every keyframe, by id
 };
 
 // With `slam`, every update goes through it (estimator.vislam's mode slam).

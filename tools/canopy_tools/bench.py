@@ -22,6 +22,7 @@ BENCHES = {
     "anchoring": [os.path.join(BIN, "anchor_bench")],
     "depth": [os.path.join(BIN, "depth_bench")],
     "vio": [os.path.join(BIN, "vio_bench")],
+    "slam": [os.path.join(BIN, "slam_bench")],
     "closed_loop": [os.path.join(BIN, "closed_loop_bench")],
     "anchoring_missions": [os.path.join(ROOT, "tools", "experiment"), "anchoring", "--seeds", "4", "--distance",
                            "80", "--jobs", "2", "--bench", "--out",
