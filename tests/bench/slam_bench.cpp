@@ -7,8 +7,10 @@
 // per-frame mean with SLAM <= 1.15 x VIO's.
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numeric>
+#include <vector>
 
 #include "bench_statistics.hpp"
 #include "canopy/estimator/slam/slam_backend.hpp"

@@ -4,17 +4,20 @@
 // update contract holds: the loop's update names the moved keyframes and the loop edge,
 // submaps move and the anchored trajectory deforms after it, and no odometry from the
 // corrected estimate comes before it. Two runs of the same seeds in lockstep give the same
-// bytes, loop closing included (seeded RANSAC, ordered containers, ties broken by id,
-// single-threaded optimisation).
+// bytes, loop closing included (the graph bounds the optimisation by iterations, not time).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
