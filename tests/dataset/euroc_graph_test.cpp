@@ -98,6 +98,9 @@ TEST(EurocGraph, SlamModeQueriesEveryKeyframeAndClosesNoLoopOnAShortSlice) {
 }
 
 TEST(EurocGraph, NamesAMissingVocabulary) {
+  if (!fs::exists(kSlice / "mav0")) {  // the estimator reads the slice's calibration before the vocabulary
+    GTEST_SKIP() << "reference data not found: " << kSlice << " (../shared/data)";
+  }
   const auto run =
       test::run_canopy({"check", CANOPY_SOURCE_DIR "/launch/euroc_vio.yaml", "--set", "estimator.mode=slam",
                         "--set", "estimator.loop.vocabulary=/nonexistent/forest.voc"});
