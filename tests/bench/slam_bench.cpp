@@ -48,10 +48,7 @@ int false_loops(const vio::test::VioRun& run, const vio::test::SimulatedSequence
 
 int main() {
   const vio::test::SimulatedSequence sequence(vio::test::mission_camera_options(95));
-  vio::VioOptions options;
-  options.camera = sequence.camera();
-  options.T_SC = sequence.T_SC();
-  options.imu = sequence.imu_noise();
+  vio::VioOptions options = vio::test::options_for(sequence);
   options.max_optimisation_time_s = 0;  // iterations only: the same runs under any load
   const vio::test::VioRun vio = vio::test::run_vio(sequence, options);
   slam::SlamBackend backend({}, slam::Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), options.camera,

@@ -23,11 +23,7 @@ void print_simulated() {
   test::SequenceOptions so;
   so.duration_s = 85;
   const test::SimulatedSequence sequence(so);
-  VioOptions o;
-  o.camera = sequence.camera();
-  o.T_SC = sequence.T_SC();
-  o.imu = sequence.imu_noise();
-  const test::VioRun r = test::run_vio(sequence, o);
+  const test::VioRun r = test::run_vio(sequence, test::options_for(sequence));
   std::printf(
       "{\"bench\":\"vio\",\"dataset\":\"sim\",\"width\":%d,\"height\":%d,\"rate_hz\":%.0f,\"frames\":%d,"
       "\"lost\":%d,\"detect_ms\":%.2f,\"match_ms\":%.2f,\"optimise_ms\":%.2f,\"total_ms\":%.2f,"

@@ -16,10 +16,7 @@ namespace {
 
 TEST(SlamBackend, LoopsOnTheFigureEightTakeTheDriftOutOfTheKeyframes) {
   const vio::test::SimulatedSequence sequence(vio::test::mission_camera_options(95));  // two laps and a bit
-  vio::VioOptions options;
-  options.camera = sequence.camera();
-  options.T_SC = sequence.T_SC();
-  options.imu = sequence.imu_noise();
+  vio::VioOptions options = vio::test::options_for(sequence);
   options.max_optimisation_time_s = 0;  // iterations only: the same run under any load
   const vio::test::VioRun vio = vio::test::run_vio(sequence, options);
   SlamBackend backend({}, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), options.camera, options.T_SC);

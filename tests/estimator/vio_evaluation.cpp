@@ -19,6 +19,14 @@ void append_pose(eval::Trajectory& trajectory, double t, const Eigen::Isometry3d
 
 }  // namespace
 
+VioOptions options_for(const SimulatedSequence& sequence) {
+  VioOptions o;
+  o.camera = sequence.camera();
+  o.T_SC = sequence.T_SC();
+  o.imu = sequence.imu_noise();
+  return o;
+}
+
 VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, slam::SlamBackend* slam) {
   VisualInertialOdometry vio(options);
   const auto& imu = sequence.imu();

@@ -31,6 +31,9 @@ struct VioRun {
   std::map<std::uint64_t, std::int64_t> keyframe_stamps_ns;  // of every keyframe, by id
 };
 
+// The estimator's options for the sequence's camera, mount and IMU noise (the rest default).
+VioOptions options_for(const SimulatedSequence& sequence);
+
 // With `slam`, every update goes through it (estimator.vislam's mode slam).
 VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options,
                slam::SlamBackend* slam = nullptr);

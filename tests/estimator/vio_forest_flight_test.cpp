@@ -13,11 +13,7 @@ TEST(VisualInertialOdometry, DriftsLessThanOnePercentOver200MetresOfForest) {
   test::SequenceOptions so;
   so.duration_s = 85;  // 2.5 m/s after the start: a little over 200 m
   const test::SimulatedSequence sequence(so);
-  VioOptions options;
-  options.camera = sequence.camera();
-  options.T_SC = sequence.T_SC();
-  options.imu = sequence.imu_noise();
-  const auto run = test::run_vio(sequence, options);
+  const auto run = test::run_vio(sequence, test::options_for(sequence));
   RecordProperty("distance_m", std::to_string(run.distance_m));
   RecordProperty("ate_m", std::to_string(run.ate_m));
   RecordProperty("drift_pct", std::to_string(run.drift_pct));

@@ -8,17 +8,12 @@
 #include <limits>
 
 #include "simulated_sequence.hpp"
+#include "vio_evaluation.hpp"
 
 namespace canopy::estimator::vio {
 namespace {
 
-VioOptions options_for(const test::SimulatedSequence& sequence) {
-  VioOptions o;
-  o.camera = sequence.camera();
-  o.T_SC = sequence.T_SC();
-  o.imu = sequence.imu_noise();
-  return o;
-}
+using test::options_for;
 
 TEST(VisualInertialOdometry, CountsAndSurvivesBadInput) {
   test::SequenceOptions so;
