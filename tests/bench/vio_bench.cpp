@@ -51,14 +51,14 @@ void print_euroc_slice() {
     match.push_back(u.timings.match_ms);
     optimise.push_back(u.timings.optimise_ms);
     total.push_back(u.timings.total_ms);
-    estimate.stamps.push_back(run.stamps[i] * 1e-9);
+    estimate.stamps.push_back(static_cast<double>(run.stamps[i]) * 1e-9);
     estimate.positions.push_back(u.latest.T_WS.translation());
     estimate.orientations.emplace_back(u.latest.T_WS.linear());
   }
   const auto& seq = run.sequence;
   const int w = seq.calibration.cam0.width, h = seq.calibration.cam0.height;
   for (const auto& g : seq.ground_truth) {
-    truth.stamps.push_back(g.stamp_ns * 1e-9);
+    truth.stamps.push_back(static_cast<double>(g.stamp_ns) * 1e-9);
     truth.positions.push_back(g.position);
     truth.orientations.push_back(g.orientation);
   }
@@ -66,7 +66,7 @@ void print_euroc_slice() {
   auto mean = [](const std::vector<double>& v) {
     double s = 0;
     for (const double x : v) s += x;
-    return v.empty() ? 0.0 : s / v.size();
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
   };
   std::printf(
       "{\"bench\":\"vio\",\"dataset\":\"euroc_v1_01_micro\",\"width\":%d,\"height\":%d,\"frames\":%zu,"

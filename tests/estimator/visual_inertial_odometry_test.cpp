@@ -63,10 +63,11 @@ TEST(VisualInertialOdometry, CountsAndSurvivesBadInput) {
   EXPECT_EQ(last->status, TrackingStatus::kTracking);
   EXPECT_GT(updates, 90);  // every frame delivered after initialisation gives an update
   // Still where the truth is (first poses aligned), after all that.
-  const Eigen::Isometry3d aligned =
-      sequence.T_WS(first->latest.stamp_ns * 1e-9) * first->latest.T_WS.inverse() * last->latest.T_WS;
+  const Eigen::Isometry3d aligned = sequence.T_WS(static_cast<double>(first->latest.stamp_ns) * 1e-9) *
+                                    first->latest.T_WS.inverse() * last->latest.T_WS;
   const double error_m =
-      (aligned.translation() - sequence.T_WS(last->latest.stamp_ns * 1e-9).translation()).norm();
+      (aligned.translation() - sequence.T_WS(static_cast<double>(last->latest.stamp_ns) * 1e-9).translation())
+          .norm();
   RecordProperty("end_error_m", std::to_string(error_m));
   EXPECT_LT(error_m, 0.3);
 }
