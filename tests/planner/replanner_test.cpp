@@ -153,8 +153,8 @@ TEST(Replanner, ContinuesASubgoalTrajectoryBeforeItBrakes) {
 }
 
 // A fast vehicle heading for a wall, with its goal to the side: the new plan first
-// brakes along its heading as far as that is valid (its momentum carries it there
-// anyway), rather than starting sideways from a standstill the vehicle is not in.
+// brakes along its heading (its momentum carries it there anyway), rather than starting
+// sideways from a standstill the vehicle is not in.
 TEST(Replanner, AFastVehicleBrakesAlongItsHeadingBeforeTurning) {
   Replanner planner(fast_options());
   planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
@@ -162,13 +162,49 @@ TEST(Replanner, AFastVehicleBrakesAlongItsHeadingBeforeTurning) {
                                return std::abs(c.x() - 4.2) < 0.1 && std::abs(c.y()) < 2;  // a wall ahead
                              }));
   planner.set_goal({2, 4, 1.5});
-  const Vector3d velocity(2.5, 0, 0);  // braking distance 2.2 m: into the wall
+  const Vector3d velocity(2.5, 0, 0);  // braking distance 1.1 m: short of the wall's margin
   ASSERT_TRUE(planner.step(0, {2, 0, 1.5}, velocity, 0).has_value());
   const auto& states = planner.trajectory()->states;
-  EXPECT_GT(states.front().velocity.x(), 1.5);  // under 2.5: the valid stretch is shorter than braking
+  EXPECT_GT(states.front().velocity.x(), 0.85 * 2.5);  // less what rounding the turn at its end takes
   const TrajectoryState after = planner.trajectory()->at(kSecond / 4);
   EXPECT_GT(after.position.x(), 2.4) << "the plan turned sideways at once";
   for (const auto& s : states) EXPECT_LT(s.position.x(), 4.2 - 0.1 - 0.3);  // never into the wall's margin
+}
+
+// The wall is seen closer than the braking distance plus the margin (at 2.7 m/s the
+// vehicle needs 1.24 m; the wall's margin begins after about 1.15 m). The reference
+// still starts at the vehicle's velocity and brakes within a_max, stopping short of
+// the wall itself: a reference that stopped at the margin would ask for more than a_max,
+// and the vehicle, overshooting anyway, would then chase a plan that starts behind it
+// (how the Table I flight of seed 19 hit a trunk). The part inside the margin is not
+// re-checked into a loop of replans.
+TEST(Replanner, AWallInsideTheBrakingDistanceIsMetAtTheVehiclesVelocity) {
+  Replanner planner(fast_options());
+  constexpr double kWallFace = 3.55;
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1, [](const Vector3d& c) {
+                               return c.x() > kWallFace && c.x() < kWallFace + 0.2 && std::abs(c.y()) < 2;
+                             }));
+  planner.set_goal({2, 4, 1.5});
+  const Vector3d vehicle(2, 0, 1.5), velocity(2.7, 0, 0);
+  double valid_fraction = 0;
+  ASSERT_FALSE(planner.space().segment_valid(vehicle, vehicle + Vector3d(1.24, 0, 0), &valid_fraction));
+  ASSERT_TRUE(planner.step(0, vehicle, velocity, 0).has_value());
+  const PlannedTrajectory& trajectory = *planner.trajectory();
+  const auto& states = trajectory.states;
+  EXPECT_NEAR(states.front().velocity.x(), velocity.x(), 0.05);
+  ASSERT_GT(trajectory.escape_until_s, 0.5);
+  bool braking = true;  // until the stop at the end of the lead (the corners after it are sharp)
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    const double dt = states[i].t - states[i - 1].t;
+    braking = braking && states[i - 1].velocity.norm() > 1e-3;
+    if (braking)
+      EXPECT_LE(((states[i].velocity - states[i - 1].velocity) / dt).norm(), 3.0 * 1.01)
+          << "t " << states[i].t;
+    EXPECT_LE(states[i].acceleration.norm(), 3.0 * 1.01) << "t " << states[i].t;
+    EXPECT_LT(states[i].position.x(), kWallFace - 0.25) << "t " << states[i].t;
+  }
+  EXPECT_TRUE(planner.trajectory_valid(kSecond / 10));
 }
 
 // An obstacle appears on the trajectory in a newer submap version: the trajectory is
@@ -425,7 +461,7 @@ TEST(Replanner, ANewGoalWithoutAPlanFliesOnAndIsRetried) {
   planner.set_goal({5.3, 0.2, 1.4});
   ASSERT_TRUE(planner.step(0, {2, 0.2, 1.4}, Vector3d::Zero(), 0)->accepted);
   const PlannedTrajectory flown = *planner.trajectory();
-  const std::int64_t now = 2 * kSecond;
+  const std::int64_t now = kSecond;
   const TrajectoryState state = flown.at(now);
   ASSERT_GT(state.velocity.norm(), 1.0);
   planner.set_goal({10, 0, 1.5});

@@ -78,6 +78,26 @@ TEST(MakeTrajectory, StartsAtTheGivenSpeed) {
   EXPECT_NEAR(states.front().velocity.x(), 2.0, 1e-9);
 }
 
+// On a straight path the whole acceleration limit goes to speeding up and braking (no
+// lateral part to share it with): the vehicle stops within v²/(2·a) of the end, a
+// third shorter than with a_max/√2.
+TEST(MakeTrajectory, AcceleratesAndBrakesWithAllOfAMaxOnStraights) {
+  TrajectoryOptions o;
+  o.v_max = 3;
+  o.a_max = 3;
+  const std::vector<Vector3d> path{{0, 0, 1}, {30, 0, 1}};
+  const auto states = make_trajectory(path, 0, 0, o, kAlwaysValid);
+  const double a = straight_line_deceleration(o);
+  EXPECT_NEAR(a, 0.98 * o.a_max, 1e-12);
+  EXPECT_NEAR(states[1].acceleration.x(), a, 0.02 * a);
+  EXPECT_LE(extremes(states).acceleration, o.a_max * 1.01);
+  double braking_from = 0;  // where the speed starts to fall
+  for (std::size_t i = 1; i < states.size(); ++i)
+    if (states[i].velocity.x() < o.v_max - 1e-6 && states[i - 1].velocity.x() >= o.v_max - 1e-6)
+      braking_from = states[i - 1].position.x();
+  EXPECT_NEAR(30 - braking_from, o.v_max * o.v_max / (2 * a), 0.2);  // about a sample
+}
+
 double closest_to(const std::vector<TrajectoryState>& states, const Vector3d& point) {
   double closest = 1e9;
   for (const auto& s : states) closest = std::min(closest, (s.position - point).norm());
@@ -98,8 +118,8 @@ TEST(MakeTrajectory, FallsBackToThePolylineWhenNoBlendIsValid) {
   o.corner_deviation_m = 0.05;
   const auto polyline = make_trajectory(path, 0, 0, o, never);
   // The circle tangent to both sides of a 90° corner 5 cm from it: r = 0.05 (√2 + 1) m.
-  const double a_split = 0.98 * o.a_max / std::sqrt(2.0);
-  const double junction = std::sqrt(a_split * 0.05 * (std::sqrt(2.0) + 1));
+  const double a_lateral = 0.98 * o.a_max / std::sqrt(2.0);
+  const double junction = std::sqrt(a_lateral * 0.05 * (std::sqrt(2.0) + 1));
   auto on_first = [](const Vector3d& p) { return std::abs(p.y()) < 1e-9; };
   auto on_second = [](const Vector3d& p) { return std::abs(p.x() - 5) < 1e-9; };
   double corner_speed = -1;
@@ -125,8 +145,8 @@ TEST(MakeTrajectory, FallsBackToThePolylineWhenNoBlendIsValid) {
 }
 
 // Each corner gets the longest valid blend: a corner whose inside is blocked (a trunk
-// the path turns around) stays tight, the next one is still rounded in full, and the
-// trajectory is faster than with every corner sharp.
+// the path turns around) stays tight, and the next one is still rounded in full and
+// flown through faster than a sharp corner's junction speed.
 TEST(MakeTrajectory, RoundsEachCornerAsFarAsItsOwnClearanceAllows) {
   const std::vector<Vector3d> path{{0, 0, 1}, {5, 0, 1}, {5, 5, 1}, {10, 5, 1}};
   auto blocked = [](const Vector3d& p) { return p.x() > 3.6 && p.x() < 4.98 && p.y() > 0.02 && p.y() < 1.4; };
@@ -138,9 +158,16 @@ TEST(MakeTrajectory, RoundsEachCornerAsFarAsItsOwnClearanceAllows) {
   EXPECT_NEAR(closest_to(states, path[2]), 1.5 * std::sqrt(0.5) / 2, 0.02);
   for (std::size_t i = 1; i < states.size(); ++i)
     EXPECT_TRUE(valid(states[i - 1].position, states[i].position)) << states[i].position.transpose();
+  auto slowest_near = [](const std::vector<TrajectoryState>& flown, const Vector3d& corner) {
+    double slowest = 1e9;
+    for (const auto& s : flown)
+      if ((s.position - corner).norm() < 1.5) slowest = std::min(slowest, s.velocity.norm());
+    return slowest;
+  };
   TrajectoryOptions sharp;
   sharp.corner_blend_m = 0;
-  EXPECT_LT(states.back().t, make_trajectory(path, 0, 0, sharp, valid).back().t - 0.5);
+  EXPECT_GT(slowest_near(states, path[2]),
+            2 * slowest_near(make_trajectory(path, 0, 0, sharp, valid), path[2]));
 }
 
 TEST(MakeTrajectory, RejectsDegeneratePathsAndOptions) {

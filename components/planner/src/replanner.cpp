@@ -17,7 +17,7 @@ namespace {
 constexpr double kNsPerS = 1e9;
 // A trajectory whose end lies farther than this from its target no longer gets there.
 constexpr double kAtTargetM = 0.25;
-// A lead (see step) shorter than this is not worth a corner.
+// A moving vehicle's lead (see step) is at least this long.
 constexpr double kShortestLeadM = 0.3;
 // The least detour a sub-goal is allowed before it counts as round the side.
 constexpr double kShortestDetourM = 2.0;
@@ -25,10 +25,6 @@ constexpr double kShortestDetourM = 2.0;
 constexpr double kMarchStepM = 0.1;
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
-
-// How hard a trajectory brakes along its path: the tangential share of a_max (see
-// trajectory_generator.hpp).
-double braking_deceleration(const TrajectoryOptions& o) { return o.a_max / std::sqrt(2.0); }
 
 // When the trajectory passes closest to `point` (the end of its escape move).
 double time_at(const std::vector<TrajectoryState>& states, const Eigen::Vector3d& point) {
@@ -160,7 +156,7 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
   // end, so that the vehicle flies on into the next plan; after a failed attempt, once
   // per retry period.
   const double braking_s =
-      trajectory_->at(now_ns).velocity.norm() / braking_deceleration(options_.trajectory);
+      trajectory_->at(now_ns).velocity.norm() / straight_line_deceleration(options_.trajectory);
   if (trajectory_->remaining_s(now_ns) <= options_.subgoal_remaining_s + braking_s &&
       seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s) {
     if (trajectory_->to_subgoal) return ReplanReason::subgoal_reached;
@@ -304,28 +300,26 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   }
   if ((start - *goal_).norm() < 1e-3) return std::nullopt;  // there already; the mission decides what next
 
-  // A moving vehicle keeps its direction for its braking distance (or as much of it as
-  // is valid) before the new path begins, so the reference stays continuous in
-  // velocity even when the new path turns back.
+  // A moving vehicle keeps its direction for its braking distance before the new path
+  // begins, so the reference starts at the vehicle's velocity even when the new path
+  // turns back. Where that stretch is not all valid (an obstacle, or an older submap,
+  // appeared closer than the braking distance), the vehicle's momentum still carries it
+  // there: a reference that stopped short would ask for a deceleration beyond a_max, the
+  // vehicle would overshoot and then chase a plan that starts behind it. So the stretch
+  // is flown as braking dictates, not re-checked, and the plan starts at its end.
   const double speed = start_velocity.norm();
-  const double braking = speed * speed / (2 * braking_deceleration(options_.trajectory));
   std::optional<Eigen::Vector3d> lead;
+  bool lead_blocked = false;
   if (speed > 1.0) {  // slower, the velocity step of a turning path is small
-    // As far along the current direction as is valid, when that is not the whole
-    // braking distance (an obstacle ahead made the replan): the vehicle's momentum
-    // carries it that way whatever the new path says, so the plan brakes along it first.
-    const Eigen::Vector3d ahead = start + std::max(0.3, braking) * start_velocity / speed;
-    double valid_fraction = 0;
-    space_.segment_valid(start, ahead, &valid_fraction);
-    if (valid_fraction * (ahead - start).norm() >= kShortestLeadM)
-      lead = start + valid_fraction * (ahead - start);
+    const double braking = speed * speed / (2 * straight_line_deceleration(options_.trajectory));
+    lead = start + std::max(kShortestLeadM, braking) * start_velocity / speed;
+    lead_blocked = !space_.segment_valid(start, *lead);
   }
   // A blocked start (see escape_point): plan from the nearest valid point instead.
   std::optional<Eigen::Vector3d> escape;
-  if (!lead && !space_.point_valid(start)) {
-    escape = space_.escape_point(start, options_.escape_radius_m);
-    if (escape) lead = escape;
-  }
+  if (!space_.point_valid(lead.value_or(start)))
+    escape = space_.escape_point(lead.value_or(start), options_.escape_radius_m);
+  const Eigen::Vector3d plan_start = escape.value_or(lead.value_or(start));
   // The goal when it is known free; sub-goals only when it is not, or its plan fails
   // (the reachability flood is the expensive part).
   std::vector<Target> candidates;
@@ -333,13 +327,13 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   bool subgoals_added = false;
   for (std::size_t k = 0;; ++k) {
     if (k == candidates.size() && !subgoals_added) {
-      add_subgoals(lead.value_or(start), candidates);
+      add_subgoals(plan_start, candidates);
       subgoals_added = true;
     }
     if (k == candidates.size()) break;
     const Eigen::Vector3d target = candidates[k].position;
     ++report.attempts;
-    PathResult path = plan_path(space_, lead.value_or(start), target, options_.path);
+    PathResult path = plan_path(space_, plan_start, target, options_.path);
     if (path.outcome == PlanOutcome::no_solution && !candidates[k].lattice_path.empty()) {
       const double sampling_ms = path.total_ms;
       path = shortened_path(space_, candidates[k].lattice_path);
@@ -348,7 +342,8 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     report.planning_ms += path.total_ms;
     report.outcome = path.outcome;
     if (!path.ok()) continue;
-    if (lead) path.path.insert(path.path.begin(), start);
+    if (escape && lead) path.path.insert(path.path.begin(), *lead);
+    if (escape || lead) path.path.insert(path.path.begin(), start);
     const Eigen::Vector3d direction = (path.path[1] - path.path[0]).normalized();
     PlannedTrajectory candidate;
     candidate.plan_id = next_plan_id_;
@@ -359,7 +354,8 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
         [this](const auto& a, const auto& b) { return space_.segment_valid(a, b); });
     candidate.target = target;
     candidate.to_subgoal = target != *goal_;
-    if (escape) candidate.escape_until_s = time_at(candidate.states, *escape);
+    // The moves that were not valid when planned are not re-checked while flown.
+    if (escape || lead_blocked) candidate.escape_until_s = time_at(candidate.states, plan_start);
     report.first_solution_ms = path.first_solution_ms;
     report.length_m = path.length_m;
     report.to_subgoal = candidate.to_subgoal;

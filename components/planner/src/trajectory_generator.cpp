@@ -117,12 +117,16 @@ TimedCurve time_curve(CornerPath path, double start_speed, const TrajectoryOptio
     const Eigen::Vector3d mean = in + out;
     c.tangent[i] = mean.norm() > 1e-9 ? mean.normalized() : out;  // a full reversal: leave along `out`
   }
-  // Each part gets a_max/√2, less 2 % for the discretisation of the curve.
-  const double a_split = 0.98 * o.a_max / std::numbers::sqrt2;
+  // |a| ≤ a_max, less 2 % for the discretisation of the curve, shared as a friction
+  // circle: curvature bounds the speed so that the lateral part v²κ stays within
+  // a_max/√2, and the tangential part gets what the lateral part leaves (all of it on
+  // straights, where the vehicle accelerates and brakes hardest).
+  const double a_total = straight_line_deceleration(o);
+  const double a_lateral = a_total / std::numbers::sqrt2;
   c.v.assign(n, o.v_max);
   for (std::size_t i = 0; i < n; ++i) {
     const double kappa = c.curvature[i].norm();
-    if (kappa > 1e-9) c.v[i] = std::min(c.v[i], std::sqrt(a_split / kappa));
+    if (kappa > 1e-9) c.v[i] = std::min(c.v[i], std::sqrt(a_lateral / kappa));
     // A sharp corner (its curvature is a spike): taken at the speed of a circle tangent
     // to both sides that passes within corner_deviation_m of the corner (a junction
     // speed, as CNC planners do); the turn itself is left to the controller, so the
@@ -134,18 +138,34 @@ TimedCurve time_curve(CornerPath path, double start_speed, const TrajectoryOptio
       const double half_opening = std::cos(0.5 * turn);  // sine of half the angle between the sides
       c.v[i] = half_opening < 1 - 1e-12
                    ? std::min(o.v_max,
-                              std::sqrt(a_split * o.corner_deviation_m * half_opening / (1 - half_opening)))
+                              std::sqrt(a_lateral * o.corner_deviation_m * half_opening / (1 - half_opening)))
                    : o.v_max;
       c.curvature[i].setZero();
       c.corners.push_back(i);
     }
   }
+  // The tangential budget of a piece: what the larger lateral acceleration of its ends
+  // leaves, at the speeds the pass gives them (the end's found by a fixed point from its
+  // speed bound; the passes only lower speeds, so this bounds the final lateral part).
+  auto tangential = [&](std::size_t a, double speed_a, std::size_t b, double speed_b) {
+    const double lateral =
+        std::max(speed_a * speed_a * c.curvature[a].norm(), speed_b * speed_b * c.curvature[b].norm());
+    return std::sqrt(std::max(0.0, a_total * a_total - lateral * lateral));
+  };
+  // The fastest speed at point `to` from the neighbouring point `from` at its speed so
+  // far, within to's bound.
+  auto reached = [&](std::size_t from, std::size_t to) {
+    const double ds = std::abs(c.s[to] - c.s[from]);
+    double v_to = c.v[to];
+    for (int iteration = 0; iteration < 2; ++iteration)
+      v_to = std::min(c.v[to],
+                      std::sqrt(c.v[from] * c.v[from] + 2 * tangential(from, c.v[from], to, v_to) * ds));
+    return v_to;
+  };
   c.v.front() = std::min(std::max(start_speed, 0.0), c.v.front());
   c.v.back() = 0;
-  for (std::size_t i = 1; i < n; ++i)
-    c.v[i] = std::min(c.v[i], std::sqrt(c.v[i - 1] * c.v[i - 1] + 2 * a_split * (c.s[i] - c.s[i - 1])));
-  for (std::size_t i = n - 1; i-- > 0;)
-    c.v[i] = std::min(c.v[i], std::sqrt(c.v[i + 1] * c.v[i + 1] + 2 * a_split * (c.s[i + 1] - c.s[i])));
+  for (std::size_t i = 1; i < n; ++i) c.v[i] = reached(i - 1, i);
+  for (std::size_t i = n - 1; i-- > 0;) c.v[i] = std::min(c.v[i], reached(i + 1, i));
   c.t.assign(n, 0);
   for (std::size_t i = 1; i < n; ++i) {
     const double mean = 0.5 * (c.v[i] + c.v[i - 1]);
@@ -184,7 +204,7 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, doubl
     // Direction interpolated between the points, so that velocity is continuous; next
     // to a stop (a corner of the polyline) the segment's own direction.
     const Eigen::Vector3d blend = (1 - f) * c.tangent[i] + f * c.tangent[i + 1];
-    const bool stop = c.v[i] == 0 || c.v[i + 1] == 0;
+    const bool stop = std::min(c.v[i], c.v[i + 1]) < 1e-6;  // a reversal's junction speed is ~1e-8
     const Eigen::Vector3d tangent = !stop && blend.norm() > 1e-9
                                         ? blend.normalized()
                                         : Eigen::Vector3d((c.points[i + 1] - c.points[i]) / ds);
@@ -208,6 +228,8 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, doubl
 }
 
 }  // namespace
+
+double straight_line_deceleration(const TrajectoryOptions& options) { return 0.98 * options.a_max; }
 
 bool TrajectoryOptions::IsValid(std::string* error) const {
   if (!(v_max > 0)) return invalid(error, "TrajectoryOptions: v_max must be > 0, got ", v_max);

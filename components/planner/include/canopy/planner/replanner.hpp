@@ -22,9 +22,12 @@
 // e.g. a lawnmower's previous lane, is no shorter way to the goal than unexplored space
 // towards it; a known wall in front is a dead end.
 // When no reachable point gets closer, the vehicle turns in place to look towards the
-// goal. It never plans into unknown space. When the start itself is not valid (after a
-// correction, an older submap may put an obstacle next to the vehicle), the plan first
-// moves to the nearest valid point within escape_radius_m (SubmapSpace::escape_point).
+// goal. It never plans into unknown space. A moving vehicle's plan starts with its
+// braking distance straight on (its momentum carries it there), so the reference starts
+// at the vehicle's velocity; what of that stretch is not valid is flown unchecked. When
+// the start itself is not valid (after a correction, an older submap may put an obstacle
+// next to the vehicle), the plan first moves to the nearest valid point within
+// escape_radius_m (SubmapSpace::escape_point).
 #pragma once
 
 #include <Eigen/Core>
@@ -129,7 +132,7 @@ struct PlannedTrajectory {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // where it ends
   bool to_subgoal = false;
   bool holding = false;       // hover or turn in place: no path was found (or none needed)
-  double escape_until_s = 0;  // t where the move out of a blocked start ends (not re-checked)
+  double escape_until_s = 0;  // t where the moves not valid when planned end (not re-checked)
   // K: the keyframes whose submaps (P) it was checked in, in id order; empty when the
   // estimator had sent none. Anchoring ties the trajectory to these.
   std::vector<std::uint64_t> keyframes;

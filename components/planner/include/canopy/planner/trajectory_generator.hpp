@@ -3,8 +3,9 @@
 // most `corner_blend_m` and half of either side, halved until the blend is valid; a
 // corner no valid blend rounds (an optimal path hugs the margin of the trunk it turns
 // around) stays sharp and is taken at a junction speed. The curve is timed along its
-// arc length: speed ≤ v_max, lateral acceleration v²κ and tangential acceleration each
-// ≤ a_max/√2 (so |a| ≤ a_max), from the start speed to rest at the end, by a forward and
+// arc length: speed ≤ v_max, lateral acceleration v²κ ≤ a_max/√2 and the tangential
+// acceleration within what the lateral part leaves of |a| ≤ a_max (a friction circle:
+// all of a_max on straights), from the start speed to rest at the end, by a forward and
 // a backward pass. States are sampled every `dt_s` (and exactly at sharp corners, so
 // chords stay on the polyline) with t, p, v, a and yaw along the direction of travel,
 // so the forward camera looks where the drone goes — turning from the start yaw at
@@ -68,6 +69,10 @@ using CurveValid = std::function<bool(const Eigen::Vector3d&, const Eigen::Vecto
 std::vector<TrajectoryState> make_trajectory(const std::vector<Eigen::Vector3d>& path, double start_speed,
                                              double start_yaw, const TrajectoryOptions& options,
                                              const CurveValid& curve_valid);
+
+// How hard the trajectories of `options` accelerate and brake where the path is straight
+// [m/s²]: a_max, less 2 % for the discretisation of the curve.
+double straight_line_deceleration(const TrajectoryOptions& options);
 
 // A trajectory that stays at `position` and turns from `from_yaw` to `to_yaw` at
 // `yaw_rate` [rad/s], then holds (to look somewhere before going there).
