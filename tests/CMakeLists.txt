@@ -207,6 +207,7 @@ canopy_add_test(planner_unit_tests unit SOURCES
   planner/covisibility_test.cpp
   planner/free_space_grid_test.cpp
   planner/path_planner_test.cpp
+  planner/reachability_flood_test.cpp
   planner/replanner_test.cpp
   planner/submap_space_test.cpp
   planner/trajectory_generator_test.cpp

@@ -2,7 +2,8 @@
 find_package(octomap REQUIRED)
 find_package(ompl REQUIRED)
 canopy_add_component_family(planner
-  CORE src/covisibility.cpp src/free_space_grid.cpp src/path_planner.cpp src/replanner.cpp src/submap_space.cpp
+  CORE src/covisibility.cpp src/free_space_grid.cpp src/path_planner.cpp src/reachability_flood.cpp
+       src/replanner.cpp src/submap_space.cpp
        src/trajectory_generator.cpp
   CORE_PRIVATE_INCLUDES ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS}
   CORE_PRIVATE_LINK ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES}

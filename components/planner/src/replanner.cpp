@@ -6,9 +6,6 @@
 #include <limits>
 #include <set>
 #include <stdexcept>
-#include <unordered_set>
-
-#include "canopy/lattice_key.hpp"
 
 namespace canopy::planner {
 
@@ -169,42 +166,6 @@ ReplanReason Replanner::reason(std::int64_t now_ns) const {
   return ReplanReason::none;
 }
 
-// Lattice points reachable from the start through valid points (6-neighbour flood,
-// within the altitude band and subgoal_radius_m), each with the point it was reached
-// from: an estimate of what is reachable for choosing sub-goals, and a lattice path to
-// each when the sampling planner finds none.
-Replanner::Flood Replanner::reachable(const Eigen::Vector3d& start) const {
-  const double step = options_.subgoal_lattice_m;
-  const int radius = static_cast<int>(options_.subgoal_radius_m / step);
-  std::unordered_set<std::uint64_t> seen{lattice_key(0, 0, 0)};
-  std::vector<std::array<int, 3>> queue{{0, 0, 0}};
-  Flood flood{{start}, {0}, {0.0}};
-  constexpr std::array<std::array<int, 3>, 6> kSteps{
-      {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    for (const auto& d : kSteps) {
-      const std::array<int, 3> n{queue[head][0] + d[0], queue[head][1] + d[1], queue[head][2] + d[2]};
-      if (std::abs(n[0]) > radius || std::abs(n[1]) > radius || std::abs(n[2]) > radius) continue;
-      if (!seen.insert(lattice_key(n[0], n[1], n[2])).second) continue;
-      const Eigen::Vector3d p = start + step * Eigen::Vector3d(n[0], n[1], n[2]);
-      if (p.z() < options_.path.altitude_min_m || p.z() > options_.path.altitude_max_m) continue;
-      if (!space_.point_valid(p)) continue;
-      queue.push_back(n);
-      flood.points.push_back(p);
-      flood.parent.push_back(head);  // queue and points share their indices
-      flood.path_length_m.push_back(flood.path_length_m[head] + step);
-    }
-  }
-  return flood;
-}
-
-std::vector<Eigen::Vector3d> Replanner::Flood::path_to(std::size_t i) const {
-  std::vector<Eigen::Vector3d> path{points[i]};
-  for (; i != 0; i = parent[i]) path.push_back(points[parent[i]]);
-  std::reverse(path.begin(), path.end());
-  return path;
-}
-
 // Whether going on from `p` straight towards the goal leads into unobserved space
 // rather than into a seen obstacle: through what is seen free, then the first point that
 // is not.
@@ -225,7 +186,10 @@ bool Replanner::leads_into_unobserved(const Eigen::Vector3d& p) const {
 // `targets` holds — those that explore towards the goal first (see the header) — used
 // when the goal is unknown, or the plan to it fails.
 void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const {
-  const Flood flood = reachable(start);
+  const ReachabilityFlood flood =
+      flood_reachable(space_, start,
+                      {options_.subgoal_lattice_m, options_.subgoal_radius_m, options_.path.altitude_min_m,
+                       options_.path.altitude_max_m});
   std::vector<std::size_t> candidates;
   const double start_distance = (start - *goal_).norm();
   const double progress = std::min(options_.min_progress_m, 0.5 * start_distance);

@@ -12,9 +12,10 @@
 // The map is the submap subset P of the current keyframe's covisibility neighbourhood.
 // A goal outside known free space (or not reachable in it) is approached through the
 // reachable known-free point closest to it — a sub-goal, replanned as the map grows.
-// Reachable: a breadth-first flood over a lattice of valid points from the start; when
-// the sampling planner finds no path to a sub-goal within its budget, the flood's own
-// lattice path there, shortened, is flown (shortened_path). Sub-goals that explore
+// Reachable: a breadth-first flood over a lattice of valid points from the start
+// (reachability_flood.hpp); when the sampling planner finds no path to a sub-goal
+// within its budget, the flood's own lattice path there, shortened, is flown
+// (shortened_path). Sub-goals that explore
 // towards the goal come first: reached without a detour (the way there plus the
 // distance on to the goal longer than the straight distance by at most
 // subgoal_detour_fraction of it), and from where a straight look on towards the goal
@@ -39,6 +40,7 @@
 
 #include "canopy/planner/covisibility.hpp"
 #include "canopy/planner/path_planner.hpp"
+#include "canopy/planner/reachability_flood.hpp"
 #include "canopy/planner/submap_space.hpp"
 #include "canopy/planner/trajectory_generator.hpp"
 
@@ -189,17 +191,8 @@ class Replanner {
     Eigen::Vector3d position;
     std::vector<Eigen::Vector3d> lattice_path;  // start … position; empty for the goal
   };
-  // The reachability flood's points and, for each, the point it was reached from and
-  // the length of the lattice path there.
-  struct Flood {
-    std::vector<Eigen::Vector3d> points;  // the start first
-    std::vector<std::size_t> parent;
-    std::vector<double> path_length_m;
-    std::vector<Eigen::Vector3d> path_to(std::size_t i) const;
-  };
   void add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const;
   bool leads_into_unobserved(const Eigen::Vector3d& p) const;
-  Flood reachable(const Eigen::Vector3d& start) const;
   bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
   PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);
 
