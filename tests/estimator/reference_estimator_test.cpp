@@ -70,6 +70,27 @@ TEST(ReferenceEstimator, DriftGrowsWithDistance) {
   EXPECT_NEAR(bend.current_drift_m(), 0.01 * M_PI / 180 * 100 * 100 / 2, 0.01);
 }
 
+// The estimated velocity is the rate of the estimated position, drift included, as a
+// VIO's is: a straight flight at 3 m/s with both drifts, the estimate's finite
+// differences against the velocity it reports.
+TEST(ReferenceEstimator, TheEstimatedVelocityIsTheRateOfTheEstimatedPosition) {
+  ReferenceEstimatorOptions options;
+  options.drift_fraction = 0.01;
+  options.yaw_drift_deg_per_m = 0.05;
+  ReferenceEstimator estimator(options);
+  constexpr double kDt = 0.01, kSpeed = 3.0;
+  const Eigen::Vector3d velocity(kSpeed, 0, 0);
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  for (int i = 0; i <= 3000; ++i) {  // 90 m
+    const auto update = estimator.update(i * 10'000'000LL, pose_at(kSpeed * kDt * i, 0, 0), velocity);
+    const Eigen::Vector3d p = update.latest.T_WS.translation();
+    if (i > 0)
+      ASSERT_LT(((p - previous) / kDt - update.latest.velocity_W).norm(), 1e-3 * kSpeed) << "step " << i;
+    previous = p;
+  }
+  EXPECT_GT(estimator.current_drift_m(), 0.5);
+}
+
 // The drifting estimate is locally consistent, as a VIO's is: a trunk seen from two
 // viewpoints 6 m apart, each through the estimate of its time, lands in one place
 // (up to the little drift accumulated in between). An orientation error alone would

@@ -63,8 +63,14 @@ Eigen::Isometry3d ReferenceEstimator::estimate(const Eigen::Isometry3d& true_T_W
   return apply(drift_, true_T_WS);
 }
 
+// The rate of the estimated position, as a VIO's velocity is: the true velocity through
+// the yaw error, plus the drift's own rate (drift_fraction of the speed along the drift
+// direction; the yaw part of the offset only keeps the estimate continuous). Without the
+// second term the estimate fell behind a reference at v_max by up to 1 % of the speed,
+// which a controller that trusts the velocity never closes.
 Eigen::Vector3d ReferenceEstimator::estimate_velocity(const Eigen::Vector3d& true_v_W) const {
-  return Eigen::AngleAxisd(drift_.yaw, Eigen::Vector3d::UnitZ()) * true_v_W;
+  return Eigen::AngleAxisd(drift_.yaw, Eigen::Vector3d::UnitZ()) * true_v_W +
+         options_.drift_fraction * true_v_W.norm() * drift_direction_;
 }
 
 double ReferenceEstimator::current_drift_m() const {
