@@ -187,8 +187,7 @@ TEST(Replanner, AWallInsideTheBrakingDistanceIsMetAtTheVehiclesVelocity) {
                              }));
   planner.set_goal({2, 4, 1.5});
   const Vector3d vehicle(2, 0, 1.5), velocity(2.7, 0, 0);
-  double valid_fraction = 0;
-  ASSERT_FALSE(planner.space().segment_valid(vehicle, vehicle + Vector3d(1.24, 0, 0), &valid_fraction));
+  ASSERT_FALSE(planner.space().segment_valid(vehicle, vehicle + Vector3d(1.24, 0, 0)));
   ASSERT_TRUE(planner.step(0, vehicle, velocity, 0).has_value());
   const PlannedTrajectory& trajectory = *planner.trajectory();
   const auto& states = trajectory.states;
@@ -198,9 +197,10 @@ TEST(Replanner, AWallInsideTheBrakingDistanceIsMetAtTheVehiclesVelocity) {
   for (std::size_t i = 1; i < states.size(); ++i) {
     const double dt = states[i].t - states[i - 1].t;
     braking = braking && states[i - 1].velocity.norm() > 1e-3;
-    if (braking)
+    if (braking) {
       EXPECT_LE(((states[i].velocity - states[i - 1].velocity) / dt).norm(), 3.0 * 1.01)
           << "t " << states[i].t;
+    }
     EXPECT_LE(states[i].acceleration.norm(), 3.0 * 1.01) << "t " << states[i].t;
     EXPECT_LT(states[i].position.x(), kWallFace - 0.25) << "t " << states[i].t;
   }

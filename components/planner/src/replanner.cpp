@@ -1,7 +1,6 @@
 #include "canopy/planner/replanner.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -23,7 +22,7 @@ constexpr double kMarchStepM = 0.1;
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 
-// When the trajectory passes closest to `point` (the end of its escape move).
+// When the trajectory passes closest to `point` (where its moves not re-checked end).
 double time_at(const std::vector<TrajectoryState>& states, const Eigen::Vector3d& point) {
   double best_t = 0, best = std::numeric_limits<double>::infinity();
   for (const TrajectoryState& s : states) {

@@ -147,9 +147,9 @@ TimedCurve time_curve(CornerPath path, double start_speed, const TrajectoryOptio
   // The tangential budget of a piece: what the larger lateral acceleration of its ends
   // leaves, at the speeds the pass gives them (the end's found by a fixed point from its
   // speed bound; the passes only lower speeds, so this bounds the final lateral part).
-  auto tangential = [&](std::size_t a, double speed_a, std::size_t b, double speed_b) {
-    const double lateral =
-        std::max(speed_a * speed_a * c.curvature[a].norm(), speed_b * speed_b * c.curvature[b].norm());
+  auto tangential = [&](std::size_t from, std::size_t to, double speed_to) {
+    const double lateral = std::max(c.v[from] * c.v[from] * c.curvature[from].norm(),
+                                    speed_to * speed_to * c.curvature[to].norm());
     return std::sqrt(std::max(0.0, a_total * a_total - lateral * lateral));
   };
   // The fastest speed at point `to` from the neighbouring point `from` at its speed so
@@ -158,8 +158,7 @@ TimedCurve time_curve(CornerPath path, double start_speed, const TrajectoryOptio
     const double ds = std::abs(c.s[to] - c.s[from]);
     double v_to = c.v[to];
     for (int iteration = 0; iteration < 2; ++iteration)
-      v_to = std::min(c.v[to],
-                      std::sqrt(c.v[from] * c.v[from] + 2 * tangential(from, c.v[from], to, v_to) * ds));
+      v_to = std::min(c.v[to], std::sqrt(c.v[from] * c.v[from] + 2 * tangential(from, to, v_to) * ds));
     return v_to;
   };
   c.v.front() = std::min(std::max(start_speed, 0.0), c.v.front());
