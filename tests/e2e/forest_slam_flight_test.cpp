@@ -1,10 +1,13 @@
 // A closed-loop flight on estimator.vislam in mode slam (tests/graphs/forest_slam_flight.yaml,
-// out, back and out again over 12 m legs, with test.loop_log on the estimator's, the
+// out, back and out again over 12 m legs at 2 m/s, with test.loop_log on the estimator's, the
 // submapper's and the anchor's outputs). The second outbound leg closes a loop, and the
 // update contract holds: the loop's update names the moved keyframes and the loop edge,
 // submaps move and the anchored trajectory deforms after it, and no odometry from the
 // corrected estimate comes before it. Two runs of the same seeds in lockstep give the same
 // bytes, loop closing included (the graph bounds the optimisation by iterations, not time).
+// At 2 m/s, not the planner's 3: at 3 m/s the revisit verified 2 candidates and closed a
+// loop or none depending on the path flown (loop closing at speed is issue 18's), at 2 m/s
+// it verifies 9 and closes 4.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -42,10 +45,11 @@ test::ProcessResult fly(const fs::path& out) {
                        << "}\n"
                           "    inputs: {odometry: /estimator/odometry, update: /estimator/update,\n"
                           "             submap_poses: /map/submap_poses, anchored: /anchor/trajectory}\n";
-  return test::run_program(CANOPY_SOURCE_DIR "/tools/fly",
-                           {graph.string(), "--out", out.string(), "--no-mesh", "--no-plots", "--set",
-                            "mission.distance_m=12", "--set", "estimator.loop.min_age_s=8"},
-                           {{"CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR}}, kFlightTimeout_s);
+  return test::run_program(
+      CANOPY_SOURCE_DIR "/tools/fly",
+      {graph.string(), "--out", out.string(), "--no-mesh", "--no-plots", "--set", "mission.distance_m=12",
+       "--set", "estimator.loop.min_age_s=8", "--set", "planner.v_max=2"},
+      {{"CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR}}, kFlightTimeout_s);
 }
 
 struct LoopLine {

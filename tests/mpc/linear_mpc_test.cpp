@@ -309,6 +309,31 @@ TEST(ClosedLoop, TheSpeedLimitHoldsWhenTheReferenceBrakesAfterALongCruise) {
   EXPECT_LT((flight.final_position - samples.back().point.position).norm(), 0.1);
 }
 
+// The reference accelerates at 2.5 m/s² to 2 m/s and cruises, the vehicle starting
+// with it at rest: the lag that its response builds up while accelerating is taken back
+// during the cruise, below the limit (a delay held for good kept it for the rest of the
+// flight).
+TEST(ClosedLoop, TheLagOfAnAccelerationIsTakenBackBelowTheLimit) {
+  constexpr double kAccel = 2.5, kCruise = 2.0, kEndS = 8.0;
+  const double ramp_s = kCruise / kAccel;
+  auto x_at = [&](double t) {
+    return t < ramp_s ? 0.5 * kAccel * t * t : 0.5 * kCruise * ramp_s + kCruise * (t - ramp_s);
+  };
+  std::vector<TrajectorySample> samples;
+  for (double t = 0; t <= kEndS + 2 + 1e-9; t += 0.05) {
+    TrajectorySample s{t, {}};
+    s.point.position = Eigen::Vector3d(x_at(t), 0, 1.5);
+    s.point.velocity = Eigen::Vector3d(std::min(kAccel * t, kCruise), 0, 0);
+    s.point.acceleration = Eigen::Vector3d(t < ramp_s ? kAccel : 0, 0, 0);
+    samples.push_back(s);
+  }
+  const ReferenceTrajectory reference(0, samples);
+  const Flight flight = fly_mpc({.max_speed = 3.0, .duration_ms = static_cast<int>(kEndS * 1000)},
+                                [&](int ms) { return reference.window(ms * 1'000'000LL, 20, 0.05); });
+  EXPECT_LT(std::abs(flight.final_position.x() - x_at(kEndS)), 0.03);
+  EXPECT_LE(flight.peak_speed, 3.0 * 1.03);
+}
+
 // The vehicle accelerates along x at 2.5 m/s² (pitched about 14°) towards 3 m/s; after
 // 0.6 s the reference climbs 1 m at once (a correction that moved the estimate down). The
 // climb's extra thrust must not push the vehicle forward: its forward speed stays what

@@ -70,6 +70,23 @@ TEST(Replanner, PlansToAKnownGoalAndKeepsTheTrajectory) {
       planner.step(2 * kSecond + 3 * kSecond / 10, later.position, later.velocity, later.yaw).has_value());
 }
 
+// At take-off the goal comes before the first submap: that attempt finds nothing, and
+// the next one comes with the first submap, not a retry period later.
+TEST(Replanner, AnAttemptWithoutAMapIsRetriedAsSoonAsTheFirstSubmapArrives) {
+  Replanner planner(fast_options());
+  planner.set_goal({10, 0, 1.5});
+  const auto first = planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->submaps_in_subset, 0u);
+  EXPECT_FALSE(planner.step(kSecond / 10, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());  // nothing new
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+  const auto second = planner.step(kSecond / 5, {1, 0, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_EQ(second->reason, ReplanReason::retry);
+  EXPECT_TRUE(second->accepted);
+  EXPECT_LT((planner.trajectory()->states.back().position - Vector3d(10, 0, 1.5)).norm(), 1e-9);
+}
+
 // A goal beyond the map: plan to the known-free point closest to it.
 TEST(Replanner, GoalInUnknownSpaceGoesToTheClosestKnownFreeSubgoal) {
   Replanner planner(fast_options());
@@ -117,6 +134,35 @@ TEST(Replanner, ASubgoalBehindALongDetourIsNotChosen) {
   EXPECT_LT(target.x(), 3.0) << target.transpose();  // in the leg, towards the goal
   EXPECT_GT(target.y(), 8.0) << target.transpose();
   EXPECT_LT((target - Vector3d(15, 10, 1.5)).norm(), 14.0 - 1.0);  // and closer by min_progress_m
+}
+
+// The same at a lawnmower's scale, from the end of a leg to a goal 30 m along the next
+// lane: the previous lane's end is the known point nearest the goal, and its way round
+// is within the allowance (0.5 of 30 m), but the sub-goal is where the vehicle is, at
+// the edge of what it has seen towards the goal (seed 1 of the default mission flew
+// 18 m back down the leg to the previous lane instead of along its own).
+TEST(Replanner, AnExploringSubgoalWithoutADetourComesBeforeOneNearerTheGoalRoundTheSide) {
+  Replanner planner(fast_options());
+  FreeSpaceGrid::DenseVoxels l_shape =
+      test::dense_box({0, 70, 0}, {120, 230, 30}, 0.1, [](const Vector3d&) { return false; });
+  std::size_t i = 0;
+  for (int z = 0; z < 30; ++z)
+    for (int y = 70; y < 230; ++y)
+      for (int x = 0; x < 120; ++x, ++i) {
+        const double cx = (x + 0.5) * 0.1, cy = (y + 0.5) * 0.1;
+        const bool leg = cx < 3 && cy < 22;  // from the start at (1, 20) down to y = 8
+        const bool lane = cy < 10;           // and along the previous lane to x = 12
+        if (!leg && !lane) l_shape.voxels[i] = FreeSpaceGrid::Voxel::unknown;
+      }
+  planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), l_shape);
+  const Vector3d goal(31, 20, 1.5);
+  planner.set_goal(goal);
+  const auto report = planner.step(0, {1, 20, 1.5}, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  ASSERT_TRUE(report->accepted);
+  const Vector3d target = planner.trajectory()->target;
+  EXPECT_GT(target.y(), 17.0) << target.transpose();  // at the leg's top, towards the goal
+  EXPECT_LT((target - goal).norm(), 30.0 - 1.0);      // and closer by min_progress_m
 }
 
 // Flying through sub-goals: the continuation is planned before the trajectory starts
@@ -171,40 +217,70 @@ TEST(Replanner, AFastVehicleBrakesAlongItsHeadingBeforeTurning) {
   for (const auto& s : states) EXPECT_LT(s.position.x(), 4.2 - 0.1 - 0.3);  // never into the wall's margin
 }
 
-// The wall is seen closer than the braking distance plus the margin (at 2.7 m/s the
-// vehicle needs 1.24 m; the wall's margin begins after about 1.15 m). The reference
-// still starts at the vehicle's velocity and brakes within a_max, stopping short of
-// the wall itself: a reference that stopped at the margin would ask for more than a_max,
-// and the vehicle, overshooting anyway, would then chase a plan that starts behind it
-// (how the Table I flight of seed 19 hit a trunk). The part inside the margin is not
-// re-checked into a loop of replans.
-TEST(Replanner, AWallInsideTheBrakingDistanceIsMetAtTheVehiclesVelocity) {
+// A vehicle at (2, 0, 1.5) flying 2.7 m/s towards a wall across x = `face` (its
+// braking distance at the trajectory's deceleration is 1.24 m) plans for a goal to the
+// side: the first trajectory, with the hardest deceleration of its braking to rest.
+struct WallEncounter {
+  PlannedTrajectory trajectory;
+  double hardest_braking = 0;  // by finite differences, until the first stop
+  double farthest_x = 0;
+  bool revalidated = false;  // the plan is valid just after it starts
+};
+WallEncounter fly_at_wall(double face) {
   Replanner planner(fast_options());
-  constexpr double kWallFace = 3.55;
   planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(),
-                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1, [](const Vector3d& c) {
-                               return c.x() > kWallFace && c.x() < kWallFace + 0.2 && std::abs(c.y()) < 2;
+                             test::dense_box({0, -50, 0}, {120, 50, 30}, 0.1, [face](const Vector3d& c) {
+                               return c.x() > face && c.x() < face + 0.2 && std::abs(c.y()) < 2;
                              }));
   planner.set_goal({2, 4, 1.5});
   const Vector3d vehicle(2, 0, 1.5), velocity(2.7, 0, 0);
-  ASSERT_FALSE(planner.space().segment_valid(vehicle, vehicle + Vector3d(1.24, 0, 0)));
-  ASSERT_TRUE(planner.step(0, vehicle, velocity, 0).has_value());
-  const PlannedTrajectory& trajectory = *planner.trajectory();
-  const auto& states = trajectory.states;
-  EXPECT_NEAR(states.front().velocity.x(), velocity.x(), 0.05);
-  ASSERT_GT(trajectory.escape_until_s, 0.5);
-  bool braking = true;  // until the stop at the end of the lead (the corners after it are sharp)
-  for (std::size_t i = 1; i < states.size(); ++i) {
+  EXPECT_FALSE(planner.space().segment_valid(vehicle, vehicle + Vector3d(1.24, 0, 0)));
+  EXPECT_TRUE(planner.step(0, vehicle, velocity, 0).has_value());
+  WallEncounter encounter;
+  if (!planner.trajectory()) return encounter;
+  encounter.trajectory = *planner.trajectory();
+  const auto& states = encounter.trajectory.states;
+  for (std::size_t i = 1; i < states.size() && states[i - 1].velocity.norm() > 1e-3; ++i) {
     const double dt = states[i].t - states[i - 1].t;
-    braking = braking && states[i - 1].velocity.norm() > 1e-3;
-    if (braking) {
-      EXPECT_LE(((states[i].velocity - states[i - 1].velocity) / dt).norm(), 3.0 * 1.01)
-          << "t " << states[i].t;
-    }
-    EXPECT_LE(states[i].acceleration.norm(), 3.0 * 1.01) << "t " << states[i].t;
-    EXPECT_LT(states[i].position.x(), kWallFace - 0.25) << "t " << states[i].t;
+    encounter.hardest_braking =
+        std::max(encounter.hardest_braking, ((states[i].velocity - states[i - 1].velocity) / dt).norm());
   }
-  EXPECT_TRUE(planner.trajectory_valid(kSecond / 10));
+  for (const auto& s : states) encounter.farthest_x = std::max(encounter.farthest_x, s.position.x());
+  encounter.revalidated = planner.trajectory_valid(kSecond / 10);
+  return encounter;
+}
+
+// The wall is seen closer than the braking distance plus the margin (its margin begins
+// after about 1.15 m). The reference still starts at the vehicle's velocity and brakes
+// a little harder than a_max, within the emergency deceleration, to stop where the
+// robot's ball is still clear of the wall: a reference that stopped at once would ask
+// for more than the vehicle can, and the vehicle, overshooting anyway, would then chase
+// a plan that starts behind it (how the Table I flight of seed 19 hit a trunk). The
+// braking stretch is not re-checked into a loop of replans.
+TEST(Replanner, AWallInsideTheBrakingDistanceIsMetAtTheVehiclesVelocity) {
+  constexpr double kFace = 3.55;
+  const WallEncounter encounter = fly_at_wall(kFace);
+  ASSERT_FALSE(encounter.trajectory.states.empty());
+  EXPECT_NEAR(encounter.trajectory.states.front().velocity.x(), 2.7, 0.05);
+  EXPECT_GT(encounter.hardest_braking, 3.0);
+  EXPECT_LE(encounter.hardest_braking, ReplannerOptions{}.emergency_deceleration_mps2 * 1.01);
+  EXPECT_LT(encounter.farthest_x, kFace - 0.35 + 0.05);  // the robot's ball clear, to a sample
+  EXPECT_GT(encounter.trajectory.escape_until_s, 0.3);
+  EXPECT_TRUE(encounter.revalidated);
+}
+
+// Closer still (seen 1.25 m ahead, 0.9 m to its margin: a trunk that came into view
+// late, how the Table I flight of seed 9 hit one): braking at a_max would reach the
+// wall's face (x 3.24), the emergency deceleration stops the body clear of it.
+TEST(Replanner, AWallInsideTheEmergencyBrakingDistanceIsMetAtTheHardestBraking) {
+  constexpr double kFace = 3.25;
+  const WallEncounter encounter = fly_at_wall(kFace);
+  ASSERT_FALSE(encounter.trajectory.states.empty());
+  EXPECT_NEAR(encounter.trajectory.states.front().velocity.x(), 2.7, 0.05);
+  EXPECT_LE(encounter.hardest_braking, ReplannerOptions{}.emergency_deceleration_mps2 * 1.01);
+  EXPECT_LT(encounter.farthest_x, kFace - 0.25);  // the body (0.25 m) clear of the face
+  EXPECT_GT(encounter.trajectory.escape_until_s, 0.3);
+  EXPECT_TRUE(encounter.revalidated);
 }
 
 // An obstacle appears on the trajectory in a newer submap version: the trajectory is

@@ -170,6 +170,33 @@ TEST(MakeTrajectory, RoundsEachCornerAsFarAsItsOwnClearanceAllows) {
             2 * slowest_near(make_trajectory(path, 0, 0, sharp, valid), path[2]));
 }
 
+// A corner on the margin of the trunk it turns around (as an optimal path leaves it, a
+// few centimetres from the voxels inside the turn): every blend cuts into the margin, so
+// the corner is moved out along its bisector to where the longest blend rounds it, and
+// it is flown at more than twice a sharp corner's junction speed, every chord valid.
+TEST(MakeTrajectory, ACornerOnATrunksMarginIsMovedOutToBeRounded) {
+  const std::vector<Vector3d> path{{0, 0, 1}, {5, 0, 1}, {5, 5, 1}};
+  auto blocked = [](const Vector3d& p) { return p.x() > 4.0 && p.x() < 4.98 && p.y() > 0.02 && p.y() < 1.0; };
+  auto valid = [&](const Vector3d& a, const Vector3d& b) {
+    for (int k = 0; k <= 40; ++k)
+      if (blocked(a + (b - a) * (k / 40.0))) return false;
+    return true;
+  };
+  auto slowest_near_corner = [&](const std::vector<TrajectoryState>& flown) {
+    double slowest = 1e9;
+    for (const auto& s : flown)
+      if ((s.position - path[1]).norm() < 1.0) slowest = std::min(slowest, s.velocity.norm());
+    return slowest;
+  };
+  const auto states = make_trajectory(path, 0, 0, {}, valid);
+  for (std::size_t i = 1; i < states.size(); ++i)
+    EXPECT_TRUE(valid(states[i - 1].position, states[i].position)) << states[i].position.transpose();
+  TrajectoryOptions sharp;
+  sharp.corner_blend_m = 0;
+  EXPECT_GT(slowest_near_corner(states), 2 * slowest_near_corner(make_trajectory(path, 0, 0, sharp, valid)));
+  EXPECT_LT((states.back().position - path.back()).norm(), 1e-9);  // the ends stay where they were
+}
+
 TEST(MakeTrajectory, RejectsDegeneratePathsAndOptions) {
   EXPECT_THROW(make_trajectory({{1, 1, 1}, {1, 1, 1}}, 0, 0, {}, kAlwaysValid), std::invalid_argument);
   TrajectoryOptions o;

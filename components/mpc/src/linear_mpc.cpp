@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "canopy/mpc/box_qp.hpp"
@@ -92,12 +93,20 @@ std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& re
   // A vehicle behind its reference along the reference's direction of travel is given
   // the reference delayed by that lag (at most the horizon): catching up would need more
   // than the reference's own speed, which may be the limit already.
+  // Below the limit the delay is taken back, as a first-order decay whose speed-up stays
+  // within a share of the speed the limit leaves (a delay held at any speed kept the lag
+  // of every acceleration for the rest of the flight, behind a reference that the planner
+  // continues from).
+  constexpr double kCatchUpShare = 0.5, kShortestCatchUpS = 1.0;
   const ReferencePoint& now = reference.front();
   const double speed = now.velocity.norm();
-  double delay_steps = 0;
+  double delay_s = 0, catch_up_s = std::numeric_limits<double>::infinity();
   if (speed > kMovingMps) {
     const double lag_m = (now.position - position).dot(now.velocity / speed);
-    delay_steps = std::clamp(lag_m / speed / step_s, 0.0, static_cast<double>(reference.size() - 1));
+    delay_s = std::clamp(lag_m / speed, 0.0, static_cast<double>(reference.size() - 1) * step_s);
+    const double headroom_mps = limit.speed_mps - speed;
+    if (delay_s > 0 && headroom_mps > 0)
+      catch_up_s = std::max(kShortestCatchUpS, lag_m / (kCatchUpShare * headroom_mps));
   }
   // What remains (an offset across the path, a lag beyond the horizon, a reference that
   // jumped) is closed by a pursuit that a vehicle at the limit can fly: from the vehicle's
@@ -113,8 +122,9 @@ std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& re
   governed.reserve(reference.size());
   Eigen::Vector3d previous = position, previous_velocity = capped(velocity, limit.speed_mps);
   for (std::size_t k = 0; k < reference.size(); ++k) {
-    ReferencePoint r = sample_at(reference, static_cast<double>(k) - delay_steps, step_s);
-    r.velocity = capped(r.velocity, limit.speed_mps);
+    const double delay_k_s = delay_s * std::exp(-static_cast<double>(k) * step_s / catch_up_s);
+    ReferencePoint r = sample_at(reference, static_cast<double>(k) - delay_k_s / step_s, step_s);
+    r.velocity = capped(r.velocity * (1 + delay_k_s / catch_up_s), limit.speed_mps);  // × dτ/dt
     const Eigen::Vector3d step = r.position - previous;
     if (k == 0) {
       r.position = position;

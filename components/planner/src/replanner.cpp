@@ -17,6 +17,9 @@ constexpr double kAtTargetM = 0.25;
 constexpr double kShortestLeadM = 0.3;
 // The least detour a sub-goal is allowed before it counts as round the side.
 constexpr double kShortestDetourM = 2.0;
+// A metre flown through known space to a sub-goal costs as much as this much of the way
+// on through unknown space, which the vehicle flies slower, replanning as it sees.
+constexpr double kKnownWayCost = 0.75;
 // Sample spacing of the look from a sub-goal on towards the goal.
 constexpr double kMarchStepM = 0.1;
 
@@ -34,6 +37,25 @@ double time_at(const std::vector<TrajectoryState>& states, const Eigen::Vector3d
     if (d > best + 1.0) break;  // past it
   }
   return best_t;
+}
+
+// `path` flown from `speed` along its first segment, braking to rest at that segment's
+// end at `deceleration` (harder than the trajectory's own), then on from rest as usual.
+std::vector<TrajectoryState> braked_then_on(const std::vector<Eigen::Vector3d>& path, double speed,
+                                            double yaw, double deceleration, const TrajectoryOptions& options,
+                                            const CurveValid& curve_valid) {
+  TrajectoryOptions braking = options;
+  braking.a_max = options.a_max * deceleration / straight_line_deceleration(options);
+  std::vector<TrajectoryState> states = make_trajectory({path[0], path[1]}, speed, yaw, braking, curve_valid);
+  if (path.size() < 3) return states;
+  const std::vector<TrajectoryState> on =
+      make_trajectory({path.begin() + 1, path.end()}, 0, states.back().yaw, options, curve_valid);
+  const double stop_t = states.back().t;
+  for (auto s = on.begin() + 1; s != on.end(); ++s) {
+    states.push_back(*s);
+    states.back().t += stop_t;
+  }
+  return states;
 }
 
 }  // namespace
@@ -57,6 +79,9 @@ bool ReplannerOptions::IsValid(std::string* error) const {
     return fail("subgoal_detour_fraction must be >= 0", subgoal_detour_fraction);
   if (!(turn_rate_rad_s > 0)) return fail("turn_rate_rad_s must be > 0", turn_rate_rad_s);
   if (!(escape_radius_m >= 0)) return fail("escape_radius_m must be >= 0", escape_radius_m);
+  if (!(emergency_deceleration_mps2 >= straight_line_deceleration(trajectory)))
+    return fail("emergency_deceleration_mps2 must be >= the trajectory's braking (0.98 a_max)",
+                emergency_deceleration_mps2);
   return true;
 }
 
@@ -145,9 +170,12 @@ void Replanner::set_submap_pose(std::uint64_t id, const Eigen::Isometry3d& T_WK)
 ReplanReason Replanner::reason(std::int64_t now_ns) const {
   if (goal_changed_) return ReplanReason::new_goal;
   if (rechecks_trajectory() && !trajectory_valid(now_ns)) return ReplanReason::invalid;
+  // An attempt that had no map at all (at take-off) is retried as soon as there is one.
   if (failed_ || !trajectory_ || trajectory_->holding)
-    return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ? ReplanReason::retry
-                                                                         : ReplanReason::none;
+    return seconds(now_ns - last_attempt_ns_) >= options_.retry_period_s ||
+                   (attempted_without_map_ && !space_.selected().empty())
+               ? ReplanReason::retry
+               : ReplanReason::none;
   // The continuation is planned before the trajectory starts braking to rest at its
   // end, so that the vehicle flies on into the next plan; after a failed attempt, once
   // per retry period.
@@ -201,15 +229,26 @@ void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& 
   // The lattice path is 6-connected: up to √3 times longer than a straight way, which
   // the allowance (at least kShortestDetourM) leaves room for.
   const double allowance = std::max(kShortestDetourM, options_.subgoal_detour_fraction * start_distance);
-  auto explores = [&](std::size_t i) {
-    const bool direct =
-        flood.path_length_m[i] + (flood.points[i] - *goal_).norm() <= start_distance + allowance;
-    return direct && leads_into_unobserved(flood.points[i]);
+  auto detour = [&](std::size_t i) {
+    return flood.path_length_m[i] + (flood.points[i] - *goal_).norm() - start_distance;
   };
+  auto explores = [&](std::size_t i) {
+    return detour(i) <= allowance && leads_into_unobserved(flood.points[i]);
+  };
+  // Those that explore are tried by the time they take, in metres of unknown space: the
+  // distance on to the goal plus the way there at kKnownWayCost (the known point nearest
+  // the goal may lie at the end of a long way round, a lawnmower's previous lane, within
+  // the allowance when the goal is far; the way round there and back is not worth it).
+  auto cost = [&](std::size_t i) {
+    return (flood.points[i] - *goal_).norm() + kKnownWayCost * flood.path_length_m[i];
+  };
+  std::vector<std::size_t> by_cost = candidates;
+  std::stable_sort(by_cost.begin(), by_cost.end(),
+                   [&](std::size_t a, std::size_t b) { return cost(a) < cost(b); });
   // Up to subgoal_attempts of each kind: when every exploring one fails, the closest.
   for (const bool exploring_only : {true, false}) {
     const std::size_t wanted = targets.size() + static_cast<std::size_t>(options_.subgoal_attempts);
-    for (const std::size_t c : candidates) {
+    for (const std::size_t c : exploring_only ? by_cost : candidates) {
       if (targets.size() == wanted) break;
       const Eigen::Vector3d& p = flood.points[c];
       const bool apart = std::all_of(targets.begin(), targets.end(),
@@ -247,6 +286,7 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   report.reason = reason(now_ns);
   if (report.reason == ReplanReason::none) return std::nullopt;
   report.submaps_in_subset = space_.selected().size();
+  attempted_without_map_ = report.submaps_in_subset == 0;
   goal_changed_ = false;
   last_attempt_ns_ = now_ns;
 
@@ -266,17 +306,29 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   // A moving vehicle keeps its direction for its braking distance before the new path
   // begins, so the reference starts at the vehicle's velocity even when the new path
   // turns back. Where that stretch is not all valid (an obstacle, or an older submap,
-  // appeared closer than the braking distance), the vehicle's momentum still carries it
-  // there: a reference that stopped short would ask for a deceleration beyond a_max, the
-  // vehicle would overshoot and then chase a plan that starts behind it. So the stretch
-  // is flown as braking dictates, not re-checked, and the plan starts at its end.
+  // appeared closer than the braking distance), the vehicle brakes harder than a_max,
+  // just enough to stop within the valid part, at most at the emergency deceleration
+  // the controller can still fly. Beyond that its momentum carries it on anyway: a
+  // reference that stopped shorter would ask for more than the vehicle can, it would
+  // overshoot and then chase a plan that starts behind it. So the stretch is flown as
+  // braking dictates, not re-checked, and the plan starts at its end.
   const double speed = start_velocity.norm();
   std::optional<Eigen::Vector3d> lead;
   bool lead_blocked = false;
+  double lead_deceleration = straight_line_deceleration(options_.trajectory);
   if (speed > 1.0) {  // slower, the velocity step of a turning path is small
-    const double braking = speed * speed / (2 * straight_line_deceleration(options_.trajectory));
-    lead = start + std::max(kShortestLeadM, braking) * start_velocity / speed;
-    lead_blocked = !space_.segment_valid(start, *lead);
+    const Eigen::Vector3d heading = start_velocity / speed;
+    const double braking = std::max(kShortestLeadM, speed * speed / (2 * lead_deceleration));
+    double valid_fraction = 1;
+    lead_blocked = !space_.segment_valid(start, start + braking * heading, &valid_fraction);
+    double length = braking;
+    if (lead_blocked) {
+      const double hardest =
+          std::max(kShortestLeadM, speed * speed / (2 * options_.emergency_deceleration_mps2));
+      length = std::clamp(valid_fraction * braking, hardest, braking);
+      lead_deceleration = std::max(lead_deceleration, speed * speed / (2 * length));
+    }
+    lead = start + length * heading;
   }
   // A blocked start (see escape_point): plan from the nearest valid point instead.
   std::optional<Eigen::Vector3d> escape;
@@ -307,14 +359,21 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     if (!path.ok()) continue;
     if (escape && lead) path.path.insert(path.path.begin(), *lead);
     if (escape || lead) path.path.insert(path.path.begin(), start);
-    const Eigen::Vector3d direction = (path.path[1] - path.path[0]).normalized();
+    const CurveValid curve_valid = [this](const auto& a, const auto& b) {
+      return space_.segment_valid(a, b);
+    };
     PlannedTrajectory candidate;
     candidate.plan_id = next_plan_id_;
     candidate.start_ns = now_ns;
     candidate.keyframes = subset_keyframes_;
-    candidate.states = make_trajectory(
-        path.path, std::max(0.0, start_velocity.dot(direction)), start_yaw, options_.trajectory,
-        [this](const auto& a, const auto& b) { return space_.segment_valid(a, b); });
+    if (lead_deceleration > straight_line_deceleration(options_.trajectory)) {
+      candidate.states =
+          braked_then_on(path.path, speed, start_yaw, lead_deceleration, options_.trajectory, curve_valid);
+    } else {
+      const Eigen::Vector3d direction = (path.path[1] - path.path[0]).normalized();
+      candidate.states = make_trajectory(path.path, std::max(0.0, start_velocity.dot(direction)), start_yaw,
+                                         options_.trajectory, curve_valid);
+    }
     candidate.target = target;
     candidate.to_subgoal = target != *goal_;
     // The moves that were not valid when planned are not re-checked while flown.

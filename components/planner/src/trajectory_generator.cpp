@@ -48,28 +48,60 @@ std::vector<Eigen::Vector3d> parabolic_blend(const Eigen::Vector3d& a, const Eig
   return points;
 }
 
-// The polyline with each corner rounded by a parabolic blend from d before it to d after
-// it: d at most blend_max and half of either side (blends never overlap), halved until
-// every piece of the blend is valid. A corner no blend of at least kShortestBlendM rounds
-// validly (an optimal path hugs the margin of the trunk it turns around) stays sharp.
+// The blend that rounds `corner` between `from` and `to`: from d before the corner to d
+// after it, d at most blend_max and half of either side (blends never overlap), halved
+// until every piece of it is valid; empty when none of at least kShortestBlendM is.
+std::vector<Eigen::Vector3d> rounding(const Eigen::Vector3d& from, const Eigen::Vector3d& corner,
+                                      const Eigen::Vector3d& to, double blend_max, const CurveValid& valid) {
+  const Eigen::Vector3d in = corner - from, out = to - corner;
+  for (double d = std::min({blend_max, 0.5 * in.norm(), 0.5 * out.norm()}); d >= kShortestBlendM; d *= 0.5) {
+    std::vector<Eigen::Vector3d> blend =
+        parabolic_blend(corner - d * in.normalized(), corner, corner + d * out.normalized());
+    bool blend_valid = true;
+    for (std::size_t k = 1; blend_valid && k < blend.size(); ++k) blend_valid = valid(blend[k - 1], blend[k]);
+    if (blend_valid) return blend;
+  }
+  return {};
+}
+
+// The polyline with the corners no blend rounds (an optimal path hugs the margin of the
+// trunk it turns around, and a blend cuts the corner towards it) moved outwards along
+// their bisector, by kReliefStepM, 2·kReliefStepM, … up to kLongestReliefM, to where
+// both sides stay valid and the longest blend rounds it (the least move of equals): the
+// blend then cuts back towards where the corner was, and the corner is flown at speed
+// instead of almost stopping.
+std::vector<Eigen::Vector3d> relieved(std::vector<Eigen::Vector3d> polyline, double blend_max,
+                                      const CurveValid& valid) {
+  constexpr double kReliefStepM = 0.05, kLongestReliefM = 0.3;
+  for (std::size_t i = 1; i + 1 < polyline.size(); ++i) {
+    const Eigen::Vector3d &from = polyline[i - 1], &to = polyline[i + 1];
+    const Eigen::Vector3d corner = polyline[i];
+    const Eigen::Vector3d outwards = (corner - from).normalized() - (to - corner).normalized();
+    if (outwards.norm() < 1e-6 || !rounding(from, corner, to, blend_max, valid).empty()) continue;
+    double longest_blend = 0;
+    for (double relief = kReliefStepM; relief <= kLongestReliefM + 1e-9; relief += kReliefStepM) {
+      const Eigen::Vector3d moved = corner + relief * outwards.normalized();
+      if (!valid(from, moved) || !valid(moved, to)) continue;
+      const std::vector<Eigen::Vector3d> blend = rounding(from, moved, to, blend_max, valid);
+      if (!blend.empty() && (blend.front() - moved).norm() > longest_blend + 1e-9) {
+        longest_blend = (blend.front() - moved).norm();
+        polyline[i] = moved;
+      }
+    }
+  }
+  return polyline;
+}
+
+// The polyline with each corner rounded by its blend (see rounding); a corner none rounds
+// validly stays sharp.
 CornerPath blended(const std::vector<Eigen::Vector3d>& polyline, double blend_max, const CurveValid& valid) {
   CornerPath path;
   path.add(polyline.front());
   for (std::size_t i = 1; i + 1 < polyline.size(); ++i) {
-    const Eigen::Vector3d& corner = polyline[i];
-    const Eigen::Vector3d in = corner - polyline[i - 1], out = polyline[i + 1] - corner;
-    std::vector<Eigen::Vector3d> blend;
-    for (double d = std::min({blend_max, 0.5 * in.norm(), 0.5 * out.norm()}); d >= kShortestBlendM;
-         d *= 0.5) {
-      blend = parabolic_blend(corner - d * in.normalized(), corner, corner + d * out.normalized());
-      bool blend_valid = true;
-      for (std::size_t k = 1; blend_valid && k < blend.size(); ++k)
-        blend_valid = valid(blend[k - 1], blend[k]);
-      if (blend_valid) break;
-      blend.clear();
-    }
+    const std::vector<Eigen::Vector3d> blend =
+        rounding(polyline[i - 1], polyline[i], polyline[i + 1], blend_max, valid);
     if (blend.empty()) {
-      path.add_straight(corner, kStraightSpacingM);
+      path.add_straight(polyline[i], kStraightSpacingM);
       path.sharp.back() = true;
       continue;
     }
@@ -251,8 +283,9 @@ std::vector<TrajectoryState> make_trajectory(const std::vector<Eigen::Vector3d>&
   const std::vector<Eigen::Vector3d> polyline = drop_duplicates(path);
   if (polyline.size() < 2) throw std::invalid_argument("make_trajectory: the path needs two distinct points");
   if (options.corner_blend_m > 0) {
+    const std::vector<Eigen::Vector3d> rounded = relieved(polyline, options.corner_blend_m, curve_valid);
     auto states =
-        sample(time_curve(blended(polyline, options.corner_blend_m, curve_valid), start_speed, options),
+        sample(time_curve(blended(rounded, options.corner_blend_m, curve_valid), start_speed, options),
                start_yaw, options.dt_s, options.yaw_rate_max);
     // What the controller follows is the states, linearly interpolated: check those chords too.
     bool chords_valid = true;

@@ -8,7 +8,9 @@
 //                    of it is left (as for a sub-goal);
 //   periodic         replan_period_s after the last attempt, accepted only when it gets
 //                    closer or faster;
-//   retry            the last attempt found nothing (the vehicle hovers meanwhile).
+//   retry            the last attempt found nothing (the vehicle hovers meanwhile), after
+//                    retry_period_s, or at once when one without any submap (at
+//                    take-off) is followed by the first.
 // The map is the submap subset P of the current keyframe's covisibility neighbourhood.
 // A goal outside known free space (or not reachable in it) is approached through the
 // reachable known-free point closest to it — a sub-goal, replanned as the map grows.
@@ -21,11 +23,15 @@
 // subgoal_detour_fraction of it), and from where a straight look on towards the goal
 // ends in unobserved space, not at a seen obstacle — known space far round the side,
 // e.g. a lawnmower's previous lane, is no shorter way to the goal than unexplored space
-// towards it; a known wall in front is a dead end.
+// towards it; a known wall in front is a dead end. Among them, the one with the least
+// distance left to the goal plus 0.75 of the way there comes first (unknown space is
+// flown slower than known space, but a way round, even within the allowance, is not
+// worth flying there and back).
 // When no reachable point gets closer, the vehicle turns in place to look towards the
 // goal. It never plans into unknown space. A moving vehicle's plan starts with its
 // braking distance straight on (its momentum carries it there), so the reference starts
-// at the vehicle's velocity; what of that stretch is not valid is flown unchecked. When
+// at the vehicle's velocity, braking harder (up to emergency_deceleration_mps2) where
+// something was seen inside it; what of that stretch is not valid is flown unchecked. When
 // the start itself is not valid (after a correction, an older submap may put an obstacle
 // next to the vehicle), the plan first moves to the nearest valid point within
 // escape_radius_m (SubmapSpace::escape_point).
@@ -74,6 +80,10 @@ struct ReplannerOptions {
   double subgoal_detour_fraction = 0.5;  // of the straight distance to the goal (at least 2 m)
   double turn_rate_rad_s = 1.0;          // when turning to look
   double escape_radius_m = 1.0;          // how far a blocked start may move to a valid point
+  // How hard a moving vehicle brakes where its braking distance at the trajectory's a_max
+  // is not all valid (something seen inside it): below the controller's tilt limit
+  // (g·tan 25° = 4.6 m/s²), less a margin for tracking.
+  double emergency_deceleration_mps2 = 4.0;
   Revalidation revalidate = Revalidation::always;
   bool IsValid(std::string* error) const;
   // The parameters of planner.informed_rrt: flat names, the parts' fields included.
@@ -109,6 +119,10 @@ struct ReplannerOptions {
                 Bounds::range(0.01, 20)));
     visit(field("escape_radius_m", escape_radius_m, "how far a blocked start may move to a valid point [m]",
                 Bounds::range(0, 10)));
+    visit(field("emergency_deceleration_mps2", emergency_deceleration_mps2,
+                "braking when something is seen inside the braking distance [m/s^2] (>= the trajectory's "
+                "braking, below the controller's tilt limit)",
+                Bounds::range(0.01, 30)));
     visit(field("revalidate", revalidate,
                 "re-check the trajectory against the current submaps: always, or for ablations "
                 "not_after_corrections (anchoring alone keeps it safe) or never"));
@@ -206,6 +220,7 @@ class Replanner {
   std::optional<PlannedTrajectory> trajectory_;
   std::int64_t last_attempt_ns_ = 0;
   bool failed_ = false;
+  bool attempted_without_map_ = false;  // the last attempt had no submap in P
   std::uint64_t next_plan_id_ = 1;
   std::optional<std::uint64_t> believed_plan_;  // not re-checked (Revalidation::not_after_corrections)
 };

@@ -2,8 +2,10 @@
 // parabolic blend (a quadratic Bézier from d before the corner to d after it), d at
 // most `corner_blend_m` and half of either side, halved until the blend is valid; a
 // corner no valid blend rounds (an optimal path hugs the margin of the trunk it turns
-// around) stays sharp and is taken at a junction speed. The curve is timed along its
-// arc length: speed ≤ v_max, lateral acceleration v²κ ≤ a_max/√2 and the tangential
+// around, and a blend cuts towards it) is moved outwards along its bisector, by 0.05,
+// 0.1, … 0.3 m, to where both its sides stay valid and the longest blend rounds it; one
+// that still has none stays sharp and is taken at a junction speed. The curve is timed
+// along its arc length: speed ≤ v_max, lateral acceleration v²κ ≤ a_max/√2 and the tangential
 // acceleration within what the lateral part leaves of |a| ≤ a_max (a friction circle:
 // all of a_max on straights), from the start speed to rest at the end, by a forward and
 // a backward pass. States are sampled every `dt_s` (and exactly at sharp corners, so
