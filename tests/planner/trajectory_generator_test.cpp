@@ -65,8 +65,9 @@ TEST(MakeTrajectory, YawFollowsTheDirectionOfTravel) {
   EXPECT_NEAR(states.front().yaw, 0.3, 1e-12);
   for (std::size_t i = 1; i < states.size(); ++i) {
     EXPECT_LE(std::abs(states[i].yaw - states[i - 1].yaw), o.yaw_rate_max * o.dt_s + 1e-12);
-    if (states[i].t > (std::numbers::pi / 2 - 0.3) / o.yaw_rate_max + o.dt_s)
+    if (states[i].t > (std::numbers::pi / 2 - 0.3) / o.yaw_rate_max + o.dt_s) {
       EXPECT_NEAR(states[i].yaw, std::numbers::pi / 2, 1e-9) << states[i].t;
+    }
   }
   // A straight line stays exactly on the line.
   for (const auto& s : states) EXPECT_NEAR(s.position.x(), 0, 1e-12);
