@@ -334,6 +334,35 @@ TEST(ClosedLoop, TheLagOfAnAccelerationIsTakenBackBelowTheLimit) {
   EXPECT_LE(flight.peak_speed, 3.0 * 1.03);
 }
 
+// A vehicle 1.5 m behind its reference (a correction the reference was not moved with,
+// as with anchor.none) while the reference slows to 1 m/s for a corner and accelerates
+// back to the limit: the lag is taken back only by what the fastest part of the horizon
+// leaves below the limit, so the speed limit holds (taken back by what the reference's
+// present speed leaves, the vehicle reached 3.15 m/s in Table I's anchor.none, seed 7).
+TEST(ClosedLoop, TheSpeedLimitHoldsWhileALagIsTakenBackAndTheReferenceAccelerates) {
+  constexpr double kCruise = 3.0, kSlow = 1.0, kAccel = 2.5, kLagM = 1.5;
+  const double ramp_s = (kCruise - kSlow) / kAccel;
+  std::vector<TrajectorySample> samples;
+  double x = kLagM, v = kCruise;
+  for (double t = 0; t <= 12 + 1e-9; t += 0.01) {
+    const double a = t < 2 ? 0 : t < 2 + ramp_s ? -kAccel : t < 2 + 2 * ramp_s ? kAccel : 0;
+    if (static_cast<int>(std::lround(t * 100)) % 5 == 0) {
+      TrajectorySample s{t, {}};
+      s.point.position = Eigen::Vector3d(x, 0, 1.5);
+      s.point.velocity = Eigen::Vector3d(v, 0, 0);
+      s.point.acceleration = Eigen::Vector3d(a, 0, 0);
+      samples.push_back(s);
+    }
+    x += v * 0.01 + 0.5 * a * 1e-4;
+    v += a * 0.01;
+  }
+  const ReferenceTrajectory reference(0, samples);
+  const Flight flight =
+      fly_mpc({.max_speed = kCruise, .start_velocity = {kCruise, 0, 0}, .duration_ms = 12000},
+              [&](int ms) { return reference.window(ms * 1'000'000LL, 20, 0.05); });
+  EXPECT_LE(flight.peak_speed, kCruise * 1.03);
+}
+
 // The vehicle accelerates along x at 2.5 m/s² (pitched about 14°) towards 3 m/s; after
 // 0.6 s the reference climbs 1 m at once (a correction that moved the estimate down). The
 // climb's extra thrust must not push the vehicle forward: its forward speed stays what

@@ -94,17 +94,20 @@ std::vector<ReferencePoint> speed_governed(const std::vector<ReferencePoint>& re
   // the reference delayed by that lag (at most the horizon): catching up would need more
   // than the reference's own speed, which may be the limit already.
   // Below the limit the delay is taken back, as a first-order decay whose speed-up stays
-  // within a share of the speed the limit leaves (a delay held at any speed kept the lag
-  // of every acceleration for the rest of the flight, behind a reference that the planner
-  // continues from).
-  constexpr double kCatchUpShare = 0.5, kShortestCatchUpS = 1.0;
+  // within a share of what the limit leaves above the horizon's fastest sample (a delay
+  // held at any speed kept the lag of every acceleration for the rest of the flight,
+  // behind a reference that the planner continues from; a share of what it leaves above
+  // the present speed alone overshot the limit as the reference accelerated).
+  constexpr double kCatchUpShare = 0.25, kShortestCatchUpS = 1.0;
   const ReferencePoint& now = reference.front();
   const double speed = now.velocity.norm();
   double delay_s = 0, catch_up_s = std::numeric_limits<double>::infinity();
   if (speed > kMovingMps) {
     const double lag_m = (now.position - position).dot(now.velocity / speed);
     delay_s = std::clamp(lag_m / speed, 0.0, static_cast<double>(reference.size() - 1) * step_s);
-    const double headroom_mps = limit.speed_mps - speed;
+    double fastest_mps = 0;
+    for (const ReferencePoint& r : reference) fastest_mps = std::max(fastest_mps, r.velocity.norm());
+    const double headroom_mps = limit.speed_mps - fastest_mps;
     if (delay_s > 0 && headroom_mps > 0)
       catch_up_s = std::max(kShortestCatchUpS, lag_m / (kCatchUpShare * headroom_mps));
   }
