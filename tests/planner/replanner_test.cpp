@@ -270,8 +270,9 @@ TEST(Replanner, AWallInsideTheBrakingDistanceIsMetAtTheVehiclesVelocity) {
 }
 
 // Closer still (seen 1.25 m ahead, 0.9 m to its margin: a trunk that came into view
-// late, how the Table I flight of seed 9 hit one): braking at a_max would reach the
-// wall's face (x 3.24), the emergency deceleration stops the body clear of it.
+// late, how the Table I flight of seed 9 hit one): braking at a_max would stop the
+// centre at x 3.24, the body (0.25 m) into the face at 3.25; the emergency deceleration
+// stops the body clear of it.
 TEST(Replanner, AWallInsideTheEmergencyBrakingDistanceIsMetAtTheHardestBraking) {
   constexpr double kFace = 3.25;
   const WallEncounter encounter = fly_at_wall(kFace);
