@@ -583,6 +583,32 @@ TEST(Replanner, TurnsToLookWhenNothingKnownGetsCloser) {
   EXPECT_NEAR(std::abs(planner.trajectory()->states.back().yaw), M_PI, 1e-9);
 }
 
+// Stereo at take-off, facing open sky (the default mission's seed 6): free space is
+// known only below the camera and from 1.6 m ahead, out of reach of the vehicle zone,
+// and the vehicle already looks at the goal, so turning shows nothing new. It creeps a
+// lattice step or more closer inside its zone, where the camera then sees more,
+// instead of hovering until the goal times out.
+TEST(Replanner, AVehicleAtRestLookingAtTheGoalCreepsCloserWhenNothingKnownIsAMetreCloser) {
+  Replanner planner(fast_options());
+  planner.space().set_submap(
+      0, 0, 1, Eigen::Isometry3d::Identity(),
+      test::dense_box({16, -50, 0}, {120, 50, 12}, 0.1, [](const Vector3d&) { return false; }));
+  const Vector3d goal(30, 0, 1.5), position(0, 0, 1.5);
+  planner.set_goal(goal);
+  const auto report = planner.step(0, position, Vector3d::Zero(), 0);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_FALSE(report->turned_to_look);
+  EXPECT_EQ(report->outcome, PlanOutcome::solved);
+  const PlannedTrajectory& t = *planner.trajectory();
+  EXPECT_FALSE(t.holding);
+  EXPECT_TRUE(t.to_subgoal);
+  const double progress = (position - goal).norm() - (t.target - goal).norm();
+  EXPECT_GE(progress, fast_options().subgoal_lattice_m - 1e-9);
+  EXPECT_LE((t.target - position).norm(), fast_options().space.vehicle_zone_m + 1e-9);
+  for (const auto& s : t.states)
+    EXPECT_TRUE(planner.space().point_valid(s.position)) << s.position.transpose();
+}
+
 TEST(Replanner, UsesTheCovisibleSubsetOnly) {
   ReplannerOptions o = fast_options();
   o.max_covisibility_edges = 2;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -71,6 +72,32 @@ TEST(MakeTrajectory, YawFollowsTheDirectionOfTravel) {
   }
   // A straight line stays exactly on the line.
   for (const auto& s : states) EXPECT_NEAR(s.position.x(), 0, 1e-12);
+}
+
+// Towards a point to look at (the next lane's goal round a corner), the heading turns
+// from the direction of travel by at most look_towards_max_rad, so the camera sees
+// round the corner while the way ahead stays in view; a point behind leaves the heading
+// along travel (no side to turn to).
+TEST(MakeTrajectory, YawTurnsTowardsTheLookPointWithinTheLimit) {
+  const std::vector<Vector3d> lane{{0, 0, 1.5}, {20, 0, 1.5}};
+  TrajectoryOptions o;
+  o.look_towards_max_rad = 0.5;
+  const auto states = make_trajectory(lane, 0, 0, o, kAlwaysValid, Vector3d(24, 10, 1.5));
+  double largest_turn = 0;
+  for (const auto& s : states) {
+    EXPECT_LE(s.yaw, o.look_towards_max_rad + 1e-12) << s.t;  // travel is along x: yaw 0
+    EXPECT_GE(s.yaw, 0) << s.t;                               // towards the look point, left
+    largest_turn = std::max(largest_turn, s.yaw);
+  }
+  EXPECT_NEAR(largest_turn, o.look_towards_max_rad, 1e-9);  // the look point ends 68° off travel
+  // Near the start the point is 27° off travel: the heading points straight at it.
+  const auto early = std::find_if(states.begin(), states.end(), [](const auto& s) { return s.t > 1.0; });
+  EXPECT_NEAR(early->yaw, std::atan2(10 - early->position.y(), 24 - early->position.x()), 1e-9);
+  for (const auto& s : make_trajectory(lane, 0, 0, o, kAlwaysValid, Vector3d(-10, 0, 1.5)))
+    EXPECT_NEAR(s.yaw, 0, 1e-12) << s.t;
+  o.look_towards_max_rad = 0;
+  for (const auto& s : make_trajectory(lane, 0, 0, o, kAlwaysValid, Vector3d(24, 10, 1.5)))
+    EXPECT_NEAR(s.yaw, 0, 1e-12) << s.t;
 }
 
 TEST(MakeTrajectory, StartsAtTheGivenSpeed) {

@@ -20,6 +20,8 @@ constexpr double kShortestDetourM = 2.0;
 // A metre flown through known space to a sub-goal costs as much as this much of the way
 // on through unknown space, which the vehicle flies slower, replanning as it sees.
 constexpr double kKnownWayCost = 0.75;
+// A vehicle whose yaw is this close to the goal's bearing looks at it (see creep in step).
+constexpr double kLookingAtGoalRad = 0.1;
 // Sample spacing of the look from a sub-goal on towards the goal.
 constexpr double kMarchStepM = 0.1;
 
@@ -40,16 +42,19 @@ double time_at(const std::vector<TrajectoryState>& states, const Eigen::Vector3d
 }
 
 // `path` flown from `speed` along its first segment, braking to rest at that segment's
-// end at `deceleration` (harder than the trajectory's own), then on from rest as usual.
+// end at `deceleration` (harder than the trajectory's own), then on from rest as usual;
+// the heading turns towards `look_towards` throughout.
 std::vector<TrajectoryState> braked_then_on(const std::vector<Eigen::Vector3d>& path, double speed,
                                             double yaw, double deceleration, const TrajectoryOptions& options,
-                                            const CurveValid& curve_valid) {
+                                            const CurveValid& curve_valid,
+                                            const Eigen::Vector3d& look_towards) {
   TrajectoryOptions braking = options;
   braking.a_max = options.a_max * deceleration / straight_line_deceleration(options);
-  std::vector<TrajectoryState> states = make_trajectory({path[0], path[1]}, speed, yaw, braking, curve_valid);
+  std::vector<TrajectoryState> states =
+      make_trajectory({path[0], path[1]}, speed, yaw, braking, curve_valid, look_towards);
   if (path.size() < 3) return states;
-  const std::vector<TrajectoryState> on =
-      make_trajectory({path.begin() + 1, path.end()}, 0, states.back().yaw, options, curve_valid);
+  const std::vector<TrajectoryState> on = make_trajectory(
+      {path.begin() + 1, path.end()}, 0, states.back().yaw, options, curve_valid, look_towards);
   const double stop_t = states.back().t;
   for (auto s = on.begin() + 1; s != on.end(); ++s) {
     states.push_back(*s);
@@ -212,16 +217,16 @@ bool Replanner::leads_into_unobserved(const Eigen::Vector3d& p) const {
 // drift put next to a trunk is still approached), at least 1 m apart from each other and from what
 // `targets` holds — those that explore towards the goal first (see the header) — used
 // when the goal is unknown, or the plan to it fails.
-void Replanner::add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const {
+void Replanner::add_subgoals(const Eigen::Vector3d& start, double least_progress_m,
+                             std::vector<Target>& targets) const {
   const ReachabilityFlood flood =
       flood_reachable(space_, start,
                       {options_.subgoal_lattice_m, options_.subgoal_radius_m, options_.path.altitude_min_m,
                        options_.path.altitude_max_m});
   std::vector<std::size_t> candidates;
   const double start_distance = (start - *goal_).norm();
-  const double progress = std::min(options_.min_progress_m, 0.5 * start_distance);
   for (std::size_t i = 0; i < flood.points.size(); ++i) {
-    if ((flood.points[i] - *goal_).norm() <= start_distance - progress) candidates.push_back(i);
+    if ((flood.points[i] - *goal_).norm() <= start_distance - least_progress_m) candidates.push_back(i);
   }
   std::sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) {
     return (flood.points[a] - *goal_).squaredNorm() < (flood.points[b] - *goal_).squaredNorm();
@@ -337,12 +342,17 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   const Eigen::Vector3d plan_start = escape.value_or(lead.value_or(start));
   // The goal when it is known free; sub-goals only when it is not, or its plan fails
   // (the reachability flood is the expensive part).
+  const Eigen::Vector3d to_goal = *goal_ - position;
+  const double goal_yaw = to_goal.head<2>().norm() > 1e-3 ? std::atan2(to_goal.y(), to_goal.x()) : yaw;
+  const bool creep = !lead && std::abs(std::remainder(goal_yaw - yaw, 2 * M_PI)) < kLookingAtGoalRad;
+  const double least_progress = creep ? options_.subgoal_lattice_m
+                                      : std::min(options_.min_progress_m, 0.5 * (plan_start - *goal_).norm());
   std::vector<Target> candidates;
   if (space_.point_valid(*goal_)) candidates.push_back({*goal_, {}});
   bool subgoals_added = false;
   for (std::size_t k = 0;; ++k) {
     if (k == candidates.size() && !subgoals_added) {
-      add_subgoals(plan_start, candidates);
+      add_subgoals(plan_start, least_progress, candidates);
       subgoals_added = true;
     }
     if (k == candidates.size()) break;
@@ -367,12 +377,12 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     candidate.start_ns = now_ns;
     candidate.keyframes = subset_keyframes_;
     if (lead_deceleration > straight_line_deceleration(options_.trajectory)) {
-      candidate.states =
-          braked_then_on(path.path, speed, start_yaw, lead_deceleration, options_.trajectory, curve_valid);
+      candidate.states = braked_then_on(path.path, speed, start_yaw, lead_deceleration, options_.trajectory,
+                                        curve_valid, *goal_);
     } else {
       const Eigen::Vector3d direction = (path.path[1] - path.path[0]).normalized();
       candidate.states = make_trajectory(path.path, std::max(0.0, start_velocity.dot(direction)), start_yaw,
-                                         options_.trajectory, curve_valid);
+                                         options_.trajectory, curve_valid, *goal_);
     }
     candidate.target = target;
     candidate.to_subgoal = target != *goal_;
@@ -405,8 +415,6 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   if (candidates.empty()) {
     // Nothing known brings the vehicle closer: look towards the goal from where it is.
     report.turned_to_look = true;
-    const Eigen::Vector3d to_goal = *goal_ - position;
-    const double goal_yaw = to_goal.head<2>().norm() > 1e-3 ? std::atan2(to_goal.y(), to_goal.x()) : yaw;
     trajectory_ = hold(
         now_ns, turn_in_place(position, yaw, goal_yaw, options_.turn_rate_rad_s, options_.trajectory.dt_s),
         true);

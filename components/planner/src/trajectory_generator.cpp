@@ -209,7 +209,21 @@ double yaw_of(const Eigen::Vector3d& direction, double otherwise) {
   return direction.head<2>().norm() > 1e-3 ? std::atan2(direction.y(), direction.x()) : otherwise;
 }
 
-std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, double dt, double yaw_rate_max) {
+// The heading wanted at `position` moving along `tangent`: along travel, turned towards
+// `look_towards` by at most `max_turn`. The turn fades out for a point behind (where its
+// side would flip with every small move) and is zero straight behind.
+double wanted_yaw(const Eigen::Vector3d& position, const Eigen::Vector3d& tangent, double yaw,
+                  const std::optional<Eigen::Vector3d>& look_towards, double max_turn) {
+  const double travel = yaw_of(tangent, yaw);
+  if (!look_towards || (*look_towards - position).head<2>().norm() < 1e-3) return travel;
+  const double off = std::remainder(yaw_of(*look_towards - position, travel) - travel, 2 * std::numbers::pi);
+  const double behind = std::clamp(2 - 2 * std::abs(off) / std::numbers::pi, 0.0, 1.0);
+  return travel + behind * std::clamp(off, -max_turn, max_turn);
+}
+
+std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, const TrajectoryOptions& options,
+                                    const std::optional<Eigen::Vector3d>& look_towards) {
+  const double dt = options.dt_s;
   std::vector<TrajectoryState> states;
   const std::size_t n = c.points.size();
   const double duration = c.t.back();
@@ -246,8 +260,9 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, doubl
     state.position = c.points[i] + f * (c.points[i + 1] - c.points[i]);
     state.velocity = speed * tangent;
     state.acceleration = accel * tangent + speed * speed * kappa;
-    const double wanted = yaw_of(tangent, yaw);
-    const double step = yaw_rate_max * (states.empty() ? 0.0 : time - states.back().t);
+    const double wanted =
+        wanted_yaw(state.position, tangent, yaw, look_towards, options.look_towards_max_rad);
+    const double step = options.yaw_rate_max * (states.empty() ? 0.0 : time - states.back().t);
     yaw = std::remainder(yaw + std::clamp(std::remainder(wanted - yaw, 2 * std::numbers::pi), -step, step),
                          2 * std::numbers::pi);
     state.yaw = yaw;
@@ -272,12 +287,16 @@ bool TrajectoryOptions::IsValid(std::string* error) const {
     return invalid(error, "TrajectoryOptions: corner_deviation_m must be >= 0, got ", corner_deviation_m);
   if (!(yaw_rate_max > 0))
     return invalid(error, "TrajectoryOptions: yaw_rate_max must be > 0, got ", yaw_rate_max);
+  if (!(look_towards_max_rad >= 0 && look_towards_max_rad <= std::numbers::pi / 2))
+    return invalid(error, "TrajectoryOptions: look_towards_max_rad must be in [0, pi/2], got ",
+                   look_towards_max_rad);
   return true;
 }
 
 std::vector<TrajectoryState> make_trajectory(const std::vector<Eigen::Vector3d>& path, double start_speed,
                                              double start_yaw, const TrajectoryOptions& options,
-                                             const CurveValid& curve_valid) {
+                                             const CurveValid& curve_valid,
+                                             const std::optional<Eigen::Vector3d>& look_towards) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const std::vector<Eigen::Vector3d> polyline = drop_duplicates(path);
@@ -286,15 +305,14 @@ std::vector<TrajectoryState> make_trajectory(const std::vector<Eigen::Vector3d>&
     const std::vector<Eigen::Vector3d> rounded = relieved(polyline, options.corner_blend_m, curve_valid);
     auto states =
         sample(time_curve(blended(rounded, options.corner_blend_m, curve_valid), start_speed, options),
-               start_yaw, options.dt_s, options.yaw_rate_max);
+               start_yaw, options, look_towards);
     // What the controller follows is the states, linearly interpolated: check those chords too.
     bool chords_valid = true;
     for (std::size_t i = 1; chords_valid && i < states.size(); ++i)
       chords_valid = curve_valid(states[i - 1].position, states[i].position);
     if (chords_valid) return states;
   }
-  return sample(time_curve(sharp_corners(polyline), start_speed, options), start_yaw, options.dt_s,
-                options.yaw_rate_max);
+  return sample(time_curve(sharp_corners(polyline), start_speed, options), start_yaw, options, look_towards);
 }
 
 std::vector<TrajectoryState> turn_in_place(const Eigen::Vector3d& position, double from_yaw, double to_yaw,

@@ -28,7 +28,10 @@
 // flown slower than known space, but a way round, even within the allowance, is not
 // worth flying there and back).
 // When no reachable point gets closer, the vehicle turns in place to look towards the
-// goal. It never plans into unknown space. A moving vehicle's plan starts with its
+// goal; when it already looks there at rest, it creeps: a sub-goal one lattice step
+// closer is enough (with stereo, a hovering vehicle facing open sky may know free space
+// only from 1.6 m ahead, below its camera, out of reach of the vehicle zone; each creep
+// shows the camera more). It never plans into unknown space. A moving vehicle's plan starts with its
 // braking distance straight on (its momentum carries it there), so the reference starts
 // at the vehicle's velocity, braking harder (up to emergency_deceleration_mps2) where
 // something was seen inside it; what of that stretch is not valid is flown unchecked. When
@@ -205,7 +208,9 @@ class Replanner {
     Eigen::Vector3d position;
     std::vector<Eigen::Vector3d> lattice_path;  // start … position; empty for the goal
   };
-  void add_subgoals(const Eigen::Vector3d& start, std::vector<Target>& targets) const;
+  // `least_progress_m`: how much closer to the goal than the start a sub-goal must be.
+  void add_subgoals(const Eigen::Vector3d& start, double least_progress_m,
+                    std::vector<Target>& targets) const;
   bool leads_into_unobserved(const Eigen::Vector3d& p) const;
   bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
   PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);

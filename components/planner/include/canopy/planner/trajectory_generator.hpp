@@ -10,13 +10,17 @@
 // all of a_max on straights), from the start speed to rest at the end, by a forward and
 // a backward pass. States are sampled every `dt_s` (and exactly at sharp corners, so
 // chords stay on the polyline) with t, p, v, a and yaw along the direction of travel,
-// so the forward camera looks where the drone goes — turning from the start yaw at
-// most `yaw_rate_max` (a yaw step would spin the vehicle faster than its linearised
-// controller assumes).
+// so the forward camera looks where the drone goes, turned towards a point to look
+// at (the goal) by at most `look_towards_max_rad`, so that the camera sees round a
+// corner before the vehicle takes it and the direction of travel stays in view —
+// turning from the start yaw at most `yaw_rate_max` (a yaw step would spin the
+// vehicle faster than its linearised controller assumes).
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
+#include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +34,9 @@ struct TrajectoryOptions {
   double dt_s = 0.05;           // sample spacing in time
   double corner_blend_m = 1.5;  // longest blend on either side of a corner (0: every corner sharp)
   double yaw_rate_max = 1.5;    // [rad/s]
+  // Below the forward camera's half field of view (40° for the simulator's rig), so the
+  // direction of travel stays in view with a margin.
+  double look_towards_max_rad = 0.5;
   // Sharp corners are taken at the speed of a circle tangent to both sides passing this
   // close to the corner (0: stop at every sharp corner).
   double corner_deviation_m = 0.05;
@@ -45,6 +52,10 @@ struct TrajectoryOptions {
                 Bounds::range(0, 10)));
     visit(field("yaw_rate_max", yaw_rate_max, "fastest yaw turn of the reference [rad/s]",
                 Bounds::range(0.01, 20)));
+    visit(field("look_towards_max_rad", look_towards_max_rad,
+                "largest turn of the heading from the direction of travel towards the goal [rad] "
+                "(0: heading along travel)",
+                Bounds::range(0, std::numbers::pi / 2)));
     visit(field(
         "corner_deviation_m", corner_deviation_m,
         "corners no valid blend rounds are taken as by a circle passing this close [m] (0: stop at them)",
@@ -68,9 +79,10 @@ using CurveValid = std::function<bool(const Eigen::Vector3d&, const Eigen::Vecto
 // trajectory only when it holds for the chords between its states; otherwise every
 // corner is taken sharp. Throws std::invalid_argument on a path with fewer than two
 // distinct points.
-std::vector<TrajectoryState> make_trajectory(const std::vector<Eigen::Vector3d>& path, double start_speed,
-                                             double start_yaw, const TrajectoryOptions& options,
-                                             const CurveValid& curve_valid);
+std::vector<TrajectoryState> make_trajectory(
+    const std::vector<Eigen::Vector3d>& path, double start_speed, double start_yaw,
+    const TrajectoryOptions& options, const CurveValid& curve_valid,
+    const std::optional<Eigen::Vector3d>& look_towards = std::nullopt);
 
 // How hard the trajectories of `options` accelerate and brake where the path is straight
 // [m/s²]: a_max, less 2 % for the discretisation of the curve.
