@@ -11,34 +11,36 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 file(GLOB CANOPY_IDL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/msg/*.idl)
 set(CANOPY_IDL_FILES ${CANOPY_IDL_FILES} CACHE INTERNAL "")
 set(gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
+# One fastddsgen run for the whole catalog: each run starts a JVM and re-parses the
+# included types, so one run per file cost 110 s of CPU in a fresh build, one for all
+# 23 s. fastddsgen writes every type (no two packages share a type name) into one
+# scratch folder; each type's four files are then copied to its <pkg>/msg/ folder.
+set(tmp ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen)
 set(generated_sources)
+set(generated_files)
+set(copy_commands)
 foreach(idl ${CANOPY_IDL_FILES})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${idl})
   get_filename_component(type ${idl} NAME_WE)
   get_filename_component(pkg_msg ${rel} DIRECTORY)
-  set(out ${gen}/${pkg_msg})
-  string(REPLACE "/" "_" scratch ${pkg_msg}_${type})
-  set(tmp ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen/${scratch})
   set(own ${type}.h ${type}.cxx ${type}PubSubTypes.h ${type}PubSubTypes.cxx)
-  list(TRANSFORM own PREPEND ${out}/ OUTPUT_VARIABLE outputs)
-  # fastddsgen also writes every included type next to the file's own four; run it
-  # in a scratch folder and keep only its own outputs (no duplicates, no races).
-  add_custom_command(
-    OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp} ${out}
-    # Each run with its own temporary folder (-t) and working folder: parallel runs
-    # sharing them collided on the preprocessed file (an empty parse in a clean build).
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp}/preprocess
-    COMMAND ${CMAKE_COMMAND} -E chdir ${tmp} ${FASTDDSGEN} -typeros2 -cs -replace -t ${tmp}/preprocess
-            -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${tmp} ${idl} > ${tmp}.log
-    COMMAND ${CMAKE_COMMAND} -E copy ${tmp}/${type}.h ${tmp}/${type}.cxx ${tmp}/${type}PubSubTypes.h
-            ${tmp}/${type}PubSubTypes.cxx ${out}/
-    DEPENDS ${idl}
-    COMMENT "fastddsgen ${rel}"
-    VERBATIM)
-  list(APPEND generated_sources ${out}/${type}.cxx ${out}/${type}PubSubTypes.cxx)
+  list(TRANSFORM own PREPEND ${gen}/${pkg_msg}/ OUTPUT_VARIABLE outputs)
+  list(TRANSFORM own PREPEND ${tmp}/ OUTPUT_VARIABLE scratch)
+  list(APPEND generated_files ${outputs})
+  list(APPEND copy_commands COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}/${pkg_msg}
+       COMMAND ${CMAKE_COMMAND} -E copy ${scratch} ${gen}/${pkg_msg}/)
+  list(APPEND generated_sources ${gen}/${pkg_msg}/${type}.cxx ${gen}/${pkg_msg}/${type}PubSubTypes.cxx)
 endforeach()
+add_custom_command(
+  OUTPUT ${generated_files}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp}/preprocess
+  COMMAND ${CMAKE_COMMAND} -E chdir ${tmp} ${FASTDDSGEN} -typeros2 -cs -replace -t ${tmp}/preprocess
+          -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${tmp} ${CANOPY_IDL_FILES} > ${tmp}.log
+  ${copy_commands}
+  DEPENDS ${CANOPY_IDL_FILES}
+  COMMENT "fastddsgen: the message catalog"
+  VERBATIM)
 
 set(codegen ${CMAKE_CURRENT_SOURCE_DIR}/codegen/idl_codegen.py)
 add_custom_command(
@@ -48,9 +50,17 @@ add_custom_command(
   COMMENT "idl_codegen: traits headers and catalog"
   VERBATIM)
 
-set_source_files_properties(${generated_sources} PROPERTIES COMPILE_OPTIONS "-w")
+# The generated sources compiled a few dozen to a translation unit (a unity build):
+# each includes the same Fast DDS headers, which dominated their compile time — 209 s
+# of CPU one by one in a fresh build. Generated code: no warnings.
+add_library(canopy_msgs_generated OBJECT ${generated_sources})
+set_target_properties(canopy_msgs_generated PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 24
+                                                       POSITION_INDEPENDENT_CODE ON)
+target_compile_options(canopy_msgs_generated PRIVATE -w)
+target_include_directories(canopy_msgs_generated PRIVATE ${gen})
+target_link_libraries(canopy_msgs_generated PRIVATE fastcdr fastrtps)
 add_library(canopy_msgs SHARED
-  ${generated_sources}
+  $<TARGET_OBJECTS:canopy_msgs_generated>
   ${gen}/catalog_registry.cpp
   src/image_view.cpp
   src/depth_frame.cpp
