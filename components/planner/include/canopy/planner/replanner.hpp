@@ -31,13 +31,13 @@
 // goal; when it already looks there at rest, it creeps: a sub-goal one lattice step
 // closer is enough (with stereo, a hovering vehicle facing open sky may know free space
 // only from 1.6 m ahead, below its camera, out of reach of the vehicle zone; each creep
-// shows the camera more). It never plans into unknown space. A moving vehicle's plan starts with its
-// braking distance straight on (its momentum carries it there), so the reference starts
-// at the vehicle's velocity, braking harder (up to emergency_deceleration_mps2) where
-// something was seen inside it; what of that stretch is not valid is flown unchecked. When
-// the start itself is not valid (after a correction, an older submap may put an obstacle
-// next to the vehicle), the plan first moves to the nearest valid point within
-// escape_radius_m (SubmapSpace::escape_point).
+// shows the camera more). It never plans into unknown space. A moving vehicle's plan
+// starts with its braking distance straight on (its momentum carries it there), so the
+// reference starts at the vehicle's velocity, braking harder (up to
+// emergency_deceleration_mps2) where something was seen inside it; what of that stretch
+// is not valid is flown unchecked. When the start itself is not valid (after a
+// correction, an older submap may put an obstacle next to the vehicle), the plan first
+// moves to the nearest valid point within escape_radius_m (SubmapSpace::escape_point).
 #pragma once
 
 #include <Eigen/Core>
