@@ -4,7 +4,7 @@
 // the following keyframes. Checked against the ground truth: every accepted loop is a true
 // place (its verified relative pose agrees with the truth), enough revisits verify, the
 // first loop comes early in the second lap, and the corrected keyframes are closer to the
-// truth than the drifting ones.
+// truth than the drifting ones; a straight flight, which revisits nothing, closes none.
 #include "canopy/estimator/slam/loop_closer.hpp"
 
 #include <gtest/gtest.h>
@@ -219,6 +219,43 @@ TEST_F(FigureEight, ALoopBeyondTheDriftBudgetIsRefusedAndMovesNothing) {
   for (std::size_t k = 0; k < given.size(); ++k)
     EXPECT_TRUE(closer.pose(k)->matrix() == given[k].matrix()) << "keyframe " << k << " moved";
   EXPECT_THROW(closer.add_keyframe({0, 100, Eigen::Isometry3d::Identity(), {}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace canopy::estimator::slam
+
+namespace canopy::estimator::slam {
+namespace {
+
+// A straight 200 m flight never sees a place twice: it closes no loop. With the default
+// spatial gate no old keyframe is near enough to be a candidate; with the gate opened
+// (view_distance_m 100 m, every keyframe old enough is in reach) the candidates that the
+// forest's repeated texture scores as places go to verification, and none verifies.
+TEST(StraightFlight, TwoHundredMetresCloseNoLoopEvenWithTheSpatialGateOpen) {
+  vio::test::SequenceOptions options = vio::test::mission_camera_options(84);
+  options.path = vio::test::SequencePath::straight;
+  const vio::test::SimulatedSequence sequence(options);
+  const auto keyframes = keyframes_of(sequence);
+  ASSERT_GT(sequence.distance_m(0, options.duration_s), 200);
+  LoopCloserOptions open;
+  open.view_distance_m = 100;
+  for (const LoopCloserOptions& closer_options : {LoopCloserOptions{}, open}) {
+    LoopCloser closer(closer_options, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), sequence.camera(),
+                      sequence.T_SC());
+    Eigen::Isometry3d estimate = keyframes.front().T_WS;
+    int loops = 0;
+    for (std::size_t k = 0; k < keyframes.size(); ++k) {
+      if (k > 0) estimate = estimate * drifted_step(keyframes[k - 1].T_WS.inverse() * keyframes[k].T_WS);
+      loops += closer.add_keyframe({k, keyframes[k].t, estimate, keyframes[k].keypoints}).has_value();
+    }
+    const LoopCloserCounters& c = closer.counters();
+    std::cout << keyframes.size() << " keyframes, view distance " << closer_options.view_distance_m
+              << " m: " << c.candidates << " candidates, " << c.verifications << " verifications, "
+              << c.verified << " verified, " << loops << " loops\n";
+    EXPECT_EQ(loops, 0);
+    EXPECT_EQ(c.verified, 0U);
+    if (&closer_options == &open) EXPECT_GT(c.verifications, 0U);  // the gate open, verification decides
+  }
 }
 
 }  // namespace

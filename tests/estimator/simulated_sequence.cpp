@@ -1,5 +1,6 @@
 #include "simulated_sequence.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,12 +11,17 @@
 namespace canopy::estimator::vio::test {
 
 namespace {
-constexpr double kA = 14, kB = 18;  // figure-eight half-extents [m]
+constexpr double kA = 14, kB = 18;        // figure-eight half-extents [m]
+constexpr double kStraightMPerRad = 8.0;  // the straight path's length per unit of u
+constexpr double kStraightStartX = -100;
 constexpr double kRamp_s = 2.0;
 }  // namespace
 
 Eigen::Vector3d SimulatedSequence::position(double u) const {
-  return {kA * std::sin(u), 0.5 * kB * std::sin(2 * u), 1.5 + 0.3 * std::sin(0.7 * u)};
+  const double z = 1.5 + 0.3 * std::sin(0.7 * u);
+  if (options_.path == SequencePath::straight)
+    return {kStraightStartX + kStraightMPerRad * u, 0.5 * std::sin(0.8 * u), z};
+  return {kA * std::sin(u), 0.5 * kB * std::sin(2 * u), z};
 }
 
 double SimulatedSequence::path_parameter(double t) const {
@@ -74,17 +80,22 @@ SimulatedSequence::SimulatedSequence(const SequenceOptions& options) : options_(
   rig_.camera.cx = (options.width - 1) / 2.0;
   rig_.camera.cy = (options.height - 1) / 2.0;
 
+  // The path as flown (a figure-eight repeats its first lap), sampled every ~5 cm.
+  const bool laps = options.path == SequencePath::figure_eight;
+  const double u_end = laps ? 2 * std::numbers::pi : path_parameter(options.duration_s) + 1;
+  const int samples = static_cast<int>(std::ceil(u_end / (2 * std::numbers::pi) * 2000));
+  std::vector<Eigen::Vector3d> path;
+  for (int k = 0; k < samples; ++k) path.push_back(position(u_end * k / samples));
   sim::ForestOptions fo;
   fo.size_m = 80;
+  for (const auto& p : path) fo.size_m = std::max(fo.size_m, 2 * (std::abs(p.x()) + 20));
   fo.trees_per_hectare = options.trees_per_hectare;
   fo.seed = options.seed;
   sim::Forest forest = sim::generate_forest(fo);
   std::erase_if(forest.trees, [&](const sim::Tree& tree) {
-    for (int k = 0; k < 2000; ++k) {
-      const Eigen::Vector3d p = position(2 * std::numbers::pi * k / 2000);
-      if (std::hypot(p.x() - tree.x, p.y() - tree.y) < 1.5 + tree.radius) return true;
-    }
-    return false;
+    return std::any_of(path.begin(), path.end(), [&](const Eigen::Vector3d& p) {
+      return std::hypot(p.x() - tree.x, p.y() - tree.y) < 1.5 + tree.radius;
+    });
   });
   world_ = std::make_shared<sim::World>(std::move(forest));
 

@@ -1,7 +1,8 @@
 // A stereo + IMU sequence through the simulated forest, for the estimator's tests and
-// benchmark: a smooth figure-eight at 1.2–1.8 m, starting at rest (static
-// initialisation), IMU from the exact motion through the simulator's noise model, stereo
-// frames rendered by the simulator on demand. Trunks within 1.5 m of the path are left out.
+// benchmark: a smooth figure-eight at 1.2–1.8 m (or a nearly straight line, which never
+// revisits a place), starting at rest (static initialisation), IMU from the exact motion
+// through the simulator's noise model, stereo frames rendered by the simulator on
+// demand. Trunks within 1.5 m of the path are left out.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -16,7 +17,13 @@
 
 namespace canopy::estimator::vio::test {
 
+enum class SequencePath {
+  figure_eight,  // 28 × 18 m, a lap every ~100 m: every lap revisits the last
+  straight,      // along +x from x = -100 m, swaying ±0.5 m sideways: no place seen twice
+};
+
 struct SequenceOptions {
+  SequencePath path = SequencePath::figure_eight;
   double duration_s = 20;
   double rest_s = 1.0;     // at rest first
   double speed_mps = 2.5;  // cruise, reached after a 2 s ramp
