@@ -340,13 +340,12 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
   if (!space_.point_valid(lead.value_or(start)))
     escape = space_.escape_point(lead.value_or(start), options_.escape_radius_m);
   const Eigen::Vector3d plan_start = escape.value_or(lead.value_or(start));
-  // The goal when it is known free; sub-goals only when it is not, or its plan fails
-  // (the reachability flood is the expensive part).
-  const Eigen::Vector3d to_goal = *goal_ - position;
-  const double goal_yaw = to_goal.head<2>().norm() > 1e-3 ? std::atan2(to_goal.y(), to_goal.x()) : yaw;
+  const double goal_yaw = yaw_of(*goal_ - position, yaw);
   const bool creep = !lead && std::abs(std::remainder(goal_yaw - yaw, 2 * M_PI)) < kLookingAtGoalRad;
   const double least_progress = creep ? options_.subgoal_lattice_m
                                       : std::min(options_.min_progress_m, 0.5 * (plan_start - *goal_).norm());
+  // The goal when it is known free; sub-goals only when it is not, or its plan fails
+  // (the reachability flood is the expensive part).
   std::vector<Target> candidates;
   if (space_.point_valid(*goal_)) candidates.push_back({*goal_, {}});
   bool subgoals_added = false;

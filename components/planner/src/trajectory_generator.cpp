@@ -205,17 +205,13 @@ TimedCurve time_curve(CornerPath path, double start_speed, const TrajectoryOptio
   return c;
 }
 
-double yaw_of(const Eigen::Vector3d& direction, double otherwise) {
-  return direction.head<2>().norm() > 1e-3 ? std::atan2(direction.y(), direction.x()) : otherwise;
-}
-
 // The heading wanted at `position` moving along `tangent`: along travel, turned towards
 // `look_towards` by at most `max_turn`. The turn fades out for a point behind (where its
 // side would flip with every small move) and is zero straight behind.
 double wanted_yaw(const Eigen::Vector3d& position, const Eigen::Vector3d& tangent, double yaw,
                   const std::optional<Eigen::Vector3d>& look_towards, double max_turn) {
   const double travel = yaw_of(tangent, yaw);
-  if (!look_towards || (*look_towards - position).head<2>().norm() < 1e-3) return travel;
+  if (!look_towards) return travel;
   const double off = std::remainder(yaw_of(*look_towards - position, travel) - travel, 2 * std::numbers::pi);
   const double behind = std::clamp(2 - 2 * std::abs(off) / std::numbers::pi, 0.0, 1.0);
   return travel + behind * std::clamp(off, -max_turn, max_turn);
@@ -274,6 +270,10 @@ std::vector<TrajectoryState> sample(const TimedCurve& c, double start_yaw, const
 }
 
 }  // namespace
+
+double yaw_of(const Eigen::Vector3d& direction, double otherwise) {
+  return direction.head<2>().norm() > 1e-3 ? std::atan2(direction.y(), direction.x()) : otherwise;
+}
 
 double straight_line_deceleration(const TrajectoryOptions& options) { return 0.98 * options.a_max; }
 

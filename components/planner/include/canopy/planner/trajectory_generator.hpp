@@ -84,6 +84,10 @@ std::vector<TrajectoryState> make_trajectory(
     const TrajectoryOptions& options, const CurveValid& curve_valid,
     const std::optional<Eigen::Vector3d>& look_towards = std::nullopt);
 
+// The yaw about W's z axis of `direction` (its horizontal part), or `otherwise` when it
+// is (nearly) vertical.
+double yaw_of(const Eigen::Vector3d& direction, double otherwise);
+
 // How hard the trajectories of `options` accelerate and brake where the path is straight
 // [m/s²]: a_max, less 2 % for the discretisation of the curve.
 double straight_line_deceleration(const TrajectoryOptions& options);
