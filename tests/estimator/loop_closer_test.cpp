@@ -237,9 +237,9 @@ TEST(StraightFlight, TwoHundredMetresCloseNoLoopEvenWithTheSpatialGateOpen) {
   const vio::test::SimulatedSequence sequence(options);
   const auto keyframes = keyframes_of(sequence);
   ASSERT_GT(sequence.distance_m(0, options.duration_s), 200);
-  LoopCloserOptions open;
-  open.view_distance_m = 100;
-  for (const LoopCloserOptions& closer_options : {LoopCloserOptions{}, open}) {
+  for (const bool gate_open : {false, true}) {
+    LoopCloserOptions closer_options;
+    if (gate_open) closer_options.view_distance_m = 100;
     LoopCloser closer(closer_options, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), sequence.camera(),
                       sequence.T_SC());
     Eigen::Isometry3d estimate = keyframes.front().T_WS;
@@ -254,7 +254,7 @@ TEST(StraightFlight, TwoHundredMetresCloseNoLoopEvenWithTheSpatialGateOpen) {
               << c.verified << " verified, " << loops << " loops\n";
     EXPECT_EQ(loops, 0);
     EXPECT_EQ(c.verified, 0U);
-    if (&closer_options == &open) EXPECT_GT(c.verifications, 0U);  // the gate open, verification decides
+    if (gate_open) EXPECT_GT(c.verifications, 0U);  // the gate open, verification decides
   }
 }
 

@@ -589,7 +589,8 @@ TEST(Replanner, TurnsToLookWhenNothingKnownGetsCloser) {
 // lattice step or more closer inside its zone, where the camera then sees more,
 // instead of hovering until the goal times out.
 TEST(Replanner, AVehicleAtRestLookingAtTheGoalCreepsCloserWhenNothingKnownIsAMetreCloser) {
-  Replanner planner(fast_options());
+  const ReplannerOptions options = fast_options();
+  Replanner planner(options);
   planner.space().set_submap(
       0, 0, 1, Eigen::Isometry3d::Identity(),
       test::dense_box({16, -50, 0}, {120, 50, 12}, 0.1, [](const Vector3d&) { return false; }));
@@ -603,8 +604,8 @@ TEST(Replanner, AVehicleAtRestLookingAtTheGoalCreepsCloserWhenNothingKnownIsAMet
   EXPECT_FALSE(t.holding);
   EXPECT_TRUE(t.to_subgoal);
   const double progress = (position - goal).norm() - (t.target - goal).norm();
-  EXPECT_GE(progress, fast_options().subgoal_lattice_m - 1e-9);
-  EXPECT_LE((t.target - position).norm(), fast_options().space.vehicle_zone_m + 1e-9);
+  EXPECT_GE(progress, options.subgoal_lattice_m - 1e-9);
+  EXPECT_LE((t.target - position).norm(), options.space.vehicle_zone_m + 1e-9);
   for (const auto& s : t.states)
     EXPECT_TRUE(planner.space().point_valid(s.position)) << s.position.transpose();
 }

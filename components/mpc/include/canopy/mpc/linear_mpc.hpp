@@ -16,10 +16,11 @@
 // of travel gets the reference delayed by the lag instead of chasing it (a reference at
 // the limit cannot be caught up within it; chasing it made the vehicle overshoot when the
 // reference braked), a delay taken back gradually where the reference stays slower than
-// the limit over the horizon, at a quarter of the speed it leaves at most; what remains (an offset aside,
-// a reference that jumped after a correction or a new plan) is closed by a pursuit a
-// vehicle at the limit can fly — from the vehicle's position and velocity, at most the
-// limit, the velocity turning by at most max_accel — and reference velocities are capped.
+// the limit over the horizon, at a quarter of the speed it leaves at most; what remains
+// (an offset aside, a reference that jumped after a correction or a new plan) is closed
+// by a pursuit a vehicle at the limit can fly — from the vehicle's position and velocity,
+// at most the limit, the velocity turning by at most max_accel — and reference velocities
+// are capped.
 #pragma once
 
 #include <Eigen/Geometry>
