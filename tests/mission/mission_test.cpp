@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 namespace canopy::mission {
@@ -46,6 +47,18 @@ TEST(OutAndBack, EightyMetresOutBackAndOutAgain) {
   EXPECT_LT((goals[7] - Vector3d(0, 0, 1.5)).norm(), 1e-9);
   EXPECT_LT((goals[11] - Vector3d(80, 0, 1.5)).norm(), 1e-9);
   for (std::size_t i = 1; i < goals.size(); ++i) EXPECT_LE((goals[i] - goals[i - 1]).norm(), 20 + 1e-9);
+}
+
+TEST(GoalHeading, IsTheWayOnPastTheGoalAndAtTheLastTheWayIn) {
+  const auto goals = lawnmower({.length_m = 30, .width_m = 10, .lane_spacing_m = 10});
+  ASSERT_EQ(goals.size(), 3u);                                                   // (30, 0), (30, 10), (0, 10)
+  EXPECT_NEAR(goal_heading(goals, 0, Vector3d::Zero()), M_PI / 2, 1e-12);        // on across the lanes
+  EXPECT_NEAR(std::abs(goal_heading(goals, 1, Vector3d::Zero())), M_PI, 1e-12);  // on along lane 2
+  EXPECT_NEAR(std::abs(goal_heading(goals, 2, Vector3d::Zero())), M_PI, 1e-12);  // as approached
+  const std::vector<Vector3d> single{{0, 5, 1.5}};
+  EXPECT_NEAR(goal_heading(single, 0, {0, 0, 1.5}), M_PI / 2, 1e-12);  // from the vehicle
+  EXPECT_EQ(goal_heading(single, 0, {0, 5, 0}), 0.0);                  // straight below it
+  EXPECT_THROW(goal_heading(single, 1, Vector3d::Zero()), std::out_of_range);
 }
 
 TEST(MissionTracker, ReachesGoalsInOrderWithinTolerance) {

@@ -70,6 +70,33 @@ TEST(Replanner, PlansToAKnownGoalAndKeepsTheTrajectory) {
       planner.step(2 * kSecond + 3 * kSecond / 10, later.position, later.velocity, later.yaw).has_value());
 }
 
+// The lawnmower's lane end: the goal's heading says where the vehicle goes on past it,
+// and from look_ahead_m before the goal the camera turns that way (within the trajectory's
+// look limit), so the way round the corner is seen before the goal is passed.
+TEST(Replanner, NearAGoalTheHeadingTurnsTowardsTheWayOnPastIt) {
+  const auto headings = [](const Vector3d& goal, const std::optional<Vector3d>& onward) {
+    Replanner planner(fast_options());
+    planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box());
+    planner.set_goal(goal, onward);
+    EXPECT_TRUE(planner.step(0, {1, 0, 1.5}, Vector3d::Zero(), 0).has_value());
+    std::vector<double> yaws;
+    for (const auto& s : planner.trajectory()->states) yaws.push_back(s.yaw);
+    return yaws;
+  };
+  const auto turned = [](const std::vector<double>& yaws) {
+    return yaws[yaws.size() / 2];  // half way along the lane
+  };
+  const double limit = fast_options().trajectory.look_towards_max_rad;
+  // 5 m before the goal, within look_ahead_m (8): the look point is 3 m past it, to the side.
+  const auto left = headings({6, 0, 1.5}, Vector3d(0, 1, 0));
+  EXPECT_GT(turned(left), 0.2);
+  for (const double yaw : left) EXPECT_LE(yaw, limit + 1e-9);
+  EXPECT_LT(turned(headings({6, 0, 1.5}, Vector3d(0, -1, 0))), -0.2);
+  // Without a way on, or far from the goal, the heading stays towards the goal.
+  for (const double yaw : headings({6, 0, 1.5}, std::nullopt)) EXPECT_NEAR(yaw, 0, 1e-6);
+  for (const double yaw : headings({11, 0, 1.5}, Vector3d(0, 1, 0))) EXPECT_NEAR(yaw, 0, 1e-6);
+}
+
 // At take-off the goal comes before the first submap: that attempt finds nothing, and
 // the next one comes with the first submap, not a retry period later.
 TEST(Replanner, AnAttemptWithoutAMapIsRetriedAsSoonAsTheFirstSubmapArrives) {

@@ -2,7 +2,7 @@
 //   inputs:  odometry   (nav_msgs/msg/Odometry): the estimated state (goals are in W)
 //            sim_status (canopy_msgs/msg/SimStatus, optional): a collision fails the mission
 //   outputs: goal       (geometry_msgs/msg/PoseStamped): the current goal, on change and every
-//                       republish_s (for late subscribers)
+//                       republish_s (for late subscribers); its heading is the way on
 //            status     (canopy_msgs/msg/MissionStatus): progress at rate_hz, and the outcome
 // At the end the run stops: success when every goal was reached without collision.
 #include <chrono>
@@ -84,9 +84,7 @@ class MissionComponent : public Component {
   void publish_goal(std::size_t index, Time now) {
     last_goal_ns_ = now.ns;
     const Eigen::Vector3d& goal = goals_[index];
-    const Eigen::Vector3d from = index > 0 ? goals_[index - 1] : position_;
-    const Eigen::Vector3d d = goal - from;
-    const double yaw = d.head<2>().norm() > 1e-6 ? std::atan2(d.y(), d.x()) : 0.0;
+    const double yaw = goal_heading(goals_, index, position_);
     geometry_msgs::msg::PoseStamped m;
     m.header().stamp(msgs::to_msg(now));
     m.header().frame_id("W");

@@ -33,6 +33,15 @@ std::vector<Eigen::Vector3d> lawnmower(const LawnmowerOptions& o) {
   return goals;
 }
 
+double goal_heading(const std::vector<Eigen::Vector3d>& goals, std::size_t index,
+                    const Eigen::Vector3d& position) {
+  const Eigen::Vector3d& goal = goals.at(index);
+  const Eigen::Vector3d way = index + 1 < goals.size() ? goals[index + 1] - goal
+                              : index > 0              ? goal - goals[index - 1]
+                                                       : goal - position;
+  return way.head<2>().norm() > 1e-6 ? std::atan2(way.y(), way.x()) : 0.0;
+}
+
 std::vector<Eigen::Vector3d> lawnmower_modified(const LawnmowerOptions& o) {
   const std::vector<Eigen::Vector3d> plain = lawnmower(o);
   std::vector<Eigen::Vector3d> goals;

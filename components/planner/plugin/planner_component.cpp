@@ -1,5 +1,6 @@
 // planner.ompl — OMPL planning over the submap subset P (Section III-F of the paper).
-//   inputs:  goal         (geometry_msgs/msg/PoseStamped): the mission's goal in W
+//   inputs:  goal         (geometry_msgs/msg/PoseStamped): the mission's goal in W; its
+//                         heading is the way on past it (looked towards before it)
 //            odometry     (nav_msgs/msg/Odometry): the vehicle's estimated state
 //            update       (canopy_msgs/msg/EstimatorUpdate): keyframes and covisibility edges
 //            submaps      (canopy_msgs/msg/Submap): submap contents, cached by (id, version)
@@ -91,7 +92,12 @@ class PlannerComponent final : public Component {
       ctx_->log().warn("ignored a goal with non-finite coordinates on input 'goal'");
       return;
     }
-    replanner_->set_goal(p);
+    // The way on past the goal: the heading of the goal's orientation (none for a
+    // quaternion that is not one, e.g. all zeros).
+    const Eigen::Quaterniond q = msgs::to_eigen(goal.pose().orientation());
+    std::optional<Eigen::Vector3d> onward;
+    if (q.coeffs().allFinite() && q.norm() > 1e-6) onward = q.normalized() * Eigen::Vector3d::UnitX();
+    replanner_->set_goal(p, onward);
   }
 
   void on_odometry(const nav_msgs::msg::Odometry& odometry) {

@@ -84,6 +84,7 @@ bool ReplannerOptions::IsValid(std::string* error) const {
     return fail("subgoal_detour_fraction must be >= 0", subgoal_detour_fraction);
   if (!(turn_rate_rad_s > 0)) return fail("turn_rate_rad_s must be > 0", turn_rate_rad_s);
   if (!(escape_radius_m >= 0)) return fail("escape_radius_m must be >= 0", escape_radius_m);
+  if (!(look_ahead_m >= 0)) return fail("look_ahead_m must be >= 0", look_ahead_m);
   if (!(emergency_deceleration_mps2 >= straight_line_deceleration(trajectory)))
     return fail("emergency_deceleration_mps2 must be >= the trajectory's braking (0.98 a_max)",
                 emergency_deceleration_mps2);
@@ -118,9 +119,19 @@ Replanner::Replanner(const ReplannerOptions& options) : options_(options), space
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
 }
 
-void Replanner::set_goal(const Eigen::Vector3d& goal_W) {
+void Replanner::set_goal(const Eigen::Vector3d& goal_W, const std::optional<Eigen::Vector3d>& onward_W) {
   if (!goal_ || (*goal_ - goal_W).norm() > 1e-6) goal_changed_ = true;
   goal_ = goal_W;
+  onward_.reset();
+  if (onward_W && onward_W->allFinite() && onward_W->head<2>().norm() > 1e-6)
+    onward_ = Eigen::Vector3d(onward_W->x(), onward_W->y(), 0).normalized();
+}
+
+Eigen::Vector3d Replanner::look_point(const Eigen::Vector3d& from) const {
+  if (!onward_) return *goal_;
+  // Slides from the goal (look_ahead_m before it) to look_ahead_m past it (at it).
+  const double past = std::max(0.0, options_.look_ahead_m - (*goal_ - from).norm());
+  return *goal_ + past * *onward_;
 }
 
 bool Replanner::set_anchored(std::uint64_t plan_id, std::vector<TrajectoryState> states) {
@@ -371,17 +382,18 @@ std::optional<PlanningReport> Replanner::step(std::int64_t now_ns, const Eigen::
     const CurveValid curve_valid = [this](const auto& a, const auto& b) {
       return space_.segment_valid(a, b);
     };
+    const Eigen::Vector3d look = look_point(plan_start);
     PlannedTrajectory candidate;
     candidate.plan_id = next_plan_id_;
     candidate.start_ns = now_ns;
     candidate.keyframes = subset_keyframes_;
     if (lead_deceleration > straight_line_deceleration(options_.trajectory)) {
       candidate.states = braked_then_on(path.path, speed, start_yaw, lead_deceleration, options_.trajectory,
-                                        curve_valid, *goal_);
+                                        curve_valid, look);
     } else {
       const Eigen::Vector3d direction = (path.path[1] - path.path[0]).normalized();
       candidate.states = make_trajectory(path.path, std::max(0.0, start_velocity.dot(direction)), start_yaw,
-                                         options_.trajectory, curve_valid, *goal_);
+                                         options_.trajectory, curve_valid, look);
     }
     candidate.target = target;
     candidate.to_subgoal = target != *goal_;

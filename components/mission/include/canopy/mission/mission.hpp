@@ -62,6 +62,12 @@ struct OutAndBackOptions {
 
 std::vector<Eigen::Vector3d> out_and_back(const OutAndBackOptions& options);
 
+// The heading goal `index` is sent with: the way on past it, towards the next goal (the
+// planner looks round the corner before it); the last goal's is the way it is approached,
+// from the previous goal (a single goal: from `position`). 0 where that way is vertical.
+double goal_heading(const std::vector<Eigen::Vector3d>& goals, std::size_t index,
+                    const Eigen::Vector3d& position);
+
 // After a goal timed out: go on with the next goal (the mission then fails at the end),
 // or fail now.
 enum class OnTimeout { skip, fail };

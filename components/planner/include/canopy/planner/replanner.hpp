@@ -38,6 +38,8 @@
 // is not valid is flown unchecked. When the start itself is not valid (after a
 // correction, an older submap may put an obstacle next to the vehicle), the plan first
 // moves to the nearest valid point within escape_radius_m (SubmapSpace::escape_point).
+// The heading turns towards the goal (TrajectoryOptions::look_towards_max_rad), and from
+// look_ahead_m before it towards the way on past it, when the goal says which way that is.
 #pragma once
 
 #include <Eigen/Core>
@@ -83,6 +85,7 @@ struct ReplannerOptions {
   double subgoal_detour_fraction = 0.5;  // of the straight distance to the goal (at least 2 m)
   double turn_rate_rad_s = 1.0;          // when turning to look
   double escape_radius_m = 1.0;          // how far a blocked start may move to a valid point
+  double look_ahead_m = 8.0;             // look round the corner at a goal from this far before it
   // How hard a moving vehicle brakes where its braking distance at the trajectory's a_max
   // is not all valid (something seen inside it): below the controller's tilt limit
   // (g·tan 25° = 4.6 m/s²), less a margin for tracking.
@@ -120,6 +123,10 @@ struct ReplannerOptions {
                 Bounds::at_least(0)));
     visit(field("turn_rate_rad_s", turn_rate_rad_s, "turning in place to look [rad/s]",
                 Bounds::range(0.01, 20)));
+    visit(field("look_ahead_m", look_ahead_m,
+                "from this far before a goal, the heading turns towards the way on past it [m] (0: "
+                "towards the goal)",
+                Bounds::range(0, 100)));
     visit(field("escape_radius_m", escape_radius_m, "how far a blocked start may move to a valid point [m]",
                 Bounds::range(0, 10)));
     visit(field("emergency_deceleration_mps2", emergency_deceleration_mps2,
@@ -181,7 +188,10 @@ class Replanner {
   const SubmapSpace& space() const { return space_; }
   CovisibilityGraph& covisibility() { return graph_; }
   void set_current_keyframe(std::uint64_t id) { current_keyframe_ = id; }
-  void set_goal(const Eigen::Vector3d& goal_W);
+  // `onward_W`: the horizontal direction the vehicle flies on in past the goal (the
+  // goal pose's heading); over the last look_ahead_m before the goal the camera turns
+  // towards the way on, so the corner is seen before it is reached.
+  void set_goal(const Eigen::Vector3d& goal_W, const std::optional<Eigen::Vector3d>& onward_W = std::nullopt);
   // The current plan as trajectory anchoring moved it with the estimator's corrections
   // (what the vehicle flies). From then on its validity is checked, and the next plan
   // starts, on these states: the planned ones no longer agree with the corrected map or
@@ -212,6 +222,8 @@ class Replanner {
   void add_subgoals(const Eigen::Vector3d& start, double least_progress_m,
                     std::vector<Target>& targets) const;
   bool leads_into_unobserved(const Eigen::Vector3d& p) const;
+  // Where the heading turns towards on a trajectory from `from` (see set_goal).
+  Eigen::Vector3d look_point(const Eigen::Vector3d& from) const;
   bool accept(const PlannedTrajectory& candidate, ReplanReason why, std::int64_t now_ns) const;
   PlannedTrajectory hold(std::int64_t now_ns, std::vector<TrajectoryState> states, bool to_subgoal);
 
@@ -221,6 +233,7 @@ class Replanner {
   std::optional<std::uint64_t> current_keyframe_;
   std::vector<std::uint64_t> subset_keyframes_;  // K of the latest select_subset
   std::optional<Eigen::Vector3d> goal_;
+  std::optional<Eigen::Vector3d> onward_;  // unit, horizontal
   bool goal_changed_ = false;
   std::optional<PlannedTrajectory> trajectory_;
   std::int64_t last_attempt_ns_ = 0;
