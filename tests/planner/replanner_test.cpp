@@ -420,7 +420,9 @@ std::vector<TrajectoryState> shifted(std::vector<TrajectoryState> states, const 
 }
 
 TEST(Replanner, ChecksAndContinuesTheAnchoredTrajectoryAfterACorrection) {
-  Replanner planner(fast_options());
+  ReplannerOptions options = fast_options();
+  options.subgoal_remaining_s = 1.5;  // at 1 s the 9 m trajectory is not yet near its end
+  Replanner planner(options);
   const Eigen::Vector2d pillar(6, -0.9);
   planner.space().set_submap(0, 0, 1, Eigen::Isometry3d::Identity(), free_box({pillar}));
   planner.set_goal({10, 0, 1.5});

@@ -76,7 +76,9 @@ struct ReplannerOptions {
   int max_covisibility_edges = 15;  // the paper's subset P
   double replan_period_s = 2.0;
   double retry_period_s = 0.5;
-  double subgoal_remaining_s = 1.5;      // replan a sub-goal trajectory this long before it brakes
+  // Replan a sub-goal trajectory this long before it brakes: the next plan then comes
+  // while the map ahead has grown and before the vehicle slows (1.5 s braked at lane ends).
+  double subgoal_remaining_s = 2.5;
   double min_progress_m = 1.0;           // a sub-goal must bring the vehicle this much closer (or half way)
   double improvement_fraction = 0.1;     // a periodic plan must be this much faster to replace
   int subgoal_attempts = 3;              // candidates tried of each kind (see above), at least 1 m apart
