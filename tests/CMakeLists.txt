@@ -131,6 +131,7 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/vocabulary_test.cpp
   estimator/keyframe_database_test.cpp
   estimator/loop_verification_test.cpp
+  estimator/relative_pose_edge_test.cpp
   estimator/loop_correction_test.cpp
   LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
