@@ -60,6 +60,7 @@ Vector3d stereo_pixels(const Isometry3d& T_WS, const Vector3d& p_W) {
 struct Scene {
   Isometry3d T_WA = pose({0, 0, 1.5}, 0), T_WB = pose({0.5, 0.3, 1.6}, 0.14, 0.03);
   std::vector<Vector3d> landmarks;
+  std::vector<Vector3d> pixels_a, pixels_b;  // exact [u, v, u_right] in A and B
   explicit Scene(std::uint32_t seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> depth(2, 8), across(-0.5, 0.5);
@@ -70,7 +71,11 @@ struct Scene {
       const auto inside = [](const Vector3d& px) {
         return px.x() > 0 && px.x() < 320 && px.y() > 0 && px.y() < 240 && px.z() > 0;
       };
-      if (inside(a) && inside(b)) landmarks.push_back(p);
+      if (inside(a) && inside(b)) {
+        landmarks.push_back(p);
+        pixels_a.push_back(a);
+        pixels_b.push_back(b);
+      }
     }
   }
   std::vector<CoObservation> observed(const std::vector<Vector3d>& points,
@@ -139,11 +144,8 @@ Isometry3d adjusted_B(const Scene& scene, const std::vector<Vector3d>& pixels_a,
 // pose over repeated noisy observations (Monte Carlo), within 10 % in every direction.
 TEST(RelativePoseEdge, ItsInformationMatchesAMonteCarloCovariance) {
   const Scene scene(7);
-  std::vector<Vector3d> exact_a, exact_b;
-  for (const Vector3d& p : scene.landmarks) {
-    exact_a.push_back(stereo_pixels(scene.T_WA, p));
-    exact_b.push_back(stereo_pixels(scene.T_WB, p));
-  }
+  const std::vector<Vector3d>& exact_a = scene.pixels_a;
+  const std::vector<Vector3d>& exact_b = scene.pixels_b;
   const auto edge = marginalised_relative_pose(
       scene.T_WA, scene.T_WB, scene.observed(scene.landmarks, exact_a, exact_b), camera(), mount(), kSigmaPx);
   ASSERT_TRUE(edge.has_value());
@@ -184,12 +186,7 @@ TEST(RelativePoseEdge, ItsErrorIsTheRightPerturbationOfTheRelativePose) {
 
 TEST(RelativePoseEdge, LandmarksBehindACameraAreLeftOutAndTooFewGiveNoEdge) {
   const Scene scene(5);
-  std::vector<Vector3d> a, b;
-  for (const Vector3d& p : scene.landmarks) {
-    a.push_back(stereo_pixels(scene.T_WA, p));
-    b.push_back(stereo_pixels(scene.T_WB, p));
-  }
-  const std::vector<CoObservation> all = scene.observed(scene.landmarks, a, b);
+  const std::vector<CoObservation> all = scene.observed(scene.landmarks, scene.pixels_a, scene.pixels_b);
   const std::vector<CoObservation> three(all.begin(), all.begin() + 3);
   const auto edge = marginalised_relative_pose(scene.T_WA, scene.T_WB, three, camera(), mount(), kSigmaPx);
   ASSERT_TRUE(edge.has_value());
