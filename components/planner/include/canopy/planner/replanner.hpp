@@ -76,8 +76,8 @@ struct ReplannerOptions {
   int max_covisibility_edges = 15;  // the paper's subset P
   double replan_period_s = 2.0;
   double retry_period_s = 0.5;
-  // Replan a sub-goal trajectory this long before it brakes: the next plan then comes
-  // while the map ahead has grown and before the vehicle slows (1.5 s braked at lane ends).
+  // Replan a sub-goal trajectory this long before it brakes, so the next plan comes
+  // before the vehicle slows (with 1.5 s it often braked at lane ends).
   double subgoal_remaining_s = 2.5;
   double min_progress_m = 1.0;           // a sub-goal must bring the vehicle this much closer (or half way)
   double improvement_fraction = 0.1;     // a periodic plan must be this much faster to replace
