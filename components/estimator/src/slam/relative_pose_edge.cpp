@@ -44,20 +44,22 @@ std::optional<RelativePoseEdge> marginalised_relative_pose(const Eigen::Isometry
                                                            const Eigen::Isometry3d& T_SC, double sigma_px,
                                                            int min_landmarks) {
   if (!(sigma_px > 0) || !(camera.fx > 0 && camera.fy > 0)) return std::nullopt;
-  const Eigen::Matrix3d R_CS = T_SC.linear().transpose();
+  const Eigen::Isometry3d T_AW = T_WA.inverse(), T_BW = T_WB.inverse(), T_CS = T_SC.inverse();
+  const Eigen::Matrix3d R_CS = T_CS.linear();
+  const Eigen::Matrix3d R_CW_A = R_CS * T_AW.linear(), R_CW_B = R_CS * T_BW.linear();
   RelativePoseEdge edge;
-  edge.T_AB = T_WA.inverse() * T_WB;
+  edge.T_AB = T_AW * T_WB;
   Matrix6 information = Matrix6::Zero();
   for (const CoObservation& o : co_observations) {
-    const Eigen::Vector3d p_SA = T_WA.inverse() * o.p_W, p_SB = T_WB.inverse() * o.p_W;
-    const Eigen::Vector3d p_CA = T_SC.inverse() * p_SA, p_CB = T_SC.inverse() * p_SB;
+    const Eigen::Vector3d p_SA = T_AW * o.p_W, p_SB = T_BW * o.p_W;
+    const Eigen::Vector3d p_CA = T_CS * p_SA, p_CB = T_CS * p_SB;
     if (!(p_CA.z() > kMinDepthM && p_CB.z() > kMinDepthM)) continue;
     // Rows of A (landmark only) and of B (landmark and B's pose, perturbed on the right:
     // p_WB + R_WB δp, R_WB Exp(δφ), so p_S moves by −δp + [p_S]× δφ).
     const Eigen::Matrix3d J_A = projection_jacobian(p_CA, camera, o.right_u_a >= 0, sigma_px);
     const Eigen::Matrix3d J_B = projection_jacobian(p_CB, camera, o.right_u_b >= 0, sigma_px);
-    const Eigen::Matrix3d dA_dl = J_A * R_CS * T_WA.linear().transpose();
-    const Eigen::Matrix3d dB_dl = J_B * R_CS * T_WB.linear().transpose();
+    const Eigen::Matrix3d dA_dl = J_A * R_CW_A;
+    const Eigen::Matrix3d dB_dl = J_B * R_CW_B;
     Matrix36 dB_dpose;
     dB_dpose.leftCols<3>() = -J_B * R_CS;
     dB_dpose.rightCols<3>() = J_B * R_CS * vio::hat(p_SB);
