@@ -38,7 +38,8 @@ Eigen::Matrix<double, 6, 1> relative_pose_error(const RelativePoseEdge& edge, co
 // co-observations with pixel noise sigma_px, linearised at the current estimate (the
 // landmarks' p_W, the poses). Landmarks behind either camera, or that the observations
 // do not pin down (e.g. left-only in both with no parallax), are left out. nullopt when
-// fewer than min_landmarks remain or the relative pose is not fully constrained.
+// fewer than min_landmarks remain, the relative pose is not fully constrained, sigma_px
+// is not > 0 or the camera has no focal lengths.
 std::optional<RelativePoseEdge> marginalised_relative_pose(const Eigen::Isometry3d& T_WA,
                                                            const Eigen::Isometry3d& T_WB,
                                                            const std::vector<CoObservation>& co_observations,
