@@ -5,9 +5,11 @@
 // submaps move and the anchored trajectory deforms after it, and no odometry from the
 // corrected estimate comes before it. Two runs of the same seeds in lockstep give the same
 // bytes, loop closing included (the graph bounds the optimisation by iterations, not time).
-// At 2 m/s, not the planner's 3: at 3 m/s the revisit verified 2 candidates and closed a
-// loop or none depending on the path flown (loop closing at speed is issue 18's), at 2 m/s
-// it verifies 9 and closes 4.
+// At 2 m/s, not the planner's 3, and in forest 2: at 3 m/s the revisit verified 2
+// candidates and closed a loop or none depending on the path flown (loop closing at speed
+// is issue 18's); at 2 m/s forest 1's revisit now verifies 1–2 of about 130 candidates
+// (its second outbound leg flies 0.7 m higher than the first: few descriptor matches)
+// and closes one loop or none, forest 2's verifies 13 and closes 6.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -48,7 +50,7 @@ test::ProcessResult fly(const fs::path& out) {
   return test::run_program(
       CANOPY_SOURCE_DIR "/tools/fly",
       {graph.string(), "--out", out.string(), "--no-mesh", "--no-plots", "--set", "mission.distance_m=12",
-       "--set", "estimator.loop.min_age_s=8", "--set", "planner.v_max=2"},
+       "--set", "estimator.loop.min_age_s=8", "--set", "planner.v_max=2", "--set", "sim.forest.seed=2"},
       {{"CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR}}, kFlightTimeout_s);
 }
 

@@ -121,5 +121,38 @@ TEST(ReprojectionError, IsZeroForTheTrueProjectionAndMatchesFiniteDifferences) {
   expect_same_jacobians(*automatic, *numeric, {x.data(), point_W.data()}, 1e-5);
 }
 
+// The pose-graph edge's error: its squared norm is rᵀ I r of the edge's own error r,
+// zero at the measured relative pose; automatic Jacobians as finite differences.
+TEST(RelativePoseError, WeighsTheEdgesErrorByItsInformationAndMatchesFiniteDifferences) {
+  slam::RelativePoseEdge edge;
+  edge.T_AB.linear() = exp_so3(Eigen::Vector3d(0.02, -0.05, 0.3));
+  edge.T_AB.translation() = Eigen::Vector3d(0.6, -0.2, 0.05);
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Random();
+  edge.information = a * a.transpose() + Eigen::Matrix<double, 6, 6>::Identity();
+  Eigen::Isometry3d T_WA = Eigen::Isometry3d::Identity();
+  T_WA.linear() = exp_so3(Eigen::Vector3d(0.1, 0.05, -1.2));
+  T_WA.translation() = Eigen::Vector3d(3, -1, 1.5);
+  const Eigen::Isometry3d T_WB = T_WA * edge.T_AB;
+  const Pose a_pose = pose(T_WA.linear(), T_WA.translation());
+  Eigen::Isometry3d T_WB_off = T_WB;
+  T_WB_off.translation() += Eigen::Vector3d(0.03, -0.02, 0.01);
+  T_WB_off.linear() = T_WB.linear() * exp_so3(Eigen::Vector3d(0.01, 0.02, -0.015));
+  std::unique_ptr<ceres::CostFunction> cost(RelativePoseError::Create(edge));
+  Eigen::Matrix<double, 6, 1> r;
+  for (const Eigen::Isometry3d& T : {T_WB, T_WB_off}) {
+    const Pose b_pose = pose(T.linear(), T.translation());
+    const double* parameters[] = {a_pose.data(), b_pose.data()};
+    ASSERT_TRUE(cost->Evaluate(parameters, r.data(), nullptr));
+    const Eigen::Matrix<double, 6, 1> e = slam::relative_pose_error(edge, T_WA.inverse() * T);
+    EXPECT_NEAR(r.squaredNorm(), e.dot(edge.information * e), 1e-9 * (1 + e.squaredNorm()));
+  }
+  EXPECT_GT(r.norm(), 0.01);
+  const Pose b_off = pose(T_WB_off.linear(), T_WB_off.translation());
+  std::unique_ptr<ceres::CostFunction> numeric(
+      new ceres::NumericDiffCostFunction<RelativePoseError, ceres::CENTRAL, 6, 7, 7>(
+          new RelativePoseError(edge)));
+  expect_same_jacobians(*cost, *numeric, {a_pose.data(), b_off.data()}, 1e-5);
+}
+
 }  // namespace
 }  // namespace canopy::estimator::vio

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "canopy/estimator/vio/so3.hpp"
@@ -19,6 +20,16 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 // far from linear: the Monte-Carlo spread along the depth direction is 2.6 times the
 // linearised one there, a limit of every edge linearised at one estimate.
 constexpr double kSigmaPx = 0.5;
+
+// Every landmark in, however loosely the two views fix its depth: the Monte-Carlo
+// adjustments below use them all.
+RelativePoseEdgeOptions every_landmark(double sigma_px = kSigmaPx, int min_landmarks = 3) {
+  RelativePoseEdgeOptions o;
+  o.sigma_px = sigma_px;
+  o.max_relative_depth_sigma = 1e6;
+  o.min_landmarks = min_landmarks;
+  return o;
+}
 
 vio::StereoCamera camera() {
   vio::StereoCamera c;
@@ -146,8 +157,9 @@ TEST(RelativePoseEdge, ItsInformationMatchesAMonteCarloCovariance) {
   const Scene scene(7);
   const std::vector<Vector3d>& exact_a = scene.pixels_a;
   const std::vector<Vector3d>& exact_b = scene.pixels_b;
-  const auto edge = marginalised_relative_pose(
-      scene.T_WA, scene.T_WB, scene.observed(scene.landmarks, exact_a, exact_b), camera(), mount(), kSigmaPx);
+  const auto edge =
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, scene.observed(scene.landmarks, exact_a, exact_b),
+                                 camera(), mount(), every_landmark());
   ASSERT_TRUE(edge.has_value());
   EXPECT_EQ(edge->landmarks, 100);
   EXPECT_TRUE(edge->T_AB.isApprox(scene.T_WA.inverse() * scene.T_WB, 1e-12));
@@ -188,17 +200,81 @@ TEST(RelativePoseEdge, LandmarksBehindACameraAreLeftOutAndTooFewGiveNoEdge) {
   const Scene scene(5);
   const std::vector<CoObservation> all = scene.observed(scene.landmarks, scene.pixels_a, scene.pixels_b);
   const std::vector<CoObservation> three(all.begin(), all.begin() + 3);
-  const auto edge = marginalised_relative_pose(scene.T_WA, scene.T_WB, three, camera(), mount(), kSigmaPx);
+  const auto edge =
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, three, camera(), mount(), every_landmark());
   ASSERT_TRUE(edge.has_value());
   EXPECT_EQ(edge->landmarks, 3);
   std::vector<CoObservation> one_behind = three;
   one_behind[0].p_W = scene.T_WA * Vector3d(-3, 0, 1.5);  // behind both cameras
-  EXPECT_FALSE(marginalised_relative_pose(scene.T_WA, scene.T_WB, one_behind, camera(), mount(), kSigmaPx));
+  EXPECT_FALSE(
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, one_behind, camera(), mount(), every_landmark()));
   // Two stereo landmarks leave the rotation about the line through them free: no edge,
   // whatever the minimum.
   const std::vector<CoObservation> two(all.begin(), all.begin() + 2);
-  EXPECT_FALSE(marginalised_relative_pose(scene.T_WA, scene.T_WB, two, camera(), mount(), kSigmaPx, 1));
-  EXPECT_FALSE(marginalised_relative_pose(scene.T_WA, scene.T_WB, all, camera(), mount(), 0.0));
+  EXPECT_FALSE(marginalised_relative_pose(scene.T_WA, scene.T_WB, two, camera(), mount(),
+                                          every_landmark(kSigmaPx, 1)));
+  EXPECT_FALSE(
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, all, camera(), mount(), every_landmark(0.0)));
+}
+
+// B's observations at half weight (they stay in the estimator too): the edge's
+// information lies between half and all of the full-weight one's, and a weight outside
+// (0, 1] leaves the landmark out.
+TEST(RelativePoseEdge, BsObservationsAtAShareOfTheirWeightGiveAnEdgeBetweenThatShareAndAll) {
+  const Scene scene(6);
+  std::vector<CoObservation> observations = scene.observed(scene.landmarks, scene.pixels_a, scene.pixels_b);
+  const auto full =
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, observations, camera(), mount(), every_landmark());
+  for (CoObservation& o : observations) o.weight_b = 0.5;
+  const auto half =
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, observations, camera(), mount(), every_landmark());
+  ASSERT_TRUE(full && half);
+  const auto smallest_eigenvalue = [](const Matrix6& m) {
+    return Eigen::SelfAdjointEigenSolver<Matrix6>(m).eigenvalues()(0);
+  };
+  const double scale = full->information.norm();
+  EXPECT_GT(smallest_eigenvalue(full->information - half->information), -1e-9 * scale);
+  EXPECT_GT(smallest_eigenvalue(half->information - 0.5 * full->information), -1e-9 * scale);
+  EXPECT_GT((full->information - half->information).norm(), 0.05 * scale);  // not the same edge
+
+  observations[0].weight_b = 0;
+  observations[1].weight_b = 1.5;
+  const auto without_two =
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, observations, camera(), mount(), every_landmark());
+  ASSERT_TRUE(without_two);
+  EXPECT_EQ(without_two->landmarks, half->landmarks - 2);
+}
+
+// With the default gate only landmarks whose depth the two views fix to 5 % enter: near
+// ones. A landmark 25 m ahead (under 1 px of disparity here) is left out, one 2 m ahead in.
+TEST(RelativePoseEdge, LandmarksWhoseDepthIsLooselyFixedAreLeftOut) {
+  const Scene scene(7);
+  const std::vector<CoObservation> all = scene.observed(scene.landmarks, scene.pixels_a, scene.pixels_b);
+  RelativePoseEdgeOptions gated;
+  gated.sigma_px = kSigmaPx;
+  const auto edge = marginalised_relative_pose(scene.T_WA, scene.T_WB, all, camera(), mount(), gated);
+  ASSERT_TRUE(edge.has_value());
+  EXPECT_GT(edge->landmarks, 10);
+  EXPECT_LT(edge->landmarks, 100);
+
+  const auto single = [&](const Vector3d& p_A) {
+    const Vector3d p_W = scene.T_WA * p_A;
+    return scene.observed({p_W}, {stereo_pixels(scene.T_WA, p_W)}, {stereo_pixels(scene.T_WB, p_W)}).front();
+  };
+  const std::vector<CoObservation> near_and_far = {single(Vector3d(2, 0.3, 0)),
+                                                   single(Vector3d(25, -1, 0.5))};
+  gated.min_landmarks = 1;
+  // One landmark leaves the relative pose free: count them through an edge that has enough.
+  std::vector<CoObservation> with_near = all, with_far = all;
+  with_near.push_back(near_and_far[0]);
+  with_far.push_back(near_and_far[1]);
+  EXPECT_EQ(
+      marginalised_relative_pose(scene.T_WA, scene.T_WB, with_near, camera(), mount(), gated)->landmarks,
+      edge->landmarks + 1);
+  EXPECT_EQ(marginalised_relative_pose(scene.T_WA, scene.T_WB, with_far, camera(), mount(), gated)->landmarks,
+            edge->landmarks);
+  gated.max_relative_depth_sigma = 0;
+  EXPECT_FALSE(marginalised_relative_pose(scene.T_WA, scene.T_WB, all, camera(), mount(), gated));
 }
 
 }  // namespace

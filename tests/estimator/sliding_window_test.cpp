@@ -1,6 +1,7 @@
 // The sliding window's optimisation on a synthetic window: exact IMU factors and
 // projections, perturbed states and landmarks, recovered; the gauge holds the oldest
-// keyframe's position and yaw.
+// keyframe's position and yaw, or the oldest pose-graph frame's, whose edge then holds
+// the window.
 #include "vio/sliding_window.hpp"
 
 #include <gtest/gtest.h>
@@ -109,6 +110,59 @@ TEST(SlidingWindow, TheGaugeHoldsTheOldestKeyframesPositionAndYaw) {
   const Eigen::Isometry3d first = s.window.states.at(1).T_WS();
   EXPECT_LT((first.translation() - s.true_poses[0].translation()).norm(), 1e-3);
   EXPECT_LT((s.window.states.at(4).T_WS().translation() - s.true_poses[3].translation()).norm(), 1e-2);
+}
+
+// The oldest keyframe leaves for the pose graph with an edge (exact co-observations) to
+// the other keyframe: it is then the gauge, and the edge brings the window, shifted 0.3 m
+// and 3° in yaw, back to the truth. Without the edge the gauge is the window's oldest
+// keyframe where it was shifted to, and the window stays there.
+TEST(SlidingWindow, APoseGraphFrameIsTheGaugeAndItsEdgeHoldsTheWindowToIt) {
+  for (const bool with_edge : {true, false}) {
+    SCOPED_TRACE(with_edge);
+    Scene s = make_scene();
+    s.options.max_iterations = 50;
+    s.options.max_time_s = 0;
+    std::vector<slam::CoObservation> shared;
+    for (auto& [id, l] : s.window.landmarks) {
+      const Observation& a = l.observations[0];  // state 1's
+      const Observation& b = l.observations[2];  // state 3's
+      shared.push_back({l.position(), a.uv, b.uv, a.right_u, b.right_u, 0.5});
+      l.observations.erase(l.observations.begin());
+    }
+    slam::RelativePoseEdgeOptions every_landmark;  // exact pixels: no linearisation to fear
+    every_landmark.max_relative_depth_sigma = 1e6;
+    const auto edge = slam::marginalised_relative_pose(s.true_poses[0], s.true_poses[2], shared,
+                                                       s.options.camera, s.options.T_SC, every_landmark);
+    ASSERT_TRUE(edge.has_value());
+    if (with_edge) {  // as the estimator does: a keyframe without an edge is not kept
+      s.window.pose_graph.emplace(1, s.window.states.at(1));
+      s.window.edges.push_back({1, 3, *edge});
+    }
+    s.window.states.erase(1);
+    s.window.states.at(2).from_previous.reset();
+    for (auto& [id, state] : s.window.states) {
+      Eigen::Isometry3d T = state.T_WS();
+      T.translation() += Eigen::Vector3d(0.3, 0.2, 0);
+      state.set_T_WS(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()) * T);
+    }
+    for (auto& [id, l] : s.window.landmarks) {
+      const Eigen::Vector3d p =
+          Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()) * (l.position() + Eigen::Vector3d(0.3, 0.2, 0));
+      std::copy(p.data(), p.data() + 3, l.p_W);
+    }
+    optimise_window(s.window, s.options);
+    ASSERT_TRUE(s.window.gauge);
+    EXPECT_EQ(s.window.gauge->first, with_edge ? 1u : 3u);
+    const double error_m =
+        (s.window.states.at(4).T_WS().translation() - s.true_poses[3].translation()).norm();
+    if (with_edge) {
+      EXPECT_LT(error_m, 1e-2);
+      EXPECT_LT((s.window.pose_graph.at(1).T_WS().translation() - s.true_poses[0].translation()).norm(),
+                1e-3);
+    } else {
+      EXPECT_GT(error_m, 0.3);
+    }
+  }
 }
 
 }  // namespace

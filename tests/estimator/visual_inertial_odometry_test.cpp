@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <set>
 
 #include "simulated_sequence.hpp"
 #include "vio_evaluation.hpp"
@@ -119,6 +121,46 @@ TEST(VisualInertialOdometry, AMovedWindowGoesOnWhereItWasMoved) {
   }
   EXPECT_GE(compared, 30);
   EXPECT_GT(keyframes_with_keypoints, 2);
+}
+
+// Keyframes leaving the window stay as pose-graph frames: each update carries them among
+// its changed states (oldest first, at most pose_graph_frames beyond the window's
+// keyframes) and each of them in a covisibility edge; with pose_graph_frames 0 none stay.
+TEST(VisualInertialOdometry, KeyframesLeavingTheWindowStayAsPoseGraphFramesTiedByEdges) {
+  test::SequenceOptions so;
+  so.duration_s = 8;
+  const test::SimulatedSequence sequence(so);
+  for (const int pose_graph_frames : {4, 0}) {
+    SCOPED_TRACE(pose_graph_frames);
+    VioOptions options = options_for(sequence);
+    options.pose_graph_frames = pose_graph_frames;
+    options.max_optimisation_time_s = 0;
+    VisualInertialOdometry vio(options);
+    const int w = so.width, h = so.height;
+    std::size_t next = 0, most_keyframes = 0;
+    for (std::size_t f = 0; f < sequence.frame_stamps().size(); ++f) {
+      const std::int64_t stamp = sequence.frame_stamps()[f];
+      for (; next < sequence.imu().size() && sequence.imu()[next].stamp_ns <= stamp; ++next)
+        vio.add_imu(sequence.imu()[next]);
+      const auto images = sequence.render(f);
+      const auto update = vio.add_frame(stamp, {w, h, w, images.left.data()}, {w, h, w, images.right.data()});
+      if (!update) continue;
+      std::set<std::uint64_t> keyframes, covisible;
+      for (std::size_t k = 0; k < update->changed.size(); ++k) {
+        if (k > 0) {
+          EXPECT_LT(update->changed[k - 1].id, update->changed[k].id);
+        }
+        if (update->changed[k].keyframe) keyframes.insert(update->changed[k].id);
+      }
+      for (const VioCovisibility& e : update->covisibility) covisible.insert({e.from_id, e.to_id});
+      ASSERT_LE(keyframes.size(), static_cast<std::size_t>(options.keyframes + pose_graph_frames));
+      most_keyframes = std::max(most_keyframes, keyframes.size());
+      if (keyframes.size() > 1) {
+        for (const std::uint64_t id : keyframes) EXPECT_TRUE(covisible.contains(id)) << "keyframe " << id;
+      }
+    }
+    EXPECT_EQ(most_keyframes, static_cast<std::size_t>(options.keyframes + pose_graph_frames));
+  }
 }
 
 }  // namespace

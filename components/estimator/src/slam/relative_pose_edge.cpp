@@ -2,8 +2,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "canopy/estimator/vio/so3.hpp"
+#include "canopy/fields.hpp"
 
 namespace canopy::estimator::slam {
 
@@ -37,13 +39,24 @@ Eigen::Matrix<double, 6, 1> relative_pose_error(const RelativePoseEdge& edge, co
   return r;
 }
 
+bool RelativePoseEdgeOptions::IsValid(std::string* error) const {
+  if (!(sigma_px > 0)) return invalid(error, "sigma_px must be > 0, got ", sigma_px);
+  if (!(max_relative_depth_sigma > 0))
+    return invalid(error, "max_relative_depth_sigma must be > 0, got ", max_relative_depth_sigma);
+  if (min_landmarks < 1) return invalid(error, "min_landmarks must be >= 1, got ", min_landmarks);
+  return true;
+}
+
 std::optional<RelativePoseEdge> marginalised_relative_pose(const Eigen::Isometry3d& T_WA,
                                                            const Eigen::Isometry3d& T_WB,
                                                            const std::vector<CoObservation>& co_observations,
                                                            const vio::StereoCamera& camera,
-                                                           const Eigen::Isometry3d& T_SC, double sigma_px,
-                                                           int min_landmarks) {
-  if (!(sigma_px > 0) || !(camera.fx > 0 && camera.fy > 0)) return std::nullopt;
+                                                           const Eigen::Isometry3d& T_SC,
+                                                           const RelativePoseEdgeOptions& options) {
+  if (!options.IsValid(nullptr) || !(camera.fx > 0 && camera.fy > 0)) return std::nullopt;
+  const double sigma_px = options.sigma_px;
+  const double max_variance_fraction = options.max_relative_depth_sigma * options.max_relative_depth_sigma;
+  const Eigen::Vector3d centre_A = (T_WA * T_SC).translation();
   const Eigen::Isometry3d T_AW = T_WA.inverse(), T_BW = T_WB.inverse(), T_CS = T_SC.inverse();
   const Eigen::Matrix3d R_CS = T_CS.linear();
   const Eigen::Matrix3d R_CW_A = R_CS * T_AW.linear(), R_CW_B = R_CS * T_BW.linear();
@@ -54,10 +67,12 @@ std::optional<RelativePoseEdge> marginalised_relative_pose(const Eigen::Isometry
     const Eigen::Vector3d p_SA = T_AW * o.p_W, p_SB = T_BW * o.p_W;
     const Eigen::Vector3d p_CA = T_CS * p_SA, p_CB = T_CS * p_SB;
     if (!(p_CA.z() > kMinDepthM && p_CB.z() > kMinDepthM)) continue;
+    if (!(o.weight_b > 0 && o.weight_b <= 1)) continue;
     // Rows of A (landmark only) and of B (landmark and B's pose, perturbed on the right:
     // p_WB + R_WB δp, R_WB Exp(δφ), so p_S moves by −δp + [p_S]× δφ).
     const Eigen::Matrix3d J_A = projection_jacobian(p_CA, camera, o.right_u_a >= 0, sigma_px);
-    const Eigen::Matrix3d J_B = projection_jacobian(p_CB, camera, o.right_u_b >= 0, sigma_px);
+    const Eigen::Matrix3d J_B =
+        projection_jacobian(p_CB, camera, o.right_u_b >= 0, sigma_px / std::sqrt(o.weight_b));
     const Eigen::Matrix3d dA_dl = J_A * R_CW_A;
     const Eigen::Matrix3d dB_dl = J_B * R_CW_B;
     Matrix36 dB_dpose;
@@ -66,11 +81,17 @@ std::optional<RelativePoseEdge> marginalised_relative_pose(const Eigen::Isometry
     const Eigen::Matrix3d H_ll = dA_dl.transpose() * dA_dl + dB_dl.transpose() * dB_dl;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> landmark(H_ll);
     if (!(landmark.eigenvalues()(0) > 1e-9 * landmark.eigenvalues()(2))) continue;  // not pinned down
+    const Eigen::Vector3d ray = o.p_W - centre_A;
+    const double ray_m = ray.norm();
+    const Eigen::Vector3d along = ray / ray_m;
+    if (along.dot(landmark.eigenvectors() * landmark.eigenvalues().cwiseInverse().asDiagonal() *
+                  landmark.eigenvectors().transpose() * along) > max_variance_fraction * ray_m * ray_m)
+      continue;  // depth too loosely fixed for a linearisation
     const Eigen::Matrix<double, 6, 3> H_pl = dB_dpose.transpose() * dB_dl;
     information += dB_dpose.transpose() * dB_dpose - H_pl * H_ll.ldlt().solve(H_pl.transpose());
     ++edge.landmarks;
   }
-  if (edge.landmarks < min_landmarks) return std::nullopt;
+  if (edge.landmarks < options.min_landmarks) return std::nullopt;
   edge.information = 0.5 * (information + information.transpose());
   const Eigen::SelfAdjointEigenSolver<Matrix6> constrained(edge.information);
   if (!(constrained.eigenvalues()(0) > 1e-9 * constrained.eigenvalues()(5))) return std::nullopt;

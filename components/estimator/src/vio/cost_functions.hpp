@@ -10,8 +10,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "canopy/estimator/slam/relative_pose_edge.hpp"
 #include "canopy/estimator/vio/imu_preintegration.hpp"
 
 namespace canopy::estimator::vio {
@@ -137,6 +139,44 @@ class ReprojectionError {
   double fx_, fy_, cx_, cy_;
   Eigen::Isometry3d T_CS_;
   double inv_sigma_;
+};
+
+// A pose-graph edge between poses A and B (slam::relative_pose_error, templated),
+// weighted by the square root of its information.
+class RelativePoseError {
+ public:
+  explicit RelativePoseError(const slam::RelativePoseEdge& edge)
+      : p_hat_(edge.T_AB.translation()), R_hat_transposed_(edge.T_AB.linear().transpose()) {
+    // Information = V D Vᵀ: weighting by D^½ Vᵀ gives rᵀ I r, also where it is near singular.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(edge.information);
+    sqrt_information_ =
+        eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eigen.eigenvectors().transpose();
+  }
+
+  template <typename T>
+  bool operator()(const T* pose_a, const T* pose_b, T* residual) const {
+    using Vec3 = Eigen::Matrix<T, 3, 1>;
+    using Mat3 = Eigen::Matrix<T, 3, 3>;
+    const Eigen::Map<const Vec3> p_WA(pose_a), p_WB(pose_b);
+    const Mat3 R_WA = Eigen::Map<const Eigen::Quaternion<T>>(pose_a + 3).normalized().toRotationMatrix();
+    const Mat3 R_WB = Eigen::Map<const Eigen::Quaternion<T>>(pose_b + 3).normalized().toRotationMatrix();
+    const Mat3 R_hat_t = R_hat_transposed_.cast<T>();
+    Eigen::Matrix<T, 6, 1> r;
+    r.template head<3>() = R_hat_t * (R_WA.transpose() * (p_WB - p_WA) - p_hat_.cast<T>());
+    r.template tail<3>() = log_so3_t<T>(Mat3(R_hat_t * R_WA.transpose() * R_WB));
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> whitened(residual);
+    whitened = sqrt_information_.cast<T>() * r;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const slam::RelativePoseEdge& edge) {
+    return new ceres::AutoDiffCostFunction<RelativePoseError, 6, 7, 7>(new RelativePoseError(edge));
+  }
+
+ private:
+  Eigen::Vector3d p_hat_;
+  Eigen::Matrix3d R_hat_transposed_;
+  Eigen::Matrix<double, 6, 6> sqrt_information_;
 };
 
 }  // namespace canopy::estimator::vio

@@ -28,6 +28,12 @@ void WindowState::set_T_WS(const Eigen::Isometry3d& T) {
   pose[6] = q.w();
 }
 
+WindowState* Window::find_pose(std::uint64_t id) {
+  if (auto it = states.find(id); it != states.end()) return &it->second;
+  if (auto it = pose_graph.find(id); it != pose_graph.end()) return &it->second;
+  return nullptr;
+}
+
 namespace {
 
 Eigen::Isometry3d right_camera(const WindowOptimisationOptions& o) {
@@ -75,25 +81,28 @@ WindowOptimisationResult optimise_window(Window& window, const WindowOptimisatio
   ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold> pose_manifold;
   ceres::CauchyLoss loss(o.robust_loss_px / o.reprojection_sigma_px);
 
-  // Gauge: the oldest keyframe; a new one takes its current pose as the prior's mean.
-  const WindowState* oldest_keyframe = nullptr;
-  for (const auto& [id, s] : window.states) {
-    if (s.keyframe) {
-      oldest_keyframe = &s;
-      break;
-    }
+  // Gauge: the oldest pose-graph frame, else the oldest keyframe; a new one takes its
+  // current pose as the prior's mean.
+  const WindowState* oldest = window.pose_graph.empty() ? nullptr : &window.pose_graph.begin()->second;
+  for (auto it = window.states.begin(); !oldest && it != window.states.end(); ++it) {
+    if (it->second.keyframe) oldest = &it->second;
   }
-  if (!oldest_keyframe && !window.states.empty()) oldest_keyframe = &window.states.begin()->second;
-  if (oldest_keyframe && (!window.gauge || window.gauge->first != oldest_keyframe->id)) {
-    window.gauge = std::make_pair(oldest_keyframe->id, oldest_keyframe->T_WS());
+  if (!oldest && !window.states.empty()) oldest = &window.states.begin()->second;
+  if (oldest && (!window.gauge || window.gauge->first != oldest->id)) {
+    window.gauge = std::make_pair(oldest->id, oldest->T_WS());
   }
 
   for (auto& [id, s] : window.states) problem.AddParameterBlock(s.pose, 7, &pose_manifold);
+  for (auto& [id, s] : window.pose_graph) problem.AddParameterBlock(s.pose, 7, &pose_manifold);
   if (window.gauge) {
     auto* prior = new GaugePrior{window.gauge->second.translation(),
                                  window.gauge->second.linear().transpose(), 1.0 / o.gauge_roll_pitch_sigma};
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GaugePrior, 6, 7>(prior), nullptr,
-                             window.states.at(window.gauge->first).pose);
+                             window.find_pose(window.gauge->first)->pose);
+  }
+  for (const PoseGraphEdge& e : window.edges) {
+    problem.AddResidualBlock(RelativePoseError::Create(e.edge), nullptr, window.find_pose(e.from)->pose,
+                             window.find_pose(e.to)->pose);
   }
   const Eigen::Isometry3d T_SC2 = right_camera(o);
   const auto& c = o.camera;

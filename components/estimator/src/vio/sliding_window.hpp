@@ -1,7 +1,9 @@
-// The sliding window's data (states, landmarks, observations) and its optimisation:
-// reprojection errors (robust) of every landmark seen by at least two views, IMU errors
-// between consecutive states of the window (keyframes and the most recent frames), a
-// prior on the biases of its oldest state, and a gauge prior on its oldest keyframe.
+// The sliding window's data (states, landmarks, observations, pose-graph frames) and its
+// optimisation: reprojection errors (robust) of every landmark seen by at least two
+// views, IMU errors between consecutive states of the window (keyframes and the most
+// recent frames), a prior on the biases of its oldest state, relative-pose errors between
+// the pose-graph frames (keyframes that left the window) and the keyframes they were
+// covisible with, and a gauge prior on the oldest frame of them all.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -11,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "canopy/estimator/slam/relative_pose_edge.hpp"
 #include "canopy/estimator/vio/imu_preintegration.hpp"
 #include "canopy/estimator/vio/stereo_frontend.hpp"
 
@@ -46,14 +49,28 @@ struct Landmark {
   Eigen::Vector3d position() const { return Eigen::Vector3d(p_W[0], p_W[1], p_W[2]); }
 };
 
+// What a keyframe leaving the window said about its pose relative to a keyframe
+// covisible with it (`from` the older one, A of the edge).
+struct PoseGraphEdge {
+  std::uint64_t from = 0, to = 0;
+  slam::RelativePoseEdge edge;
+};
+
 struct Window {
   std::map<std::uint64_t, WindowState> states;  // by id = time order
   std::unordered_map<std::uint64_t, Landmark> landmarks;
+  // Keyframes that left the window, kept as poses (their speeds and biases as they left),
+  // tied to each other and to the window only by `edges`.
+  std::map<std::uint64_t, WindowState> pose_graph;
+  std::vector<PoseGraphEdge> edges;
   // Prior on the biases of the window's oldest state: what the window knew of them.
   std::optional<std::pair<std::uint64_t, Eigen::Matrix<double, 6, 1>>> bias_prior;
-  // The gauge: the oldest keyframe's pose when it became the oldest. Position and yaw are
-  // held (unobservable); roll and pitch only loosely, so the IMU can still correct them.
+  // The gauge: the oldest frame's pose (of the pose graph, else the oldest keyframe) when
+  // it became the oldest. Position and yaw are held (unobservable); roll and pitch only
+  // loosely, so the IMU can still correct them.
   std::optional<std::pair<std::uint64_t, Eigen::Isometry3d>> gauge;
+  // A state of the window or of the pose graph by id (nullptr when neither has it).
+  WindowState* find_pose(std::uint64_t id);
 };
 
 struct WindowOptimisationOptions {

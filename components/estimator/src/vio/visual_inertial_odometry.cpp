@@ -34,6 +34,9 @@ bool VioOptions::SettingsValid(std::string* error) const {
     return fail("initial_position must be finite, got ", initial_position.transpose());
   if (keyframes < 2) return fail("keyframes must be >= 2, got ", keyframes);
   if (imu_frames < 2) return fail("imu_frames must be >= 2, got ", imu_frames);
+  if (pose_graph_frames < 0) return fail("pose_graph_frames must be >= 0, got ", pose_graph_frames);
+  if (pose_graph_min_landmarks < 3)
+    return fail("pose_graph_min_landmarks must be >= 3, got ", pose_graph_min_landmarks);
   if (!(keyframe_overlap > 0 && keyframe_overlap < 1))
     return fail("keyframe_overlap must be in (0, 1), got ", keyframe_overlap);
   if (!(match_radius_px > 0 && lost_match_radius_px >= match_radius_px))
@@ -346,6 +349,50 @@ struct VisualInertialOdometry::Impl {
     }
   }
 
+  // The keyframe leaving becomes a pose-graph frame with an edge to the window's keyframe
+  // it shares most landmarks with; that keyframe's observations stay in the window too,
+  // so they enter the edge at half weight.
+  void keep_in_pose_graph(const WindowState& leaving) {
+    if (options.pose_graph_frames == 0) return;
+    std::map<std::uint64_t, std::vector<slam::CoObservation>> shared;  // by keyframe
+    for (const auto& [lid, l] : window.landmarks) {
+      const auto a = std::find_if(l.observations.begin(), l.observations.end(),
+                                  [&](const Observation& o) { return o.state_id == leaving.id; });
+      if (a == l.observations.end()) continue;
+      for (const Observation& b : l.observations) {
+        const auto other = window.states.find(b.state_id);  // a frame that just left has none
+        if (b.state_id == leaving.id || other == window.states.end() || !other->second.keyframe) continue;
+        shared[b.state_id].push_back({l.position(), a->uv, b.uv, a->right_u, b.right_u, 0.5});
+      }
+    }
+    slam::RelativePoseEdgeOptions edge_options;
+    edge_options.sigma_px = options.reprojection_sigma_px;
+    edge_options.min_landmarks = options.pose_graph_min_landmarks;
+    const auto most = std::max_element(shared.begin(), shared.end(), [](const auto& x, const auto& y) {
+      return x.second.size() < y.second.size();
+    });
+    const std::optional<slam::RelativePoseEdge> edge =
+        most == shared.end()
+            ? std::nullopt
+            : slam::marginalised_relative_pose(leaving.T_WS(), window.states.at(most->first).T_WS(),
+                                               most->second, options.camera, options.T_SC, edge_options);
+    if (!edge) {  // nothing ties the past to the window any more
+      window.pose_graph.clear();
+      window.edges.clear();
+      return;
+    }
+    WindowState kept = leaving;
+    kept.from_previous.reset();
+    window.pose_graph.emplace(kept.id, std::move(kept));
+    window.edges.push_back({leaving.id, most->first, *edge});
+    while (static_cast<int>(window.pose_graph.size()) > options.pose_graph_frames) {
+      const std::uint64_t dropped = window.pose_graph.begin()->first;
+      std::erase_if(window.edges,
+                    [&](const PoseGraphEdge& e) { return e.from == dropped || e.to == dropped; });
+      window.pose_graph.erase(window.pose_graph.begin());
+    }
+  }
+
   // Slide: the window keeps the last T frames and the last M keyframes. A frame leaving
   // it merges its IMU factor into its successor's, so IMU errors link the whole window;
   // the oldest state leaving passes its biases on as a prior.
@@ -382,6 +429,7 @@ struct VisualInertialOdometry::Impl {
     while (keyframes > options.keyframes) {
       auto oldest = std::find_if(window.states.begin(), window.states.end(),
                                  [](const auto& entry) { return entry.second.keyframe; });
+      keep_in_pose_graph(oldest->second);
       remove_state(oldest);
       --keyframes;
     }
@@ -393,8 +441,10 @@ struct VisualInertialOdometry::Impl {
     oldest_stamp_ns = window.states.begin()->second.stamp_ns;
   }
 
-  // Every state in the window changed; covisibility among its keyframes.
+  // Every state in the window and its pose graph changed; covisibility among its
+  // keyframes and along the pose graph's edges.
   void publish_window(VioUpdate& update) const {
+    for (const auto& [id, s] : window.pose_graph) update.changed.push_back(to_state(s));
     for (const auto& [id, s] : window.states) update.changed.push_back(to_state(s));
     update.latest = to_state(window.states.rbegin()->second);
     std::map<std::pair<std::uint64_t, std::uint64_t>, std::uint32_t> shared;
@@ -408,6 +458,9 @@ struct VisualInertialOdometry::Impl {
       }
     }
     for (const auto& [ids, n] : shared) update.covisibility.push_back({ids.first, ids.second, n});
+    for (const PoseGraphEdge& e : window.edges) {
+      update.covisibility.push_back({e.from, e.to, static_cast<std::uint32_t>(e.edge.landmarks)});
+    }
     update.landmarks = static_cast<int>(window.landmarks.size());
   }
 };
@@ -449,9 +502,11 @@ std::optional<VioState> VisualInertialOdometry::propagated() const { return impl
 void VisualInertialOdometry::move_window(const Eigen::Isometry3d& T_WnewW) {
   Window& w = impl_->window;
   const Eigen::Matrix3d R = T_WnewW.linear();
-  for (auto& [id, state] : w.states) {
-    state.set_T_WS(T_WnewW * state.T_WS());
-    state.velocity() = R * state.velocity();
+  for (auto* states : {&w.states, &w.pose_graph}) {
+    for (auto& [id, state] : *states) {
+      state.set_T_WS(T_WnewW * state.T_WS());
+      state.velocity() = R * state.velocity();
+    }
   }
   for (auto& [id, landmark] : w.landmarks) {
     const Eigen::Vector3d p = T_WnewW * landmark.position();

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "canopy/estimator/vio/stereo_frontend.hpp"
@@ -18,11 +19,14 @@
 namespace canopy::estimator::slam {
 
 // A landmark seen by both keyframes: the left pixel, and the right image's u (< 0: left
-// only) in each.
+// only) in each. B's observation enters with the share weight_b of its information: ½
+// when it also stays in the estimator as a reprojection error (OKVIS2's duplicated
+// observations), so that it is not counted twice in full.
 struct CoObservation {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
   Eigen::Vector2d uv_a = Eigen::Vector2d::Zero(), uv_b = Eigen::Vector2d::Zero();
   double right_u_a = -1, right_u_b = -1;
+  double weight_b = 1;
 };
 
 struct RelativePoseEdge {
@@ -34,17 +38,29 @@ struct RelativePoseEdge {
 // Residual r of a relative pose against the edge's measurement (see above).
 Eigen::Matrix<double, 6, 1> relative_pose_error(const RelativePoseEdge& edge, const Eigen::Isometry3d& T_AB);
 
+struct RelativePoseEdgeOptions {
+  double sigma_px = 1.0;  // keypoint noise
+  // A landmark enters only where the two views fix its depth along A's ray to this
+  // fraction of it (1σ of the linearised landmark): farther, its projection is too far
+  // from linear over its uncertainty for an edge linearised at one estimate, which would
+  // then claim the relative pose along the ray far better known than it is.
+  double max_relative_depth_sigma = 0.05;
+  int min_landmarks = 3;
+  bool IsValid(std::string* error) const;
+};
+
 // The edge between body poses T_WA and T_WB (camera 1 mounted at T_SC) from their
-// co-observations with pixel noise sigma_px, linearised at the current estimate (the
-// landmarks' p_W, the poses). Landmarks behind either camera, or that the observations
-// do not pin down (e.g. left-only in both with no parallax), are left out. nullopt when
-// fewer than min_landmarks remain, the relative pose is not fully constrained, sigma_px
-// is not > 0 or the camera has no focal lengths.
+// co-observations, linearised at the current estimate (the landmarks' p_W, the poses).
+// Landmarks behind either camera, that the observations do not pin down (e.g. left-only
+// in both with no parallax) or whose depth they fix too loosely are left out. nullopt
+// when fewer than min_landmarks remain, the relative pose is not fully constrained, the
+// options are invalid or the camera has no focal lengths. A weight_b not in (0, 1]
+// leaves its landmark out.
 std::optional<RelativePoseEdge> marginalised_relative_pose(const Eigen::Isometry3d& T_WA,
                                                            const Eigen::Isometry3d& T_WB,
                                                            const std::vector<CoObservation>& co_observations,
                                                            const vio::StereoCamera& camera,
-                                                           const Eigen::Isometry3d& T_SC, double sigma_px,
-                                                           int min_landmarks = 3);
+                                                           const Eigen::Isometry3d& T_SC,
+                                                           const RelativePoseEdgeOptions& options = {});
 
 }  // namespace canopy::estimator::slam

@@ -5,13 +5,18 @@
 // `imu_frames` frames and `keyframes` keyframes with reprojection and IMU errors; new
 // landmarks are triangulated from stereo at keyframes, and the window slides.
 //
-// Leaving the window (a documented simplification of OKVIS2's relative-pose edges and
-// marginalisation): a frame that is not a keyframe leaves its IMU samples to a factor
-// re-integrated between its neighbours, so IMU errors chain the whole window; the oldest
-// keyframe leaving takes its observations with it, passes its bias estimate on as a
-// prior to the new oldest state, and that state's pose of that moment becomes the
-// gauge (position and yaw held, roll and pitch loose). What older keyframes knew thus
-// survives as that pose. Loop closure (next issue) adds a pose graph over past keyframes.
+// Leaving the window: a frame that is not a keyframe leaves its IMU samples to a factor
+// re-integrated between its neighbours, so IMU errors chain the whole window. The oldest
+// keyframe leaving passes its bias estimate on as a prior to the new oldest state, and
+// the gauge (position and yaw held, roll and pitch loose) is the oldest keyframe's pose
+// when it became the oldest. With `window.pose_graph_frames` > 0 the keyframe leaving
+// becomes a pose-graph frame instead (OKVIS2's scheme): its co-observations with the
+// window's keyframe it shares most landmarks with are marginalised into a relative-pose
+// edge, the last pose_graph_frames of them stay in the optimisation and the oldest of them
+// is the gauge; a keyframe that shares too few landmarks to give an edge cuts the chain
+// (the pose graph starts again from the window). Off by default: on simulated flights
+// of three forests the window without it was the more accurate on average (ATE 0.14
+// against 0.16 m at 640 px wide, 0.53 against 0.60 m at 320 px; issue 18's note).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -38,9 +43,11 @@ struct VioOptions {
   double gravity_mps2 = 9.81;
   // Where the first state is in W (VIO cannot observe it; e.g. the take-off point's height).
   Eigen::Vector3d initial_position = Eigen::Vector3d::Zero();
-  int keyframes = 5;              // M (OKVIS2 EuRoC default)
-  int imu_frames = 3;             // T
-  double max_imu_factor_s = 5.0;  // longer gaps between window states get no IMU error
+  int keyframes = 5;                  // M (OKVIS2 EuRoC default)
+  int imu_frames = 3;                 // T
+  int pose_graph_frames = 0;          // past keyframes kept as poses tied by edges (0: none)
+  int pose_graph_min_landmarks = 10;  // co-observations an edge needs
+  double max_imu_factor_s = 5.0;      // longer gaps between window states get no IMU error
   double keyframe_overlap = 0.6;
   double match_radius_px = 15;       // around the IMU-predicted projection
   double lost_match_radius_px = 40;  // after a lost frame
@@ -73,6 +80,9 @@ struct VioOptions {
                 Bounds::range(-1e6, 1e6)));
     visit(field("window.keyframes", keyframes, "keyframes M in the window", Bounds::range(2, 50)));
     visit(field("window.imu_frames", imu_frames, "most recent frames T in the window", Bounds::range(2, 50)));
+    visit(field("window.pose_graph_frames", pose_graph_frames,
+                "keyframes that left the window kept as poses tied by relative-pose edges (0: none)",
+                Bounds::range(0, 100)));
     visit(field("keyframe_overlap", keyframe_overlap,
                 "a new keyframe when matches cover less than this share of the image",
                 Bounds::range(0.05, 0.95)));
@@ -114,8 +124,10 @@ struct VioUpdate {
   TrackingStatus status = TrackingStatus::kInitialising;
   float tracking_quality = 0;
   VioState latest;
-  std::vector<VioState> changed;              // every state in the window (all re-optimised), incl. latest
-  std::vector<VioCovisibility> covisibility;  // among the window's keyframes
+  // Every state in the window and its pose graph (all re-optimised), incl. latest, by id.
+  std::vector<VioState> changed;
+  // Among the window's keyframes, and the pose graph's edges (shared: the edge's landmarks).
+  std::vector<VioCovisibility> covisibility;
   // When the latest state is a new keyframe: its keypoints with their stereo matches
   // (what a loop closer keeps of it); empty otherwise.
   std::vector<Keypoint> keyframe_keypoints;
@@ -148,8 +160,8 @@ class VisualInertialOdometry {
   std::optional<VioState> propagated() const;
   // Whether IMU samples reach the given time (a frame can then be processed without holding).
   bool imu_covers(std::int64_t stamp_ns) const;
-  // Moves the whole window rigidly by T_W'W — states, velocities, landmarks, the gauge
-  // and the propagated state — as a loop closure corrects where it is in W; what the
+  // Moves the whole window rigidly by T_W'W — states, velocities, landmarks, the pose
+  // graph, the gauge and the propagated state — as a loop closure corrects where it is in W; what the
   // window knows of itself stays as it was.
   void move_window(const Eigen::Isometry3d& T_WnewW);
 
