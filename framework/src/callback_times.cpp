@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 namespace canopy::detail {
 
@@ -9,7 +10,13 @@ namespace {
 constexpr double kSmallest = 1e-7;  // [s], the lower edge of bin 0
 }
 
-void CallbackTimes::record(const std::string& callback, double seconds) {
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void CallbackTimes::record(const std::string& callback, double seconds, std::optional<double> cpu_seconds) {
   const std::lock_guard lock(mutex_);
   auto it =
       std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.callback == callback; });
@@ -21,6 +28,7 @@ void CallbackTimes::record(const std::string& callback, double seconds) {
   ++it->count;
   it->total_s += seconds;
   it->max_s = std::max(it->max_s, seconds);
+  if (cpu_seconds) it->cpu_s = it->cpu_s.value_or(0.0) + *cpu_seconds;
   const double position = std::log10(std::max(seconds, kSmallest) / kSmallest) * kBinsPerDecade;
   it->histogram[static_cast<std::size_t>(std::clamp(position, 0.0, kBins - 1.0))]++;
 }
@@ -41,7 +49,8 @@ std::vector<CallbackTimeRow> CallbackTimes::rows() const {
   std::vector<CallbackTimeRow> out;
   for (const auto& e : entries_) {
     out.push_back({e.callback, e.count, e.count ? 1e3 * e.total_s / static_cast<double>(e.count) : 0.0,
-                   1e3 * median_s(e), 1e3 * e.max_s, 1e3 * e.total_s});
+                   1e3 * median_s(e), 1e3 * e.max_s, 1e3 * e.total_s,
+                   e.cpu_s ? std::optional<double>(1e3 * *e.cpu_s) : std::nullopt});
   }
   return out;
 }

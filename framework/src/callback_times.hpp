@@ -1,5 +1,8 @@
 // How long each kind of callback of one component takes (input port, timer, clock
-// step, background job): count, mean, median and maximum of the wall-clock durations.
+// step, background job): count, mean, median and maximum of the wall-clock durations,
+// and the CPU time its thread spent in them (what a core budget counts: a callback
+// waiting for a lock or preempted takes wall time, not CPU). Stages, measured inside
+// callbacks, carry no CPU time so that summing a component's CPU counts nothing twice.
 // Thread-safe, because background jobs finish on worker threads. The median comes
 // from a log-spaced histogram (10 bins per decade: within ±12 % of the true value), clamped to the
 // smallest and largest durations seen.
@@ -8,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,11 +24,15 @@ struct CallbackTimeRow {
   double p50_ms = 0;
   double max_ms = 0;
   double total_ms = 0;
+  std::optional<double> cpu_ms;  // total, of the rows recorded with CPU time
 };
+
+// CPU time the calling thread has used so far [s].
+double thread_cpu_seconds();
 
 class CallbackTimes {
  public:
-  void record(const std::string& callback, double seconds);
+  void record(const std::string& callback, double seconds, std::optional<double> cpu_seconds = std::nullopt);
   // In the order the callbacks first ran.
   std::vector<CallbackTimeRow> rows() const;
 
@@ -37,6 +45,7 @@ class CallbackTimes {
     double total_s = 0;
     double min_s = 0;
     double max_s = 0;
+    std::optional<double> cpu_s;
     std::array<std::uint64_t, kBins> histogram{};
   };
   static double median_s(const Entry& entry);

@@ -76,8 +76,10 @@ Time ComponentRuntime::now() const { return hooks_->now(); }
 void ComponentRuntime::submit_job(std::string name, ErasedJob job) {
   auto timed = [times = times_, label = "background job '" + name + "' (worker)", job = std::move(job)] {
     const auto began = WallClock::now();
+    const double cpu_began = thread_cpu_seconds();
     auto continuation = job();
-    times->record(label, std::chrono::duration<double>(WallClock::now() - began).count());
+    times->record(label, std::chrono::duration<double>(WallClock::now() - began).count(),
+                  thread_cpu_seconds() - cpu_began);
     return continuation;
   };
   hooks_->submit_job(*this, generation_, std::move(name), std::move(timed));
@@ -200,8 +202,10 @@ bool ComponentRuntime::run_guarded(const std::string& where, const std::optional
   std::string what;
   try {
     const auto began = WallClock::now();
+    const double cpu_began = thread_cpu_seconds();
     body();
-    times_->record(where, std::chrono::duration<double>(WallClock::now() - began).count());
+    times_->record(where, std::chrono::duration<double>(WallClock::now() - began).count(),
+                   thread_cpu_seconds() - cpu_began);
     return true;
   } catch (const std::exception& e) {
     what = e.what();

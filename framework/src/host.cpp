@@ -143,13 +143,18 @@ std::string format_callback_times(const std::vector<InstanceCallbackTimes>& rows
   std::ostringstream out;
   out << std::left << std::setw(16) << "instance" << std::setw(40) << "callback" << std::right
       << std::setw(10) << "count" << std::setw(11) << "mean_ms" << std::setw(11) << "p50_ms" << std::setw(11)
-      << "max_ms" << '\n';
+      << "max_ms" << std::setw(14) << "cpu_total_ms" << '\n';
   out << std::fixed << std::setprecision(3);
   for (const auto& instance : rows) {
     for (const auto& c : instance.callbacks) {
       out << std::left << std::setw(16) << instance.instance << std::setw(40) << c.callback << std::right
           << std::setw(10) << c.count << std::setw(11) << c.mean_ms << std::setw(11) << c.p50_ms
-          << std::setw(11) << c.max_ms << '\n';
+          << std::setw(11) << c.max_ms << std::setw(14);
+      if (c.cpu_ms) {
+        out << *c.cpu_ms << '\n';
+      } else {
+        out << "-" << '\n';
+      }
     }
   }
   return out.str();
@@ -239,7 +244,9 @@ void write_run_stats_json(const std::string& path, const BuiltGraph& graph, cons
       out << (first ? "" : ",") << "{\"instance\":" << json_string(instance.instance)
           << ",\"type\":" << json_string(instance.type) << ",\"callback\":" << json_string(c.callback)
           << ",\"count\":" << c.count << ",\"mean_ms\":" << c.mean_ms << ",\"p50_ms\":" << c.p50_ms
-          << ",\"max_ms\":" << c.max_ms << ",\"total_ms\":" << c.total_ms << "}";
+          << ",\"max_ms\":" << c.max_ms << ",\"total_ms\":" << c.total_ms;
+      if (c.cpu_ms) out << ",\"cpu_ms\":" << *c.cpu_ms;
+      out << "}";
       first = false;
     }
   }

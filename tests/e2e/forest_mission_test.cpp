@@ -16,7 +16,9 @@ namespace canopy {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr double kFlightTimeout_s = 600;  // a few minutes on a busy 2-core machine
 
@@ -43,7 +45,19 @@ std::string without_wall_clock_fields(std::string json) {
   for (const char* key : {"wall_s", "real_time_factor", "peak_rss_bytes"}) {
     json = std::regex_replace(json, std::regex("\"" + std::string(key) + "\": [0-9.e+-]+"), "");
   }
-  return std::regex_replace(json, std::regex("\"timing_ms\": \\{[^{}]*(\\{[^{}]*\\}[^{}]*)*\\}"), "");
+  for (const char* key : {"timing_ms", "autonomy_cpu"}) {
+    json = std::regex_replace(
+        json, std::regex("\"" + std::string(key) + "\": \\{[^{}]*(\\{[^{}]*\\}[^{}]*)*\\}"), "");
+  }
+  return json;
+}
+
+// The autonomy_cpu section of metrics.json (empty when there is none).
+std::string autonomy_cpu_section(const std::string& metrics) {
+  std::smatch m;
+  return std::regex_search(metrics, m, std::regex("\"autonomy_cpu\": \\{[^{}]*\\{[^{}]*\\}[^{}]*\\}"))
+             ? m.str()
+             : "";
 }
 
 TEST(ForestMission, FliesAndWritesTheResultsFolderTheSameWayTwice) {
@@ -70,6 +84,14 @@ TEST(ForestMission, FliesAndWritesTheResultsFolderTheSameWayTwice) {
         "\"depth\"", "\"anchoring\"", "\"planning\"", "\"submap_pose_update\"", "\"peak_rss_bytes\""}) {
     EXPECT_THAT(metrics, HasSubstr(key));
   }
+  // The autonomy's CPU budget: its instances, not the simulator's or the recorder's.
+  const std::string cpu = autonomy_cpu_section(metrics);
+  EXPECT_THAT(cpu, ContainsRegex("\"core_s_per_s\": [0-9]"));
+  for (const char* instance :
+       {"\"estimator\"", "\"depth\"", "\"submapper\"", "\"planner\"", "\"controller\""})
+    EXPECT_THAT(cpu, HasSubstr(instance));
+  EXPECT_THAT(cpu, Not(HasSubstr("\"sim\"")));
+  EXPECT_THAT(cpu, Not(HasSubstr("\"recorder\"")));
   EXPECT_THAT(read(a / "truth.tum"), HasSubstr("# timestamp tx ty tz qx qy qz qw\n"));
 
   const auto second = fly(dir.path() / "b");

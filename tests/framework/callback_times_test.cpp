@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <thread>
 #include <vector>
 
@@ -44,6 +45,33 @@ TEST(CallbackTimes, RecordsFromManyThreads) {
   }
   for (auto& t : threads) t.join();
   EXPECT_EQ(times.rows().at(0).count, 4000u);
+}
+
+// CPU time sums per callback; a row recorded without it (a stage) has none.
+TEST(CallbackTimes, SumsCpuTimeAndStagesHaveNone) {
+  CallbackTimes times;
+  times.record("input 'depth'", 0.010, 0.008);
+  times.record("input 'depth'", 0.020, 0.004);
+  times.record("stage 'integration'", 0.015);
+  const auto rows = times.rows();
+  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_TRUE(rows[0].cpu_ms.has_value());
+  EXPECT_NEAR(*rows[0].cpu_ms, 12.0, 1e-9);
+  EXPECT_FALSE(rows[1].cpu_ms.has_value());
+}
+
+// The thread's CPU clock runs while it computes, not while it sleeps.
+TEST(CallbackTimes, ThreadCpuTimeCountsWorkNotSleep) {
+  const double before_sleep = thread_cpu_seconds();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const double slept = thread_cpu_seconds() - before_sleep;
+  const auto spin_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+  const double before_spin = thread_cpu_seconds();
+  volatile double sink = 0;
+  while (std::chrono::steady_clock::now() < spin_until) sink = sink + 1;
+  const double spun = thread_cpu_seconds() - before_spin;
+  EXPECT_LT(slept, 0.01);
+  EXPECT_GT(spun, 0.01);  // at least a fifth of the 50 ms even on a loaded machine
 }
 
 }  // namespace

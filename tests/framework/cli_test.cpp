@@ -145,6 +145,7 @@ components:
   EXPECT_THAT(json, HasSubstr("\"instance\":\"work\",\"type\":\"test.worker\",\"callback\":\"input 'in'\","
                               "\"count\":200,"));
   EXPECT_THAT(json, HasSubstr("(worker)"));
+  EXPECT_THAT(json, ContainsRegex("\"callback\":\"input 'in'\",[^}]*\"cpu_ms\":[0-9.e-]+\\}"));
   EXPECT_THAT(json, HasSubstr("{\"instance\":\"src\",\"type\":\"example.signal\",\"params\":{"));
   EXPECT_THAT(json, HasSubstr("\"duration_s\":2}"));
   EXPECT_THAT(json, HasSubstr("{\"topic\":\"/raw\",\"type\":"));

@@ -83,6 +83,26 @@ def timing(stats, flight):
     return out
 
 
+# Instances that are not the autonomy: the simulated world and what records it.
+NOT_AUTONOMY = ("sim.", "recorder.", "test.")
+
+
+def autonomy_cpu(stats):
+    """Core-seconds the autonomy's instances spent per simulated second: the CPU time of
+    their callbacks and background jobs (stages are inside them, and carry none), not the
+    simulator's or the recorders'; per instance and in total."""
+    graph_s = stats["graph_time_s"]
+    per_instance = {}
+    for c in stats["callbacks"]:
+        if c["type"].startswith(NOT_AUTONOMY) or "cpu_ms" not in c:
+            continue
+        per_instance[c["instance"]] = per_instance.get(c["instance"], 0.0) + c["cpu_ms"] / 1e3
+    if graph_s <= 0:
+        return {"core_s_per_s": None, "instances": {}}
+    return {"core_s_per_s": round(sum(per_instance.values()) / graph_s, 4),
+            "instances": {name: round(cpu_s / graph_s, 4) for name, cpu_s in per_instance.items()}}
+
+
 def mission_outcome(flight, stats):
     # The run ends when the mission does: the stop reason holds the final word even when
     # the last MissionStatus was still in flight.
@@ -124,6 +144,7 @@ def metrics_of(run, with_mesh):
         "speed": flight["speed"],
         "peak_rss_bytes": stats["peak_rss_bytes"],
         "timing_ms": timing(stats, flight),
+        "autonomy_cpu": autonomy_cpu(stats),
     }
     truth, estimate = (os.path.join(run, n) for n in ("truth.tum", "estimate.tum"))
     ate = canopy_eval(["ate", "--ref", truth, "--est", estimate, "--format", "tum", "--align", "se3"])
