@@ -27,7 +27,9 @@ Eigen::Quaterniond average_rotation(std::span<const Eigen::Quaterniond> rotation
     next /= std::sqrt(next.squaredNorm());
     const double change = (next - v).squaredNorm();
     v = next;
-    if (change < 1e-22) break;  // |Δq| < 1e-11
+    // |Δq| < 1e-9: the step after is ~1e-9 × (λ₂/λ₁) closer still, nanoradians a
+    // reference orientation has no use for (one step fewer than 1e-11 for nearby ones).
+    if (change < 1e-18) break;
   }
   return Eigen::Quaterniond(v.w(), v.x(), v.y(), v.z());  // coeffs() is x, y, z, w
 }
