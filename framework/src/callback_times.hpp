@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -52,6 +53,20 @@ class CallbackTimes {
 
   mutable std::mutex mutex_;
   std::vector<Entry> entries_;
+};
+
+// Starts a callback's wall and thread-CPU clocks; record() files both under its name.
+class CallbackStopwatch {
+ public:
+  CallbackStopwatch() : wall_(std::chrono::steady_clock::now()), cpu_s_(thread_cpu_seconds()) {}
+  void record(CallbackTimes& times, const std::string& callback) const {
+    times.record(callback, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_).count(),
+                 thread_cpu_seconds() - cpu_s_);
+  }
+
+ private:
+  std::chrono::steady_clock::time_point wall_;
+  double cpu_s_;
 };
 
 }  // namespace canopy::detail

@@ -75,11 +75,9 @@ Time ComponentRuntime::now() const { return hooks_->now(); }
 
 void ComponentRuntime::submit_job(std::string name, ErasedJob job) {
   auto timed = [times = times_, label = "background job '" + name + "' (worker)", job = std::move(job)] {
-    const auto began = WallClock::now();
-    const double cpu_began = thread_cpu_seconds();
+    const CallbackStopwatch stopwatch;
     auto continuation = job();
-    times->record(label, std::chrono::duration<double>(WallClock::now() - began).count(),
-                  thread_cpu_seconds() - cpu_began);
+    stopwatch.record(*times, label);
     return continuation;
   };
   hooks_->submit_job(*this, generation_, std::move(name), std::move(timed));
@@ -201,11 +199,9 @@ bool ComponentRuntime::run_guarded(const std::string& where, const std::optional
                                    const std::function<void()>& body) {
   std::string what;
   try {
-    const auto began = WallClock::now();
-    const double cpu_began = thread_cpu_seconds();
+    const CallbackStopwatch stopwatch;
     body();
-    times_->record(where, std::chrono::duration<double>(WallClock::now() - began).count(),
-                   thread_cpu_seconds() - cpu_began);
+    stopwatch.record(*times_, where);
     return true;
   } catch (const std::exception& e) {
     what = e.what();

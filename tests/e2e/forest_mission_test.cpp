@@ -40,24 +40,25 @@ test::ProcessResult fly(const fs::path& out, std::vector<std::string> extra = {}
   return test::run_program(CANOPY_SOURCE_DIR "/tools/fly", args, {}, kFlightTimeout_s);
 }
 
+// An object-valued key of metrics.json with its value (objects nested in it included).
+std::regex json_section(const std::string& key) {
+  return std::regex("\"" + key + "\": \\{[^{}]*(\\{[^{}]*\\}[^{}]*)*\\}");
+}
+
 // metrics.json without what depends on the machine's speed and load.
 std::string without_wall_clock_fields(std::string json) {
   for (const char* key : {"wall_s", "real_time_factor", "peak_rss_bytes"}) {
     json = std::regex_replace(json, std::regex("\"" + std::string(key) + "\": [0-9.e+-]+"), "");
   }
-  for (const char* key : {"timing_ms", "autonomy_cpu"}) {
-    json = std::regex_replace(
-        json, std::regex("\"" + std::string(key) + "\": \\{[^{}]*(\\{[^{}]*\\}[^{}]*)*\\}"), "");
-  }
+  for (const char* key : {"timing_ms", "autonomy_cpu"})
+    json = std::regex_replace(json, json_section(key), "");
   return json;
 }
 
 // The autonomy_cpu section of metrics.json (empty when there is none).
 std::string autonomy_cpu_section(const std::string& metrics) {
   std::smatch m;
-  return std::regex_search(metrics, m, std::regex("\"autonomy_cpu\": \\{[^{}]*\\{[^{}]*\\}[^{}]*\\}"))
-             ? m.str()
-             : "";
+  return std::regex_search(metrics, m, json_section("autonomy_cpu")) ? m.str() : "";
 }
 
 TEST(ForestMission, FliesAndWritesTheResultsFolderTheSameWayTwice) {

@@ -1,6 +1,5 @@
 #include "canopy/estimator/slam/relative_pose_edge.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
@@ -81,14 +80,17 @@ std::optional<RelativePoseEdge> marginalised_relative_pose(const Eigen::Isometry
     const Eigen::Matrix3d H_ll = dA_dl.transpose() * dA_dl + dB_dl.transpose() * dB_dl;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> landmark(H_ll);
     if (!(landmark.eigenvalues()(0) > 1e-9 * landmark.eigenvalues()(2))) continue;  // not pinned down
+    // The landmark's covariance, for the depth gate and the Schur complement alike.
+    const Eigen::Matrix3d H_ll_inverse = landmark.eigenvectors() *
+                                         landmark.eigenvalues().cwiseInverse().asDiagonal() *
+                                         landmark.eigenvectors().transpose();
     const Eigen::Vector3d ray = o.p_W - centre_A;
     const double ray_m = ray.norm();
     const Eigen::Vector3d along = ray / ray_m;
-    if (along.dot(landmark.eigenvectors() * landmark.eigenvalues().cwiseInverse().asDiagonal() *
-                  landmark.eigenvectors().transpose() * along) > max_variance_fraction * ray_m * ray_m)
+    if (along.dot(H_ll_inverse * along) > max_variance_fraction * ray_m * ray_m)
       continue;  // depth too loosely fixed for a linearisation
     const Eigen::Matrix<double, 6, 3> H_pl = dB_dpose.transpose() * dB_dl;
-    information += dB_dpose.transpose() * dB_dpose - H_pl * H_ll.ldlt().solve(H_pl.transpose());
+    information += dB_dpose.transpose() * dB_dpose - H_pl * H_ll_inverse * H_pl.transpose();
     ++edge.landmarks;
   }
   if (edge.landmarks < options.min_landmarks) return std::nullopt;
