@@ -1,7 +1,7 @@
 // The sliding window's optimisation on a synthetic window: exact IMU factors and
 // projections, perturbed states and landmarks, recovered; the gauge holds the oldest
-// keyframe's position and yaw, or the oldest pose-graph frame's, whose edge then holds
-// the window.
+// keyframe's position and yaw, or the oldest pose-graph frame's, whose edge and IMU
+// factor then hold the window.
 #include "vio/sliding_window.hpp"
 
 #include <gtest/gtest.h>
@@ -113,12 +113,16 @@ TEST(SlidingWindow, TheGaugeHoldsTheOldestKeyframesPositionAndYaw) {
 }
 
 // The oldest keyframe leaves for the pose graph with an edge (exact co-observations) to
-// the other keyframe: it is then the gauge, and the edge brings the window, shifted 0.3 m
-// and 3° in yaw, back to the truth. Without the edge the gauge is the window's oldest
-// keyframe where it was shifted to, and the window stays there.
-TEST(SlidingWindow, APoseGraphFrameIsTheGaugeAndItsEdgeHoldsTheWindowToIt) {
-  for (const bool with_edge : {true, false}) {
-    SCOPED_TRACE(with_edge);
+// the other keyframe and keeps its IMU factor to its successor: it is then the gauge, and
+// the edge and the IMU chain each bring the window, shifted 0.3 m and 3° in yaw, back to
+// the truth. Without either, the gauge is the window's oldest keyframe where it was
+// shifted to, and the window stays there.
+TEST(SlidingWindow, APoseGraphFrameIsTheGaugeAndItsEdgeAndImuFactorHoldTheWindowToIt) {
+  struct Case {
+    bool edge, imu;
+  };
+  for (const Case c : {Case{true, true}, Case{true, false}, Case{false, true}, Case{false, false}}) {
+    SCOPED_TRACE(testing::Message() << "edge " << c.edge << ", IMU factor " << c.imu);
     Scene s = make_scene();
     s.options.max_iterations = 50;
     s.options.max_time_s = 0;
@@ -134,12 +138,11 @@ TEST(SlidingWindow, APoseGraphFrameIsTheGaugeAndItsEdgeHoldsTheWindowToIt) {
     const auto edge = slam::marginalised_relative_pose(s.true_poses[0], s.true_poses[2], shared,
                                                        s.options.camera, s.options.T_SC, every_landmark);
     ASSERT_TRUE(edge.has_value());
-    if (with_edge) {  // as the estimator does: a keyframe without an edge is not kept
-      s.window.pose_graph.emplace(1, s.window.states.at(1));
-      s.window.edges.push_back({1, 3, *edge});
-    }
+    const bool kept = c.edge || c.imu;
+    if (kept) s.window.pose_graph.emplace(1, s.window.states.at(1));
+    if (c.edge) s.window.edges.push_back({1, 3, static_cast<std::uint32_t>(shared.size()), edge});
     s.window.states.erase(1);
-    s.window.states.at(2).from_previous.reset();
+    if (!c.imu) s.window.states.at(2).from_previous.reset();
     for (auto& [id, state] : s.window.states) {
       Eigen::Isometry3d T = state.T_WS();
       T.translation() += Eigen::Vector3d(0.3, 0.2, 0);
@@ -152,10 +155,10 @@ TEST(SlidingWindow, APoseGraphFrameIsTheGaugeAndItsEdgeHoldsTheWindowToIt) {
     }
     optimise_window(s.window, s.options);
     ASSERT_TRUE(s.window.gauge);
-    EXPECT_EQ(s.window.gauge->first, with_edge ? 1u : 3u);
+    EXPECT_EQ(s.window.gauge->first, kept ? 1u : 3u);
     const double error_m =
         (s.window.states.at(4).T_WS().translation() - s.true_poses[3].translation()).norm();
-    if (with_edge) {
+    if (kept) {
       EXPECT_LT(error_m, 1e-2);
       EXPECT_LT((s.window.pose_graph.at(1).T_WS().translation() - s.true_poses[0].translation()).norm(),
                 1e-3);

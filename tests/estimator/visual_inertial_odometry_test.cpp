@@ -125,8 +125,9 @@ TEST(VisualInertialOdometry, AMovedWindowGoesOnWhereItWasMoved) {
 
 // Keyframes leaving the window stay as pose-graph frames: each update carries them among
 // its changed states (oldest first, at most pose_graph_frames beyond the window's
-// keyframes) and each of them in a covisibility edge; with pose_graph_frames 0 none stay.
-TEST(VisualInertialOdometry, KeyframesLeavingTheWindowStayAsPoseGraphFramesTiedByEdges) {
+// keyframes) and each of them in a covisibility edge with the keyframe it shared most
+// landmarks with; with pose_graph_frames 0 none stay.
+TEST(VisualInertialOdometry, KeyframesLeavingTheWindowStayAsPoseGraphFrames) {
   test::SequenceOptions so;
   so.duration_s = 8;
   const test::SimulatedSequence sequence(so);

@@ -101,8 +101,9 @@ WindowOptimisationResult optimise_window(Window& window, const WindowOptimisatio
                              window.find_pose(window.gauge->first)->pose);
   }
   for (const PoseGraphEdge& e : window.edges) {
-    problem.AddResidualBlock(RelativePoseError::Create(e.edge), nullptr, window.find_pose(e.from)->pose,
-                             window.find_pose(e.to)->pose);
+    if (!e.relative_pose) continue;
+    problem.AddResidualBlock(RelativePoseError::Create(*e.relative_pose), nullptr,
+                             window.find_pose(e.from)->pose, window.find_pose(e.to)->pose);
   }
   const Eigen::Isometry3d T_SC2 = right_camera(o);
   const auto& c = o.camera;
@@ -120,25 +121,28 @@ WindowOptimisationResult optimise_window(Window& window, const WindowOptimisatio
       }
     }
   }
+  // One IMU chain through the pose graph into the window: each frame's factor links it
+  // to the state before it, whichever part that state is in.
   const WindowState* previous = nullptr;
-  for (auto& [id, s] : window.states) {
-    problem.AddParameterBlock(s.speed_bias, 9);
-    if (previous && s.from_previous) {
-      problem.AddResidualBlock(ImuError::Create(*s.from_previous, o.gravity_W), nullptr,
-                               const_cast<double*>(previous->pose), const_cast<double*>(previous->speed_bias),
-                               s.pose, s.speed_bias);
+  for (auto* part : {&window.pose_graph, &window.states}) {
+    for (auto& [id, s] : *part) {
+      problem.AddParameterBlock(s.speed_bias, 9);
+      if (previous && s.from_previous) {
+        problem.AddResidualBlock(ImuError::Create(*s.from_previous, o.gravity_W), nullptr,
+                                 const_cast<double*>(previous->pose),
+                                 const_cast<double*>(previous->speed_bias), s.pose, s.speed_bias);
+      }
+      previous = &s;
     }
-    previous = &s;
   }
   if (window.bias_prior) {
-    auto it = window.states.find(window.bias_prior->first);
-    if (it != window.states.end()) {
+    if (WindowState* state = window.find_pose(window.bias_prior->first)) {
       auto* prior = new BiasPrior;
       prior->mean = window.bias_prior->second;
       prior->inv_sigma << Eigen::Vector3d::Constant(1 / o.gyro_bias_prior_sigma),
           Eigen::Vector3d::Constant(1 / o.accel_bias_prior_sigma);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BiasPrior, 6, 9>(prior), nullptr,
-                               it->second.speed_bias);
+                               state->speed_bias);
     }
   }
 

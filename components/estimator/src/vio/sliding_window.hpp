@@ -1,9 +1,9 @@
 // The sliding window's data (states, landmarks, observations, pose-graph frames) and its
 // optimisation: reprojection errors (robust) of every landmark seen by at least two
-// views, IMU errors between consecutive states of the window (keyframes and the most
-// recent frames), a prior on the biases of its oldest state, relative-pose errors between
-// the pose-graph frames (keyframes that left the window) and the keyframes they were
-// covisible with, and a gauge prior on the oldest frame of them all.
+// views, IMU errors between consecutive states of the pose graph (keyframes that left the
+// window) and the window (keyframes and the most recent frames), a prior on the biases of
+// the oldest state, relative-pose errors between pose-graph frames and the keyframes they
+// were covisible with, and a gauge prior on the oldest frame of them all.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -49,21 +49,25 @@ struct Landmark {
   Eigen::Vector3d position() const { return Eigen::Vector3d(p_W[0], p_W[1], p_W[2]); }
 };
 
-// What a keyframe leaving the window said about its pose relative to a keyframe
-// covisible with it (`from` the older one, A of the edge).
+// A keyframe leaving the window (`from`) and the window's keyframe it shared most
+// landmarks with: how many, and what they said about its relative pose where they were
+// enough for an edge.
 struct PoseGraphEdge {
   std::uint64_t from = 0, to = 0;
-  slam::RelativePoseEdge edge;
+  std::uint32_t shared_landmarks = 0;
+  std::optional<slam::RelativePoseEdge> relative_pose;
 };
 
 struct Window {
   std::map<std::uint64_t, WindowState> states;  // by id = time order
   std::unordered_map<std::uint64_t, Landmark> landmarks;
-  // Keyframes that left the window, kept as poses (their speeds and biases as they left),
-  // tied to each other and to the window only by `edges`.
+  // Keyframes that left the window, with their speeds and biases, tied to each other and to
+  // the window by their IMU factors (one chain, pose graph then window) and by the
+  // relative poses of `edges`.
   std::map<std::uint64_t, WindowState> pose_graph;
   std::vector<PoseGraphEdge> edges;
-  // Prior on the biases of the window's oldest state: what the window knew of them.
+  // Prior on the biases of the oldest state (of the pose graph, else the window): what the
+  // window knew of them.
   std::optional<std::pair<std::uint64_t, Eigen::Matrix<double, 6, 1>>> bias_prior;
   // The gauge: the oldest frame's pose (of the pose graph, else the oldest keyframe) when
   // it became the oldest. Position and yaw are held (unobservable); roll and pitch only

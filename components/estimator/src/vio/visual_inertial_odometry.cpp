@@ -349,11 +349,12 @@ struct VisualInertialOdometry::Impl {
     }
   }
 
-  // The keyframe leaving becomes a pose-graph frame with an edge to the window's keyframe
-  // it shares most landmarks with; that keyframe's observations stay in the window too,
-  // so they enter the edge at half weight.
-  void keep_in_pose_graph(const WindowState& leaving) {
-    if (options.pose_graph_frames == 0) return;
+  // The keyframe leaving becomes a pose-graph frame: its IMU factor to its successor stays,
+  // and where it shares enough landmarks with a keyframe of the window, an edge to the one
+  // it shares most with (whose observations stay in the window too, so they enter the edge
+  // at half weight). Returns whether it was kept.
+  bool keep_in_pose_graph(const WindowState& leaving) {
+    if (options.pose_graph_frames == 0) return false;
     std::map<std::uint64_t, std::vector<slam::CoObservation>> shared;  // by keyframe
     for (const auto& [lid, l] : window.landmarks) {
       const auto a = std::find_if(l.observations.begin(), l.observations.end(),
@@ -376,21 +377,35 @@ struct VisualInertialOdometry::Impl {
             ? std::nullopt
             : slam::marginalised_relative_pose(leaving.T_WS(), window.states.at(most->first).T_WS(),
                                                most->second, options.camera, options.T_SC, edge_options);
-    if (!edge) {  // nothing ties the past to the window any more
+    const auto successor = std::next(window.states.find(leaving.id));
+    const bool imu_tied = successor != window.states.end() && successor->second.from_previous;
+    if (!edge && !imu_tied) {  // nothing ties the past to the window any more
       window.pose_graph.clear();
       window.edges.clear();
-      return;
+      return false;
     }
-    WindowState kept = leaving;
-    kept.from_previous.reset();
-    window.pose_graph.emplace(kept.id, std::move(kept));
-    window.edges.push_back({leaving.id, most->first, *edge});
+    window.pose_graph.emplace(leaving.id, leaving);
+    if (most != shared.end())
+      window.edges.push_back(
+          {leaving.id, most->first, static_cast<std::uint32_t>(most->second.size()), edge});
     while (static_cast<int>(window.pose_graph.size()) > options.pose_graph_frames) {
-      const std::uint64_t dropped = window.pose_graph.begin()->first;
-      std::erase_if(window.edges,
-                    [&](const PoseGraphEdge& e) { return e.from == dropped || e.to == dropped; });
-      window.pose_graph.erase(window.pose_graph.begin());
+      const auto dropped = window.pose_graph.begin();
+      std::erase_if(window.edges, [&](const PoseGraphEdge& e) {
+        return e.from == dropped->first || e.to == dropped->first;
+      });
+      pass_biases_on(dropped->second, std::next(dropped)->second);
+      window.pose_graph.erase(dropped);
     }
+    return true;
+  }
+
+  // The oldest state leaving: its successor's IMU factor goes with it, what it knew of
+  // the biases stays as a prior on the successor.
+  void pass_biases_on(const WindowState& leaving, WindowState& successor) {
+    successor.from_previous.reset();
+    Eigen::Matrix<double, 6, 1> biases;
+    biases << leaving.gyro_bias(), leaving.accel_bias();
+    window.bias_prior = std::make_pair(successor.id, biases);
   }
 
   // Slide: the window keeps the last T frames and the last M keyframes. A frame leaving
@@ -398,14 +413,11 @@ struct VisualInertialOdometry::Impl {
   // the oldest state leaving passes its biases on as a prior.
   void slide_window() {
     std::set<std::uint64_t> removed;
-    auto remove_state = [&](std::map<std::uint64_t, WindowState>::iterator it) {
+    auto remove_state = [&](std::map<std::uint64_t, WindowState>::iterator it, bool kept_in_pose_graph) {
       auto next = std::next(it);
       if (next != window.states.end()) {
         if (it == window.states.begin()) {
-          next->second.from_previous.reset();
-          Eigen::Matrix<double, 6, 1> biases;
-          biases << it->second.gyro_bias(), it->second.accel_bias();
-          window.bias_prior = std::make_pair(next->first, biases);
+          if (!kept_in_pose_graph) pass_biases_on(it->second, next->second);
         } else {
           const WindowState& before = std::prev(it)->second;
           if (static_cast<double>(next->second.stamp_ns - before.stamp_ns) <=
@@ -422,15 +434,14 @@ struct VisualInertialOdometry::Impl {
     };
     if (static_cast<int>(window.states.size()) > options.imu_frames) {
       auto leaving = std::prev(window.states.end(), options.imu_frames + 1);
-      if (!leaving->second.keyframe) remove_state(leaving);
+      if (!leaving->second.keyframe) remove_state(leaving, false);
     }
     int keyframes = 0;
     for (const auto& [id, s] : window.states) keyframes += s.keyframe;
     while (keyframes > options.keyframes) {
       auto oldest = std::find_if(window.states.begin(), window.states.end(),
                                  [](const auto& entry) { return entry.second.keyframe; });
-      keep_in_pose_graph(oldest->second);
-      remove_state(oldest);
+      remove_state(oldest, keep_in_pose_graph(oldest->second));
       --keyframes;
     }
     for (auto it = window.landmarks.begin(); it != window.landmarks.end();) {
@@ -459,7 +470,7 @@ struct VisualInertialOdometry::Impl {
     }
     for (const auto& [ids, n] : shared) update.covisibility.push_back({ids.first, ids.second, n});
     for (const PoseGraphEdge& e : window.edges) {
-      update.covisibility.push_back({e.from, e.to, static_cast<std::uint32_t>(e.edge.landmarks)});
+      update.covisibility.push_back({e.from, e.to, e.shared_landmarks});
     }
     update.landmarks = static_cast<int>(window.landmarks.size());
   }

@@ -7,16 +7,17 @@
 //
 // Leaving the window: a frame that is not a keyframe leaves its IMU samples to a factor
 // re-integrated between its neighbours, so IMU errors chain the whole window. The oldest
-// keyframe leaving passes its bias estimate on as a prior to the new oldest state, and
-// the gauge (position and yaw held, roll and pitch loose) is the oldest keyframe's pose
-// when it became the oldest. With `window.pose_graph_frames` > 0 the keyframe leaving
-// becomes a pose-graph frame instead (OKVIS2's scheme): its co-observations with the
-// window's keyframe it shares most landmarks with are marginalised into a relative-pose
-// edge, the last pose_graph_frames of them stay in the optimisation and the oldest of them
-// is the gauge; a keyframe that shares too few landmarks to give an edge cuts the chain
-// (the pose graph starts again from the window). Off by default: on simulated flights
-// of three forests the window without it was the more accurate on average (ATE 0.14
-// against 0.16 m at 640 px wide, 0.53 against 0.60 m at 320 px; issue 18's note).
+// keyframe leaving becomes a pose-graph frame (OKVIS2's scheme): it keeps its speed,
+// biases and IMU factor to its successor, so the IMU chain runs on through the pose graph,
+// and its co-observations with the window's keyframe it shares most landmarks with are
+// marginalised into a relative-pose edge where there are enough of them. The last
+// `window.pose_graph_frames` (6) such frames stay in the optimisation; the oldest passes
+// its bias estimate on as a prior to the next and is the gauge (position and yaw held,
+// roll and pitch loose) from when it became the oldest. A keyframe with neither an IMU
+// factor nor an edge to the window cuts the chain (the pose graph starts again from the
+// window). With 0 pose-graph frames the gauge is the window's oldest keyframe. Six frames
+// with the IMU chain gave the lowest ATE of the variants on simulated flights of three
+// forests (issue 18's note).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -45,7 +46,7 @@ struct VioOptions {
   Eigen::Vector3d initial_position = Eigen::Vector3d::Zero();
   int keyframes = 5;                  // M (OKVIS2 EuRoC default)
   int imu_frames = 3;                 // T
-  int pose_graph_frames = 0;          // past keyframes kept as poses tied by edges (0: none)
+  int pose_graph_frames = 6;          // past keyframes kept, tied by IMU factors and edges
   int pose_graph_min_landmarks = 10;  // co-observations an edge needs
   double max_imu_factor_s = 5.0;      // longer gaps between window states get no IMU error
   double keyframe_overlap = 0.6;
@@ -81,7 +82,8 @@ struct VioOptions {
     visit(field("window.keyframes", keyframes, "keyframes M in the window", Bounds::range(2, 50)));
     visit(field("window.imu_frames", imu_frames, "most recent frames T in the window", Bounds::range(2, 50)));
     visit(field("window.pose_graph_frames", pose_graph_frames,
-                "keyframes that left the window kept as poses tied by relative-pose edges (0: none)",
+                "keyframes that left the window kept in the optimisation, tied by IMU factors and "
+                "relative-pose edges (0: none)",
                 Bounds::range(0, 100)));
     visit(field("keyframe_overlap", keyframe_overlap,
                 "a new keyframe when matches cover less than this share of the image",
