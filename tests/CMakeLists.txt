@@ -64,7 +64,8 @@ get_property(canopy_plugins GLOBAL PROPERTY CANOPY_PLUGINS)  # `canopy check` of
 add_dependencies(framework_integration_tests canopy ${canopy_plugins} canopy_test_components
                  canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
 
-canopy_add_test(tools_integration_tests integration SOURCES tools/experiment_variants_test.cpp)
+canopy_add_test(tools_integration_tests integration SOURCES tools/experiment_variants_test.cpp
+                tools/diagnosis_test.cpp)
 add_dependencies(tools_integration_tests canopy ${canopy_plugins})
 
 canopy_add_test(example_unit_tests unit SOURCES

@@ -118,7 +118,9 @@ def diagnose(run_dir):
         tr, e, r = truth.at(t), estimate.at(t), reference.at(t)
         return tuple(a + (c - b) for a, b, c in zip(tr, e, r))
 
-    loops = [t for t, _, who, text in events if who == "estimator" and text.startswith("loop closure")]
+    # estimator.drift logs "loop closure: …", estimator.vislam "loop closed from keyframe …".
+    loops = [t for t, _, who, text in events
+             if who == "estimator" and text.startswith(("loop closure", "loop closed"))]
     after_loops = []
     for t_loop in loops:
         samples = [off_reference(t_loop + 0.05 * k) for k in range(int(WINDOW_AFTER_LOOP_S / 0.05) + 1)]

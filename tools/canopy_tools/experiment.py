@@ -1,6 +1,7 @@
 """Runs one of the paper's experiments in simulation and writes its table beside the paper's.
 
     tools/experiment anchoring [--seeds N] [--first-seed N] [--distance M] [--drift F] [--yaw-drift DEG]
+                               [--estimator drift|vislam] [--imu-noise K]
                                [--depth truth|sgbm] [--strategies anchor.none,anchor.rigid,anchor.elastic]
                                                      (Table I; every failure classified, tools/diagnose)
     tools/experiment mapping   [--seeds N]                   (Table II)
@@ -163,8 +164,29 @@ def clear_origin_y(seed, args, out):
     sys.exit(f"tools/experiment: no clear out-and-back line within 5 m for seed {seed}")
 
 
+RIG = os.path.join(ROOT, "configs", "rigs", "forest_stereo.yaml")  # the simulator's IMU noise
+
+
+def unmodelled_imu_noise(factor):
+    """--set lines for the simulator's extra IMU white noise: `factor` times the rig's
+    noise densities, which the estimator (reading the rig's) does not know of."""
+    with open(RIG) as f:
+        imu = yaml.safe_load(f)["imu"]
+    return [f"sim.imu.extra_gyro_noise_density={factor * imu['gyro_noise_density']:.6g}",
+            f"sim.imu.extra_accel_noise_density={factor * imu['accel_noise_density']:.6g}"]
+
+
+def anchoring_estimator(args):
+    """The estimator instance's type and its --set lines: the drift stand-in, or
+    estimator.vislam in mode slam with unmodelled IMU noise (the paper's setup)."""
+    if args.estimator == "vislam":
+        return "estimator.vislam", ["estimator.mode=slam"] + unmodelled_imu_noise(args.imu_noise)
+    return None, [f"estimator.drift_fraction={args.drift}", f"estimator.yaw_drift_deg_per_m={args.yaw_drift}"]
+
+
 def anchoring(args, out):
     tasks = []
+    estimator, estimator_sets = anchoring_estimator(args)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     origins = {seed: clear_origin_y(seed, args, out) for seed in seeds}
     strategies = [s for s in PAPER_TABLE_I if s in args.strategies]
@@ -172,10 +194,12 @@ def anchoring(args, out):
         for seed in seeds:
             run_dir = os.path.join(out, f"{strategy}-seed{seed}")
             os.makedirs(run_dir, exist_ok=True)
-            graph = variant(run_dir, "forest_out_and_back", anchor=strategy, truth_depth=args.depth == "truth")
-            sets = [f"mission.distance_m={args.distance}", f"mission.origin.y={origins[seed]}", f"estimator.drift_fraction={args.drift}",
-                    f"estimator.yaw_drift_deg_per_m={args.yaw_drift}", f"sim.forest.size_m={args.forest_size}"]
-            tasks.append(((strategy, seed), lambda r=run_dir, g=graph, s=seed, x=sets: fly(r, g, s, x, mesh=False)))
+            graph = variant(run_dir, "forest_out_and_back", anchor=strategy, estimator=estimator,
+                            truth_depth=args.depth == "truth")
+            sets = [f"mission.distance_m={args.distance}", f"mission.origin.y={origins[seed]}",
+                    f"sim.forest.size_m={args.forest_size}"] + estimator_sets
+            tasks.append(((strategy, seed), lambda r=run_dir, g=graph, s=seed, x=sets:
+                          fly(r, g, s, x, mesh=False, seed_estimator=estimator is None)))
     results = run_all(args.jobs, tasks)
     rows, table = [], {}
     for strategy in strategies:
@@ -217,9 +241,11 @@ def anchoring(args, out):
     md = ["| strategy | completed missions % (ours) | collisions | failure causes | error to the reference "
           "after loop closures, mean / max m | deformations | peak speed m/s | paper Table I % |",
           "|---|---|---|---|---|---|---|---|"] + rows
+    estimated_by = (f"estimator.vislam (SLAM) with unmodelled IMU white noise of {args.imu_noise:g} × the rig's "
+                    f"noise densities" if estimator else
+                    f"estimator.drift {args.drift * 100:.1f} % of distance + {args.yaw_drift} deg/m yaw")
     settings = (f"out-and-back {args.distance} m × 3 legs in a {args.forest_size} m forest of 378 trees/ha, "
-                f"estimator.drift {args.drift * 100:.1f} % of distance + {args.yaw_drift} deg/m yaw, loop closures "
-                f"on return, depth.{args.depth}, seeds {seeds[0]}–{seeds[-1]}, each seed's line offset sideways to "
+                f"{estimated_by}, loop closures on return, depth.{args.depth}, seeds {seeds[0]}–{seeds[-1]}, each seed's line offset sideways to "
                 f"keep goals clear of trunks; errors over the {diagnosis.WINDOW_AFTER_LOOP_S:.0f} s after each "
                 f"loop closure" + (f"; every run with {' '.join(EXTRA_SETS)}" if EXTRA_SETS else ""))
     return table, md, settings
@@ -307,6 +333,11 @@ def main(argv):
     parser.add_argument("--drift", type=float, default=0.01, help="anchoring: position drift per metre")
     parser.add_argument("--yaw-drift", type=float, default=0.005,
                         help="anchoring: heading drift [deg/m], which bends the estimated track too")
+    parser.add_argument("--estimator", choices=["drift", "vislam"], default="drift",
+                        help="anchoring: the drift stand-in (--drift, --yaw-drift) or estimator.vislam in mode slam")
+    parser.add_argument("--imu-noise", type=float, default=2.0,
+                        help="anchoring with --estimator vislam: the simulator's extra IMU white noise, unknown to "
+                             "the estimator, as a multiple of the rig's noise densities (0: none)")
     parser.add_argument("--forest-size", type=float, default=200,
                         help="anchoring: side of the forest [m] (the legs must stay inside it)")
     parser.add_argument("--strategies", type=lambda text: text.split(","), default=list(PAPER_TABLE_I),
