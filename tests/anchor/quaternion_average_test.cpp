@@ -43,11 +43,14 @@ TEST(AverageRotation, IsSignInvariant) {
   EXPECT_LT(angle_between(average_rotation(same, w), b), 1e-12);
 }
 
+// Wide spreads (up to 0.8 rad) and the nearby rotations of drift corrections (up to 2°),
+// where the iteration stops on its convergence estimate.
 TEST(AverageRotation, MatchesTheEigenvectorDefinitionForWeightedSpreads) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> axis(0, 1);
-  std::uniform_real_distribution<double> angle(0, 0.8), weight(0.05, 1);
-  for (int trial = 0; trial < 200; ++trial) {
+  std::uniform_real_distribution<double> weight(0.05, 1);
+  for (int trial = 0; trial < 400; ++trial) {
+    std::uniform_real_distribution<double> angle(0, trial < 200 ? 0.8 : 0.035);
     const Quaterniond centre = Quaterniond::UnitRandom();
     std::vector<Quaterniond> q;
     std::vector<double> w;
