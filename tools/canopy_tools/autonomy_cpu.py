@@ -11,15 +11,25 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 
+import yaml  # noqa: E402
+
 from canopy_tools import ROOT  # noqa: E402
+from canopy_tools.experiment import instance  # noqa: E402
 from canopy_tools.fly import fly  # noqa: E402
 
 GRAPH = os.path.join(ROOT, "launch", "forest_vio_mission.yaml")
-CAMERA_HZ = 15
 DEPTH_STRIDES = (3, 1)  # 5 Hz (the graph's), 15 Hz
 
 
+def camera_hz():
+    """The frame rate of the rig file the graph's simulator renders."""
+    rig = instance(GRAPH, "sim")["params"]["rig"]
+    with open(os.path.join(ROOT, rig)) as f:
+        return float(yaml.safe_load(f)["stereo"]["rate_hz"])
+
+
 def main():
+    rate_hz = camera_hz()
     for stride in DEPTH_STRIDES:
         out = os.path.join(ROOT, "build", "bench-autonomy-cpu", f"depth-stride-{stride}")
         status = fly(GRAPH, out=out, mesh=False, plots=False, sets=[f"depth.frame_stride={stride}"])
@@ -31,7 +41,7 @@ def main():
         with open(metrics_path) as f:
             m = json.load(f)
         print(json.dumps({"bench": "autonomy_cpu", "graph": "forest_mission", "estimator": "estimator.vislam",
-                          "depth_hz": CAMERA_HZ / stride, "core_s_per_s": m["autonomy_cpu"]["core_s_per_s"],
+                          "depth_hz": rate_hz / stride, "core_s_per_s": m["autonomy_cpu"]["core_s_per_s"],
                           "rtf_lockstep": m["real_time_factor"], "instances": m["autonomy_cpu"]["instances"],
                           "stages_ms": m["timing_ms"], "completed": m["mission"]["completed"],
                           "collisions": m["mission"]["collisions"]}), flush=True)
