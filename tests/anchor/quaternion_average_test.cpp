@@ -44,7 +44,7 @@ TEST(AverageRotation, IsSignInvariant) {
 }
 
 // Wide spreads (up to 0.8 rad) and the nearby rotations of drift corrections (up to 2°),
-// where the iteration stops on its convergence estimate.
+// where the iteration stops on its error bound.
 TEST(AverageRotation, MatchesTheEigenvectorDefinitionForWeightedSpreads) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> axis(0, 1);
