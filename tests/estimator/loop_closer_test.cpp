@@ -1,14 +1,15 @@
 // Loop closing on the simulated figure-eight with the default vocabulary: keyframes every
-// 0.5 m over two laps, their poses from a drifting odometry (1 % scale, 0.1°/m of
+// 0.5 m over three laps, their poses from a drifting odometry (1 % scale, 0.1°/m of
 // heading), handed to the LoopCloser as an estimator would, corrections carried on into
 // the following keyframes. Checked against the ground truth: every accepted loop is a true
-// place (its verified relative pose agrees with the truth), enough revisits verify, the
-// first loop comes early in the second lap, and the corrected keyframes are closer to the
-// truth than the drifting ones; a straight flight, which revisits nothing, closes none.
+// place (its verified relative pose agrees with the truth), enough revisits verify, a
+// loop comes within the first 10 m of the second and of the third lap, and the corrected keyframes are closer
+// to the truth than the drifting ones; a straight flight, which revisits nothing, closes none.
 #include "canopy/estimator/slam/loop_closer.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -47,7 +48,7 @@ class FigureEight : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     sequence_ =
-        new vio::test::SimulatedSequence(vio::test::mission_camera_options(95));  // two laps and a bit
+        new vio::test::SimulatedSequence(vio::test::mission_camera_options(140));  // three laps and a bit
     *keyframes_ = keyframes_of(*sequence_);
   }
   static void TearDownTestSuite() {
@@ -100,7 +101,8 @@ TEST_F(FigureEight, ClosesOnlyTrueLoopsAndTakesTheDriftOut) {
   std::vector<Eigen::Isometry3d> drifting{truth.front().T_WS};
   Eigen::Isometry3d estimate = truth.front().T_WS;
   int loops = 0, false_loops = 0, revisit_count = 0, verified_revisits = 0;
-  std::optional<double> first_revisit_m, first_loop_m;
+  // A lap begins where a keyframe revisits the first keyframe (the start) again.
+  std::vector<double> lap_start_m, lap_start_t, loop_m;
   double travelled_m = 0, worst_m = 0, worst_deg = 0;
   for (std::size_t k = 0; k < truth.size(); ++k) {
     if (k > 0) {
@@ -111,14 +113,17 @@ TEST_F(FigureEight, ClosesOnlyTrueLoopsAndTakesTheDriftOut) {
     }
     bool revisit = false;
     for (std::size_t old = 0; old < k && !revisit; ++old) revisit = revisits(k, old, options.min_age_s);
-    if (revisit && !first_revisit_m) first_revisit_m = travelled_m;
+    if (revisits(k, 0, options.min_age_s) && (lap_start_t.empty() || truth[k].t > lap_start_t.back() + 20)) {
+      lap_start_m.push_back(travelled_m);
+      lap_start_t.push_back(truth[k].t);
+    }
     revisit_count += revisit;
     const auto closure = closer.add_keyframe({k, truth[k].t, estimate, truth[k].keypoints});
     if (closer.last_verified_place()) verified_revisits += revisit;
     if (!closure) continue;
     ASSERT_TRUE(closure->accepted()) << closure->correction.refusal;
     ++loops;
-    if (!first_loop_m) first_loop_m = travelled_m;
+    loop_m.push_back(travelled_m);
     // A true loop: the verified relative pose is the true one.
     const Eigen::Isometry3d true_relative =
         T_WC(truth[closure->revisited].T_WS).inverse() * T_WC(truth[closure->current].T_WS);
@@ -140,14 +145,20 @@ TEST_F(FigureEight, ClosesOnlyTrueLoopsAndTakesTheDriftOut) {
   std::cout << truth.size() << " keyframes, " << revisit_count << " revisits, " << verified_revisits
             << " verified; " << c.candidates << " candidates, " << c.verified << " verified, " << loops
             << " loops (" << false_loops << " false, largest error " << worst_m << " m, " << worst_deg
-            << " deg, " << c.refused_by_budget << " refused); first revisit at "
-            << first_revisit_m.value_or(-1) << " m, first loop at " << first_loop_m.value_or(-1)
-            << " m; ATE drifting " << ate_drifting << " m, corrected " << ate_corrected << " m\n";
+            << " deg, " << c.refused_by_budget << " refused); ATE drifting " << ate_drifting
+            << " m, corrected " << ate_corrected << " m\n";
+  // Laps 2 and 3 (the sequence ends early in a fourth): where each begins and its first loop.
+  ASSERT_GE(lap_start_m.size(), 2U);
+  for (std::size_t lap = 0; lap < 2; ++lap) {
+    const auto first = std::lower_bound(loop_m.begin(), loop_m.end(), lap_start_m[lap]);
+    ASSERT_NE(first, loop_m.end()) << "lap " << lap + 2 << " closes no loop";
+    std::cout << "lap " << lap + 2 << " begins at " << lap_start_m[lap] << " m, its first loop at " << *first
+              << " m\n";
+    EXPECT_LT(*first, lap_start_m[lap] + 10) << "lap " << lap + 2;
+  }
   EXPECT_EQ(false_loops, 0);
   ASSERT_GE(revisit_count, 50);
   EXPECT_GE(verified_revisits, 0.3 * revisit_count);
-  ASSERT_TRUE(first_revisit_m && first_loop_m);
-  EXPECT_LT(*first_loop_m, *first_revisit_m + 10);
   EXPECT_LT(ate_corrected, 0.6 * ate_drifting);
 }
 
