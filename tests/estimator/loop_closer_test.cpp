@@ -3,8 +3,9 @@
 // heading), handed to the LoopCloser as an estimator would, corrections carried on into
 // the following keyframes. Checked against the ground truth: every accepted loop is a true
 // place (its verified relative pose agrees with the truth), enough revisits verify, a
-// loop comes within the first 10 m of the second and of the third lap, and the corrected keyframes are closer
-// to the truth than the drifting ones; a straight flight, which revisits nothing, closes none.
+// loop comes within the first 10 m of the second and of the third lap, and the corrected
+// keyframes are closer to the truth than the drifting ones; a straight flight, which
+// revisits nothing, closes none.
 #include "canopy/estimator/slam/loop_closer.hpp"
 
 #include <gtest/gtest.h>
@@ -101,7 +102,9 @@ TEST_F(FigureEight, ClosesOnlyTrueLoopsAndTakesTheDriftOut) {
   std::vector<Eigen::Isometry3d> drifting{truth.front().T_WS};
   Eigen::Isometry3d estimate = truth.front().T_WS;
   int loops = 0, false_loops = 0, revisit_count = 0, verified_revisits = 0;
-  // A lap begins where a keyframe revisits the first keyframe (the start) again.
+  // A lap begins where a keyframe revisits the first keyframe (the start) again; the
+  // keyframes near the start in one pass count once.
+  constexpr double kOnePassS = 20;
   std::vector<double> lap_start_m, lap_start_t, loop_m;
   double travelled_m = 0, worst_m = 0, worst_deg = 0;
   for (std::size_t k = 0; k < truth.size(); ++k) {
@@ -113,7 +116,8 @@ TEST_F(FigureEight, ClosesOnlyTrueLoopsAndTakesTheDriftOut) {
     }
     bool revisit = false;
     for (std::size_t old = 0; old < k && !revisit; ++old) revisit = revisits(k, old, options.min_age_s);
-    if (revisits(k, 0, options.min_age_s) && (lap_start_t.empty() || truth[k].t > lap_start_t.back() + 20)) {
+    if (revisits(k, 0, options.min_age_s) &&
+        (lap_start_t.empty() || truth[k].t > lap_start_t.back() + kOnePassS)) {
       lap_start_m.push_back(travelled_m);
       lap_start_t.push_back(truth[k].t);
     }

@@ -11,25 +11,16 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 
-import yaml  # noqa: E402
-
 from canopy_tools import ROOT  # noqa: E402
-from canopy_tools.experiment import instance  # noqa: E402
+from canopy_tools.experiment import simulator_rig  # noqa: E402
 from canopy_tools.fly import fly  # noqa: E402
 
 GRAPH = os.path.join(ROOT, "launch", "forest_vio_mission.yaml")
 DEPTH_STRIDES = (3, 1)  # 5 Hz (the graph's), 15 Hz
 
 
-def camera_hz():
-    """The frame rate of the rig file the graph's simulator renders."""
-    rig = instance(GRAPH, "sim")["params"]["rig"]
-    with open(os.path.join(ROOT, rig)) as f:
-        return float(yaml.safe_load(f)["stereo"]["rate_hz"])
-
-
 def main():
-    rate_hz = camera_hz()
+    rate_hz = float(simulator_rig(GRAPH)["stereo"]["rate_hz"])
     for stride in DEPTH_STRIDES:
         out = os.path.join(ROOT, "build", "bench-autonomy-cpu", f"depth-stride-{stride}")
         status = fly(GRAPH, out=out, mesh=False, plots=False, sets=[f"depth.frame_stride={stride}"])

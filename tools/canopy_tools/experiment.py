@@ -164,14 +164,16 @@ def clear_origin_y(seed, args, out):
     sys.exit(f"tools/experiment: no clear out-and-back line within 5 m for seed {seed}")
 
 
-RIG = os.path.join(ROOT, "configs", "rigs", "forest_stereo.yaml")  # the simulator's IMU noise
+def simulator_rig(graph_path):
+    """The rig file (camera, IMU noise) that the graph's simulator renders, parsed."""
+    with open(os.path.join(ROOT, instance(graph_path, "sim")["params"]["rig"])) as f:
+        return yaml.safe_load(f)
 
 
 def unmodelled_imu_noise(factor):
     """--set lines for the simulator's extra IMU white noise: `factor` times the rig's
     noise densities, which the estimator (reading the rig's) does not know of."""
-    with open(RIG) as f:
-        imu = yaml.safe_load(f)["imu"]
+    imu = simulator_rig(os.path.join(LAUNCH, "forest_out_and_back.yaml"))["imu"]
     return [f"sim.imu.extra_gyro_noise_density={factor * imu['gyro_noise_density']:.6g}",
             f"sim.imu.extra_accel_noise_density={factor * imu['accel_noise_density']:.6g}"]
 
@@ -245,8 +247,8 @@ def anchoring(args, out):
                     f"noise densities" if estimator else
                     f"estimator.drift {args.drift * 100:.1f} % of distance + {args.yaw_drift} deg/m yaw")
     settings = (f"out-and-back {args.distance} m × 3 legs in a {args.forest_size} m forest of 378 trees/ha, "
-                f"{estimated_by}, loop closures on return, depth.{args.depth}, seeds {seeds[0]}–{seeds[-1]}, each seed's line offset sideways to "
-                f"keep goals clear of trunks; errors over the {diagnosis.WINDOW_AFTER_LOOP_S:.0f} s after each "
+                f"{estimated_by}, loop closures on return, depth.{args.depth}, seeds {seeds[0]}–{seeds[-1]}, "
+                f"each seed's line offset sideways to keep goals clear of trunks; errors over the {diagnosis.WINDOW_AFTER_LOOP_S:.0f} s after each "
                 f"loop closure" + (f"; every run with {' '.join(EXTRA_SETS)}" if EXTRA_SETS else ""))
     return table, md, settings
 
