@@ -166,8 +166,15 @@ def clear_origin_y(seed, args, out):
 
 def simulator_rig(graph_path):
     """The rig file (camera, IMU noise) that the graph's simulator renders, parsed."""
-    with open(os.path.join(ROOT, instance(graph_path, "sim")["params"]["rig"])) as f:
-        return yaml.safe_load(f)
+    sim = instance(graph_path, "sim") or {}
+    rig = sim.get("params", {}).get("rig")
+    if not rig:
+        sys.exit(f"tools/experiment: {graph_path} has no instance 'sim' with a 'rig' parameter")
+    try:
+        with open(os.path.join(ROOT, rig)) as f:
+            return yaml.safe_load(f)
+    except OSError as e:
+        sys.exit(f"tools/experiment: cannot read the rig file '{rig}' of {graph_path}'s simulator: {e}")
 
 
 def unmodelled_imu_noise(factor):
