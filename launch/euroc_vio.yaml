@@ -27,4 +27,4 @@ components:
   recorder:
     type: recorder.flight
     params: {directory: results/euroc_vio, sample_period_s: 0}
-    inputs: {truth: /sim/truth, estimate: /estimator/odometry}
+    inputs: {truth: /sim/truth, estimate: /estimator/odometry, update: /estimator/update}

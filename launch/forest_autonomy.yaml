@@ -56,6 +56,6 @@ components:
     type: recorder.flight
     process: autonomy
     params: {directory: results/latest}
-    inputs: {truth: /sim/truth, estimate: /estimator/odometry, reference: /control/reference,
-             mission: /mission/status, sim_status: /sim/status, map_status: /map/status,
-             planner_status: /planner/status}
+    inputs: {truth: /sim/truth, estimate: /estimator/odometry, update: /estimator/update,
+             reference: /control/reference, mission: /mission/status, sim_status: /sim/status,
+             map_status: /map/status, planner_status: /planner/status}

@@ -65,7 +65,7 @@ add_dependencies(framework_integration_tests canopy ${canopy_plugins} canopy_tes
                  canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
 
 canopy_add_test(tools_integration_tests integration SOURCES tools/experiment_variants_test.cpp
-                tools/diagnosis_test.cpp)
+                tools/diagnosis_test.cpp tools/loops_test.cpp)
 add_dependencies(tools_integration_tests canopy ${canopy_plugins})
 
 canopy_add_test(example_unit_tests unit SOURCES
@@ -220,6 +220,7 @@ canopy_add_test(recorder_unit_tests unit SOURCES
   recorder/tum_trajectory_test.cpp
   recorder/reference_sampler_test.cpp
   recorder/flight_statistics_test.cpp
+  recorder/keyframe_trajectory_test.cpp
   LINK canopy_recorder_core)
 
 canopy_add_test(forest_mission_tests e2e SOURCES e2e/forest_mission_test.cpp)

@@ -7,9 +7,9 @@
 // bytes, loop closing included (the graph bounds the optimisation by iterations, not time).
 // At 2 m/s, not the planner's 3, and in forest 2: at 3 m/s the revisit verified 2
 // candidates and closed a loop or none depending on the path flown (loop closing at speed
-// is issue 18's); at 2 m/s forest 1's revisit now verifies 1–2 of about 130 candidates
-// (its second outbound leg flies 0.7 m higher than the first: few descriptor matches)
-// and closes one loop or none, forest 2's verifies 13 and closes 6.
+// is issue 18's); at 2 m/s forest 1's revisit verifies 10 of 120 candidates and closes
+// 4 loops, forest 2's verifies 20 of 125 and closes 9 (with the four-degree-of-freedom
+// verification of issue 19; before it, forest 1 closed one loop or none).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -63,7 +63,9 @@ struct LoopLine {
 std::vector<LoopLine> loops_in(const std::string& log) {
   std::vector<LoopLine> loops;
   const std::regex loop(
-      "estimator: loop closed from keyframe ([0-9]+) to ([0-9]+): [^,]*, corrected ([0-9.e-]+) m");
+      "estimator: loop closed from keyframe ([0-9]+) \\(t [^)]*\\) to ([0-9]+) \\(t [^)]*\\)[^\n]*?, "
+      "corrected "
+      "([0-9.e-]+) m");
   for (auto it = std::sregex_iterator(log.begin(), log.end(), loop); it != std::sregex_iterator(); ++it)
     loops.push_back({(*it)[1], (*it)[2], std::stod((*it)[3])});
   return loops;

@@ -207,33 +207,38 @@ namespace canopy::estimator::slam {
 namespace {
 
 // A loop whose error the drift budget cannot explain (the second lap's estimate put 1 m
-// and 10° off, against a budget of 0.5 % and 0.05°/m) is refused, and every kept pose
-// stays bit-identical.
-TEST_F(FigureEight, ALoopBeyondTheDriftBudgetIsRefusedAndMovesNothing) {
-  LoopCloserOptions options;
-  options.correction.max_drift_fraction = 0.005;
-  options.correction.max_rotation_deg_per_m = 0.05;
-  LoopCloser closer(options, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), sequence_->camera(),
-                    sequence_->T_SC());
+// and 10° off, against a budget of 0.5 % and 0.05°/m) is not looked for: the first lap's
+// places do not verify from the second, and every kept pose stays bit-identical. With the default budget (5
+// %, 0.2°/m) the same offset is drift a loop takes out.
+TEST_F(FigureEight, ALoopBeyondTheDriftBudgetIsNotClosedAndMovesNothing) {
   Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
   offset.linear() = Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   offset.translation() = Eigen::Vector3d(1, 0, 0);
-  std::vector<Eigen::Isometry3d> given;
-  std::optional<LoopClosure> closure;
-  for (std::size_t k = 0; k < keyframes_->size() && !closure; ++k) {
-    const TrueKeyframe& keyframe = (*keyframes_)[k];
-    given.push_back(keyframe.t < 40 ? keyframe.T_WS : offset * keyframe.T_WS);  // lap 2 off
-    closure = closer.add_keyframe({k, keyframe.t, given.back(), keyframe.keypoints});
+  for (const bool tight : {true, false}) {
+    LoopCloserOptions options;
+    if (tight)
+      options.correction.max_drift_fraction = 0.005, options.correction.max_rotation_deg_per_m = 0.05;
+    LoopCloser closer(options, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), sequence_->camera(),
+                      sequence_->T_SC());
+    std::vector<Eigen::Isometry3d> given;
+    std::optional<LoopClosure> closure;
+    // Lap 2, until it would revisit itself (lap 3 begins at about 80 s).
+    for (std::size_t k = 0; (*keyframes_)[k].t < 75 && !closure; ++k) {
+      const TrueKeyframe& keyframe = (*keyframes_)[k];
+      given.push_back(keyframe.t < 40 ? keyframe.T_WS : offset * keyframe.T_WS);  // lap 2 off
+      closure = closer.add_keyframe({k, keyframe.t, given.back(), keyframe.keypoints});
+    }
+    if (!tight) {
+      ASSERT_TRUE(closure.has_value());
+      EXPECT_TRUE(closure->accepted()) << closure->correction.refusal;
+      EXPECT_GT(closure->correction.position_error_m, 0.5);
+      continue;
+    }
+    EXPECT_FALSE(closure.has_value());
+    for (std::size_t k = 0; k < given.size(); ++k)
+      EXPECT_TRUE(closer.pose(k)->matrix() == given[k].matrix()) << "keyframe " << k << " moved";
+    EXPECT_THROW(closer.add_keyframe({0, 100, Eigen::Isometry3d::Identity(), {}}), std::invalid_argument);
   }
-  ASSERT_TRUE(closure.has_value());
-  EXPECT_FALSE(closure->accepted());
-  EXPECT_NE(closure->correction.refusal.find("drift budget"), std::string::npos)
-      << closure->correction.refusal;
-  EXPECT_TRUE(closure->moved.empty());
-  EXPECT_EQ(closer.counters().refused_by_budget, 1U);
-  for (std::size_t k = 0; k < given.size(); ++k)
-    EXPECT_TRUE(closer.pose(k)->matrix() == given[k].matrix()) << "keyframe " << k << " moved";
-  EXPECT_THROW(closer.add_keyframe({0, 100, Eigen::Isometry3d::Identity(), {}}), std::invalid_argument);
 }
 
 }  // namespace

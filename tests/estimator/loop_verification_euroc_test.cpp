@@ -40,10 +40,6 @@ TEST(EurocLoopVerification, RecoversTheRelativePoseOfTheSlicesEnds) {
   std::vector<Landmark3d> landmarks;
   for (const auto& k : features(first))
     if (k.has_stereo()) landmarks.push_back({vio::triangulate(camera, k.uv, k.right_u), k.descriptor});
-  const LoopVerification v = verify_loop(landmarks, features(last), camera, {});
-  ASSERT_TRUE(v.accepted()) << name_of(v.verdict) << ": " << v.matches << " matches, " << v.inliers
-                            << " inliers";
-
   auto T_WC = [&](std::int64_t stamp) {
     const auto& g = vio::test::nearest_ground_truth(sequence.ground_truth, stamp);
     Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
@@ -51,6 +47,13 @@ TEST(EurocLoopVerification, RecoversTheRelativePoseOfTheSlicesEnds) {
     T_WB.translation() = g.position;
     return T_WB * r.T_SC1;
   };
+  // The ground truth as the estimates (its W is gravity-aligned), with a budget as wide as
+  // the drift of a few metres of flight.
+  const LoopPrior prior{T_WC(first.stamp_ns), T_WC(last.stamp_ns), 0.3, 3 * M_PI / 180};
+  const LoopVerification v = verify_loop(landmarks, features(last), camera, prior, {});
+  ASSERT_TRUE(v.accepted()) << name_of(v.verdict) << ": " << v.matches << " matches, " << v.inliers
+                            << " inliers";
+
   const Eigen::Isometry3d truth = T_WC(first.stamp_ns).inverse() * T_WC(last.stamp_ns);
   const double position_error_m = (v.T_ColdCnew.translation() - truth.translation()).norm();
   const double angle_error_deg =

@@ -4,7 +4,7 @@
                                [--estimator drift|vislam] [--imu-noise K]
                                [--depth truth|sgbm] [--strategies anchor.none,anchor.rigid,anchor.elastic]
                                                      (Table I; every failure classified, tools/diagnose)
-    tools/experiment mapping   [--seeds N]                   (Table II)
+    tools/experiment mapping   [--seeds N] [--rows gt,drift,vio,slam]       (Table II)
     tools/experiment timing    [--seeds N]                   (Table III)
     common: [--out DIR] [--jobs J] [--first-seed N] [--set INSTANCE.PARAM=VALUE]...
 
@@ -28,6 +28,7 @@ import sys
 import yaml
 
 from canopy_tools import BIN, ROOT, diagnosis
+from canopy_tools import loops as loops_module
 from canopy_tools.fly import fly as fly_graph
 
 EXTRA_SETS = []  # --set: applied to every run
@@ -40,6 +41,11 @@ PAPER_TABLE_II = {  # mission → configuration → (RMSE m, completeness 20 cm 
     "lawnmower_modified": {"gt": (0.058, 36.71, 54.65, None), "vio": (0.334, 24.90, 46.38, 1.26),
                            "slam": (0.118, 30.91, 50.13, 0.51)},
 }
+# Table II's rows: the instances swapped into the mission graphs, and --set lines.
+MAPPING_ROWS = {"gt": (dict(estimator="estimator.truth", truth_depth=True), []),
+                "drift": (dict(estimator="estimator.drift", truth_depth=False), []),
+                "vio": (dict(estimator="estimator.vislam", truth_depth=False), []),
+                "slam": (dict(estimator="estimator.vislam", truth_depth=False), ["estimator.mode=slam"])}
 PAPER_TABLE_III = [  # stage, our metrics.json key, paper's mean ms (Jetson Orin NX, learned depth, OKVIS2)
     ("Depth inference", "depth", 217),
     ("Depth integration", "integration", 56),
@@ -261,24 +267,23 @@ def anchoring(args, out):
 
 
 def mapping(args, out):
-    configs = {"gt": dict(estimator="estimator.truth", truth_depth=True),
-               "drift": dict(estimator="estimator.drift", truth_depth=False),
-               "vio": dict(estimator="estimator.vislam", truth_depth=False)}
+    configs = {name: config for name, config in MAPPING_ROWS.items() if name in args.rows}
     tasks = []
     for mission, graph in (("lawnmower", "forest_mission"), ("lawnmower_modified", "forest_lawnmower_modified")):
-        for name, config in configs.items():
+        for name, (config, sets) in configs.items():
             for seed in range(args.first_seed, args.first_seed + args.seeds):
                 run_dir = os.path.join(out, f"{mission}-{name}-seed{seed}")
                 os.makedirs(run_dir, exist_ok=True)
                 g = variant(run_dir, graph, **config)
-                tasks.append(((mission, name, seed), lambda r=run_dir, g=g, s=seed, c=config: fly(
-                    r, g, s, seed_estimator=estimator_seeded(c["estimator"]))))
+                tasks.append(((mission, name, seed), lambda r=run_dir, g=g, s=seed, c=config, x=sets: fly(
+                    r, g, s, sets=x, seed_estimator=estimator_seeded(c["estimator"]))))
     results = run_all(args.jobs, tasks)
-    md = ["| mission | poses + depth | map RMSE m | compl. 20 cm % | compl. 50 cm % | ATE m | paper (RMSE, 20 cm, 50 cm, ATE) |",
-          "|---|---|---|---|---|---|---|"]
+    md = ["| mission | poses + depth | map RMSE m | compl. 20 cm % | compl. 50 cm % | ATE odometry m | "
+          "ATE keyframes m | loops | collisions | paper (RMSE, 20 cm, 50 cm, ATE) |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
     table = {}
     for (mission, name, seed), m in results:
-        paper = PAPER_TABLE_II[mission]["gt" if name == "gt" else "vio"]
+        paper = PAPER_TABLE_II[mission][name if name in ("gt", "slam") else "vio"]
         key = f"{mission}/{name}/seed{seed}"
         if not m or "rmse_m" not in m["map"]:
             table[key] = {"error": "run or evaluation failed"}
@@ -286,21 +291,46 @@ def mapping(args, out):
             continue
         entry = {"map_rmse_m": m["map"]["rmse_m"], "completeness_0.2": m["map"]["completeness_0.2"],
                  "completeness_0.5": m["map"]["completeness_0.5"], "ate_m": m["ate"]["rmse_m"],
+                 "ate_unaligned_m": m["ate"]["rmse_unaligned_m"], "ate_keyframes_m": m["ate"].get("keyframes_rmse_m"),
+                 "loops": m["loops"],
                  "completed": m["mission"]["completed"], "collisions": m["mission"]["collisions"],
                  "paper": paper}
         table[key] = entry
         label = {"gt": "ground-truth poses + ground-truth depth", "drift": "estimator.drift + depth.sgbm",
-                 "vio": "estimator.vislam (VIO) + depth.sgbm"}[name]
-        paper_label = "GT" if name == "gt" else "VIO"
+                 "vio": "estimator.vislam (VIO) + depth.sgbm", "slam": "estimator.vislam (SLAM) + depth.sgbm"}[name]
+        paper_label = {"gt": "GT", "slam": "SLAM"}.get(name, "VIO")
+        loops = f"{entry['loops']['closed']} ({entry['loops']['false']} false)" if name == "slam" else "–"
         md.append(f"| {mission} (seed {seed}) | {label} | {entry['map_rmse_m']:.3f} | "
                   f"{100 * entry['completeness_0.2']:.1f} | {100 * entry['completeness_0.5']:.1f} | "
-                  f"{entry['ate_m']:.3f} | {paper_label}: {paper[0]}, {paper[1]}, {paper[2]}, {paper[3] or '–'} |")
-    for mission, rows in PAPER_TABLE_II.items():
-        slam = rows["slam"]
-        md.append(f"| {mission} | SLAM | – | – | – | – | SLAM: {slam[0]}, {slam[1]}, {slam[2]}, {slam[3]} |")
-    settings = ("0.1 m voxels, 30 m × 20 m lawnmower (3 lanes), 378 trees/ha; SLAM rows wait for estimator.vislam's "
-                "loop closure")
+                  f"{entry['ate_m']:.3f} | {entry['ate_keyframes_m'] or float('nan'):.3f} | {loops} | {entry['collisions']} | "
+                  f"{paper_label}: {paper[0]}, {paper[1]}, {paper[2]}, {paper[3] or '–'} |")
+    md += ate_ratios(table)
+    settings = ("0.1 m voxels, 30 m × 20 m lawnmower (3 lanes), 378 trees/ha; ATE after SE(3) alignment; a loop is "
+                f"false when its measured motion errs by more than {loops_module.FALSE_POSITION_M} m or "
+                f"{loops_module.FALSE_YAW_DEG}° from the truth's")
     return table, md, settings
+
+
+def ate_ratios(table):
+    """Per mission, mean ATE of SLAM over mean ATE of VIO (odometry and final keyframes) on
+    the seeds that both evaluated."""
+    lines = []
+    for mission, rows in PAPER_TABLE_II.items():
+        means = []
+        for key in ("ate_m", "ate_keyframes_m"):
+            pairs = [(entry[key], table[f"{mission}/vio/{seed}"][key]) for k, entry in table.items()
+                     for m, name, seed in [k.split("/")]
+                     if m == mission and name == "slam" and entry.get(key) is not None
+                     and table.get(f"{mission}/vio/{seed}", {}).get(key) is not None]
+            means.append((sum(p[0] for p in pairs) / len(pairs), sum(p[1] for p in pairs) / len(pairs), len(pairs))
+                         if pairs else None)
+        if all(means):
+            (so, vo, n), (sk, vk, _) = means
+            paper = rows["slam"][3] / rows["vio"][3]
+            lines.append(f"| {mission}: mean ATE SLAM / VIO over {n} seeds | | | | | {so:.3f} / {vo:.3f} = "
+                         f"{so / vo:.2f} | {sk:.3f} / {vk:.3f} = {sk / vk:.2f} | | | paper: {rows['slam'][3]} / "
+                         f"{rows['vio'][3]} = {paper:.2f} |")
+    return lines
 
 
 def timing(args, out):
@@ -351,6 +381,8 @@ def main(argv):
                         help="anchoring: side of the forest [m] (the legs must stay inside it)")
     parser.add_argument("--strategies", type=lambda text: text.split(","), default=list(PAPER_TABLE_I),
                         help="anchoring: comma-separated subset of " + ",".join(PAPER_TABLE_I))
+    parser.add_argument("--rows", type=lambda text: text.split(","), default=list(MAPPING_ROWS),
+                        help="mapping: comma-separated subset of " + ",".join(MAPPING_ROWS))
     parser.add_argument("--depth", choices=["truth", "sgbm"], default="truth",
                         help="anchoring: depth.truth isolates trajectory adaptation from depth errors")
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time")
@@ -361,6 +393,9 @@ def main(argv):
     parser.add_argument("--out", help="results folder")
     args = parser.parse_args(argv)
     EXTRA_SETS.extend(args.set)
+    unknown_rows = [r for r in args.rows if r not in MAPPING_ROWS]
+    if unknown_rows:
+        parser.error(f"unknown --rows {', '.join(unknown_rows)}; valid: {', '.join(MAPPING_ROWS)}")
     unknown = [s for s in args.strategies if s not in PAPER_TABLE_I]
     if unknown:
         sys.exit(f"tools/experiment: unknown strategy {', '.join(unknown)}; valid: {', '.join(PAPER_TABLE_I)}")

@@ -5,7 +5,8 @@
 Reads what the run left there — flight.json and the TUM trajectories (recorder.flight),
 stats.json (`canopy run --stats-json`), trees.csv and world.ply (sim.forest export_dir),
 map.ply (submapper.octomap export_mesh) — and measures it with build/bin/canopy-eval:
-ATE of the estimate against ground truth (SE(3) alignment, 0.01 s association) and the
+ATE of the estimate against ground truth (SE(3) alignment, 0.01 s association) — of the
+odometry flown on and of the keyframes as finally estimated (keyframes.tum) — and the
 map's accuracy and completeness against the world inside the region the vehicle could
 see (its track's extent grown by the depth range, 0–3 m above the ground).
 """
@@ -17,7 +18,7 @@ import re
 import subprocess
 import sys
 
-from canopy_tools import BIN
+from canopy_tools import BIN, loops
 
 EVAL = os.path.join(BIN, "canopy-eval")
 
@@ -153,6 +154,15 @@ def metrics_of(run, with_mesh):
                 "rmse_unaligned_m": unaligned.get("rmse")}
     if "error" in ate:
         m["ate"]["error"] = ate["error"]
+    # The keyframes as the estimator finally estimated them (loop corrections included),
+    # which is what a SLAM system's accuracy is measured on; the odometry above is what
+    # the vehicle flew on.
+    keyframes = os.path.join(run, "keyframes.tum")
+    if os.path.exists(keyframes) and read_tum(keyframes):
+        final = canopy_eval(["ate", "--ref", truth, "--est", keyframes, "--format", "tum", "--align", "se3"])
+        m["ate"]["keyframes_rmse_m"] = final.get("rmse")
+        m["ate"]["keyframes_n"] = final.get("n")
+    m["loops"] = loops.evaluate(os.path.join(run, "run.log"), truth)
     m["map"] = {"memory_bytes": flight["map"]["memory_bytes"], "submaps": flight["map"]["submaps"],
                 "frames_integrated": flight["map"]["frames_integrated"]}
     mesh_path = os.path.join(run, "map.ply")

@@ -254,11 +254,19 @@ class VislamComponent final : public Component {
                        " refused: ", loop.correction.refusal);
       return;
     }
-    ctx_->log().info("loop closed from keyframe ", loop.current, " to ", loop.revisited, ": ",
-                     loop.verification.inliers, " of ", loop.verification.matches,
-                     " matches agree, corrected ", loop.correction.position_error_m, " m and ",
-                     loop.correction.rotation_error_deg, " deg after ", loop.correction.distance_m, " m, ",
-                     loop.moved.size(), " keyframes moved");
+    // The measured motion (the current body in the revisited one) lets an evaluation
+    // tell a true loop from a false one against the ground truth.
+    const Eigen::Vector3d& p = loop.T_SrevisitedScurrent.translation();
+    const Eigen::Matrix3d& R = loop.T_SrevisitedScurrent.linear();
+    ctx_->log().info("loop closed from keyframe ", loop.current, " (t ", loop.current_t_s, " s) to ",
+                     loop.revisited, " (t ", loop.revisited_t_s, " s), measured motion [", p.x(), " ", p.y(),
+                     " ", p.z(), "] m, yaw ", std::atan2(R(1, 0), R(0, 0)) * 180 / M_PI,
+                     " deg: ", loop.verification.inliers, " of ", loop.verification.matches,
+                     " matched landmarks agree (yaw to ", loop.verification.yaw_sigma_rad * 180 / M_PI,
+                     " deg, position to ", loop.verification.position_sigma_m, " m), corrected ",
+                     loop.correction.position_error_m, " m and ", loop.correction.rotation_error_deg,
+                     " deg after ", loop.correction.distance_m, " m, ", loop.moved.size(),
+                     " keyframes moved");
   }
 
   void reject(const std::string& why) {

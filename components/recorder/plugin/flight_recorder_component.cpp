@@ -1,9 +1,12 @@
 // recorder.flight — writes what a flight leaves behind for evaluation into `directory`:
-//   truth.tum, estimate.tum, reference.tum (TUM trajectories; see tum_trajectory.hpp),
+//   truth.tum, estimate.tum, reference.tum, keyframes.tum (TUM trajectories; see
+//   tum_trajectory.hpp; keyframes: the estimator's keyframes as finally estimated, see
+//   keyframe_trajectory.hpp),
 //   flight.json (mission outcome, collisions, distance, duration, speeds, map size,
 //   planning times), and logs a progress line every progress_period_s.
 //   inputs: truth (nav_msgs/msg/Odometry): the simulator's ground truth
-//           estimate (nav_msgs/msg/Odometry, optional), reference (canopy_msgs/msg/ReferenceUpdate,
+//           estimate (nav_msgs/msg/Odometry, optional), update (canopy_msgs/msg/EstimatorUpdate,
+//           optional), reference (canopy_msgs/msg/ReferenceUpdate,
 //           optional), mission (canopy_msgs/msg/MissionStatus, optional), sim_status
 //           (canopy_msgs/msg/SimStatus, optional), map_status (canopy_msgs/msg/MapStatus,
 //           optional), planner_status (canopy_msgs/msg/PlannerStatus, optional)
@@ -15,6 +18,7 @@
 #include <vector>
 
 #include "canopy/component.hpp"
+#include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/MapStatus.hpp"
 #include "canopy/msgs/canopy_msgs/MissionStatus.hpp"
 #include "canopy/msgs/canopy_msgs/PlannerStatus.hpp"
@@ -24,6 +28,7 @@
 #include "canopy/msgs/nav_msgs/Odometry.hpp"
 #include "canopy/msgs/stamp.hpp"
 #include "canopy/recorder/flight_statistics.hpp"
+#include "canopy/recorder/keyframe_trajectory.hpp"
 #include "canopy/recorder/reference_sampler.hpp"
 #include "canopy/recorder/tum_trajectory.hpp"
 
@@ -73,6 +78,19 @@ class FlightRecorder final : public Component {
                          .policy = QueuePolicy::block,
                          .required = false,
                          .description = "state estimate"});
+    ctx.subscribe<canopy_msgs::msg::EstimatorUpdate>(
+        "update",
+        [this](const canopy_msgs::msg::EstimatorUpdate& u) {
+          for (const auto& s : u.changed_states()) {
+            keyframes_.update(s.id(), s.keyframe(),
+                              {msgs::from_msg(s.stamp()).seconds(), msgs::to_eigen(s.pose().position()),
+                               msgs::to_eigen(s.pose().orientation())});
+          }
+        },
+        SubscribeOptions{.queue_depth = 20,
+                         .policy = QueuePolicy::block,
+                         .required = false,
+                         .description = "the estimator's updates (keyframes as re-estimated)"});
     ctx.subscribe<canopy_msgs::msg::ReferenceUpdate>(
         "reference", [this](const canopy_msgs::msg::ReferenceUpdate& r) { on_reference(r); },
         SubscribeOptions{.queue_depth = 10,
@@ -116,9 +134,10 @@ class FlightRecorder final : public Component {
     write_tum(directory_ + "/truth.tum", truth_);
     write_tum(directory_ + "/estimate.tum", estimate_);
     write_tum(directory_ + "/reference.tum", reference_);
+    write_tum(directory_ + "/keyframes.tum", keyframes_.samples());
     write_flight_json();
-    ctx_->log().info("wrote ", truth_.size(), " truth, ", estimate_.size(), " estimated and ",
-                     reference_.size(), " reference poses to ", directory_);
+    ctx_->log().info("wrote ", truth_.size(), " truth, ", estimate_.size(), " estimated, ", reference_.size(),
+                     " reference and ", keyframes_.size(), " keyframe poses to ", directory_);
   }
 
  private:
@@ -192,6 +211,7 @@ class FlightRecorder final : public Component {
   std::string directory_;
   Decimator truth_decimator_{0}, estimate_decimator_{0};
   std::vector<PoseSample> truth_, estimate_, reference_;
+  KeyframeTrajectory keyframes_;
   FlightStatistics flight_;
   std::optional<canopy_msgs::msg::MissionStatus> mission_;
   std::optional<canopy_msgs::msg::MapStatus> map_;

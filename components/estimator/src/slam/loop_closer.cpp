@@ -107,8 +107,14 @@ std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_p
   for (const PlaceCandidate& c : candidates) {
     ++counters_.verifications;
     const auto verification_start = Clock::now();
+    const Kept& old = keyframes_.at(c.keyframe);
+    const double since_m = travelled_m - old.travelled_m;
+    const LoopPrior prior{
+        old.T_WS * T_SC_, keyframe.T_WS * T_SC_,
+        std::max(budget.min_position_m, budget.max_drift_fraction * since_m),
+        std::max(budget.min_rotation_deg, budget.max_rotation_deg_per_m * since_m) * M_PI / 180};
     const LoopVerification v =
-        verify_loop(keyframes_.at(c.keyframe).landmarks, keyframe.keypoints, camera_, options_.verification);
+        verify_loop(old.landmarks, keyframe.keypoints, camera_, prior, options_.verification);
     timings_.verification_ms += ms_since(verification_start);
     if (!v.accepted()) continue;
     ++counters_.verified;
@@ -122,7 +128,10 @@ LoopClosure LoopCloser::close(std::uint64_t revisited, const KeyframeObservation
   LoopClosure closure;
   closure.revisited = revisited;
   closure.current = keyframe.id;
+  closure.revisited_t_s = keyframes_.at(revisited).t_s;
+  closure.current_t_s = keyframe.t_s;
   closure.verification = verification;
+  closure.T_SrevisitedScurrent = T_SC_ * verification.T_ColdCnew * T_SC_.inverse();
   const Eigen::Isometry3d T_WS_measured =
       keyframes_.at(revisited).T_WS * T_SC_ * verification.T_ColdCnew * T_SC_.inverse();
   std::vector<std::uint64_t> ids;

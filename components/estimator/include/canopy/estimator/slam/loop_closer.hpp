@@ -66,7 +66,10 @@ struct KeyframeObservation {
 
 struct LoopClosure {
   std::uint64_t revisited = 0, current = 0;  // keyframe ids
-  LoopVerification verification;             // of the current against the revisited
+  double revisited_t_s = 0, current_t_s = 0;
+  LoopVerification verification;  // of the current against the revisited
+  // What the verification measured: the current body frame in the revisited one.
+  Eigen::Isometry3d T_SrevisitedScurrent = Eigen::Isometry3d::Identity();
   LoopCorrection correction;
   std::vector<std::pair<std::uint64_t, Eigen::Isometry3d>> moved;  // keyframes and their new T_WS
   bool accepted() const { return correction.accepted; }

@@ -1,11 +1,20 @@
-// Verifies a place-recognition candidate geometrically, as OKVIS2 does before it accepts
-// a loop: the candidate keyframe's landmarks (3D points in its camera frame, with their
-// descriptors) matched to the current frame's keypoints by descriptor alone (the place
-// may lie metres from where the drifted estimate puts it), a pose of the current camera
-// from seeded RANSAC PnP refined on its inliers, then two checks against false loops —
-// most matches must agree with that pose (a repeated texture gives matches that do not),
-// and the current frame's own stereo depth must agree with the depth the pose gives its
-// inliers (a pose that explains the image but not the depth is the wrong place).
+// Verifies a place-recognition candidate geometrically before a loop is accepted: the
+// candidate keyframe's landmarks (3D points in its camera frame, with their descriptors)
+// matched to the current frame's keypoints, and the pose of the current camera that most
+// of them agree with.
+//
+// A revisit in a forest is seldom on the same line: 1–2 m to the side, the trunks'
+// silhouettes and the ground change, and a landmark's nearest descriptor is mostly
+// another keypoint. So each landmark keeps its few nearest keypoints as candidates, and
+// the pose comes from RANSAC over two-point samples in four degrees of freedom (yaw and
+// position: the estimates' roll and pitch are gravity's, which visual-inertial odometry
+// observes), gated by the drift the estimates may have. A landmark's depth from a short
+// stereo baseline is uncertain along its ray by σ_z = z²σ_d/(f b); seen from a metre to
+// the side that uncertainty moves its projection by several pixels, so every test uses
+// each landmark's own covariance (Mahalanobis distances), not one pixel threshold.
+// Two checks keep false loops out: enough landmarks agree with the pose, and the current
+// frame's own stereo depth agrees with the depth the pose gives them (a pose that
+// explains the image but not the depth is the wrong place).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -25,13 +34,16 @@ struct Landmark3d {
 };
 
 struct LoopVerificationOptions {
-  int max_hamming = 50;  // a descriptor match at most this far
-  double ratio = 0.8;    // and clearly closer than the second best (Lowe's test)
-  int ransac_iterations = 300;
-  double ransac_threshold_px = 2.0;  // reprojection error of an inlier
+  int max_hamming = 80;              // a candidate match at most this far in descriptor bits
+  int candidates_per_landmark = 3;   // the nearest keypoints a landmark may be
+  int ransac_iterations = 3000;      // two-point samples at most (fewer once the pose is clear)
+  double pixel_sigma_px = 1.0;       // a keypoint's position
+  double disparity_sigma_px = 0.15;  // a stereo match's disparity (the landmarks' depth)
+  double inlier_chi2 = 9.21;         // Mahalanobis² of an inlier (χ², 2 dof, 99 %)
+  // Points whose stereo depth is more uncertain than this share of it take no part (far
+  // ones: z ≤ 12 m on the simulator's 9.5 cm × 190 px rig).
+  double max_relative_depth_sigma = 0.1;
   int min_inliers = 20;
-  double min_inlier_ratio = 0.7;       // of the matches (OKVIS2's)
-  double stereo_tolerance = 0.1;       // relative depth disagreement of a stereo-consistent inlier
   double min_stereo_consistent = 0.7;  // of the inliers with a stereo match
   std::uint64_t seed = 1;              // RANSAC's samples
   bool IsValid(std::string* error) const;
@@ -39,28 +51,39 @@ struct LoopVerificationOptions {
   void visit_fields(Visit&& visit) {
     visit(field("max_hamming", max_hamming, "loop matches: largest descriptor distance",
                 Bounds::range(1, 256)));
-    visit(
-        field("ratio", ratio, "loop matches: best / second-best distance below this", Bounds::range(0.1, 1)));
-    visit(field("ransac_iterations", ransac_iterations, "loop PnP RANSAC iterations",
-                Bounds::range(1, 100000)));
-    visit(field("ransac_threshold_px", ransac_threshold_px, "loop PnP inlier reprojection error [px]",
-                Bounds::range(0.1, 50)));
-    visit(field("min_inliers", min_inliers, "loop PnP inliers needed", Bounds::range(4, 100000)));
-    visit(field("min_inlier_ratio", min_inlier_ratio, "loop PnP inliers as a share of the matches",
-                Bounds::range(0, 1)));
-    visit(field("stereo_tolerance", stereo_tolerance,
-                "relative depth disagreement of an inlier with its stereo depth", Bounds::range(0.001, 1)));
+    visit(field("candidates_per_landmark", candidates_per_landmark,
+                "loop matches: nearest keypoints kept per landmark", Bounds::range(1, 20)));
+    visit(field("ransac_iterations", ransac_iterations, "loop RANSAC two-point samples at most",
+                Bounds::range(1, 1000000)));
+    visit(field("pixel_sigma_px", pixel_sigma_px, "loop verification: keypoint position noise [px]",
+                Bounds::range(0.01, 50)));
+    visit(field("disparity_sigma_px", disparity_sigma_px, "loop verification: stereo disparity noise [px]",
+                Bounds::range(0.001, 10)));
+    visit(field("inlier_chi2", inlier_chi2, "loop verification: Mahalanobis² of an inlier",
+                Bounds::range(0.1, 100)));
+    visit(field("max_relative_depth_sigma", max_relative_depth_sigma,
+                "loop verification: points with a more uncertain depth (σ_z / z) take no part",
+                Bounds::range(0.001, 1)));
+    visit(field("min_inliers", min_inliers, "loop inliers needed", Bounds::range(4, 100000)));
     visit(field("min_stereo_consistent", min_stereo_consistent,
                 "share of the stereo inliers whose depth agrees with the loop pose", Bounds::range(0, 1)));
   }
 };
 
-enum class LoopVerdict { accepted, too_few_matches, too_few_inliers, low_inlier_ratio, stereo_inconsistent };
-constexpr std::array<EnumName<LoopVerdict>, 5> enum_names(LoopVerdict) {
+// What the estimates say about the two cameras: their orientations' roll and pitch are
+// trusted (W's z is up), their relative yaw and position within the drift budget.
+struct LoopPrior {
+  Eigen::Isometry3d T_WCold = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_WCnew = Eigen::Isometry3d::Identity();
+  double max_position_error_m = 1.0;  // of the current camera's centre
+  double max_yaw_error_rad = 0.1;
+};
+
+enum class LoopVerdict { accepted, too_few_matches, too_few_inliers, stereo_inconsistent };
+constexpr std::array<EnumName<LoopVerdict>, 4> enum_names(LoopVerdict) {
   return {{{LoopVerdict::accepted, "accepted"},
            {LoopVerdict::too_few_matches, "too few descriptor matches"},
-           {LoopVerdict::too_few_inliers, "too few PnP inliers"},
-           {LoopVerdict::low_inlier_ratio, "too small a share of the matches agree"},
+           {LoopVerdict::too_few_inliers, "too few landmarks agree with any pose"},
            {LoopVerdict::stereo_inconsistent, "the stereo depth disagrees with the pose"}}};
 }
 
@@ -68,7 +91,11 @@ struct LoopVerification {
   LoopVerdict verdict = LoopVerdict::too_few_matches;
   // The current camera 1 in the candidate keyframe's camera 1 frame (when a pose was found).
   Eigen::Isometry3d T_ColdCnew = Eigen::Isometry3d::Identity();
-  int matches = 0, inliers = 0, stereo_inliers = 0, stereo_consistent = 0;
+  int matches = 0;  // landmarks with at least one candidate keypoint
+  int inliers = 0, stereo_inliers = 0, stereo_consistent = 0;
+  int samples = 0;  // two-point RANSAC samples drawn
+  // How well the inliers fix the correction (standard deviations in W).
+  double yaw_sigma_rad = 0, position_sigma_m = 0;
   bool accepted() const { return verdict == LoopVerdict::accepted; }
 };
 
@@ -76,6 +103,6 @@ struct LoopVerification {
 // Throws std::invalid_argument on invalid options.
 LoopVerification verify_loop(const std::vector<Landmark3d>& candidate,
                              const std::vector<vio::Keypoint>& current, const vio::StereoCamera& camera,
-                             const LoopVerificationOptions& options);
+                             const LoopPrior& prior, const LoopVerificationOptions& options);
 
 }  // namespace canopy::estimator::slam
