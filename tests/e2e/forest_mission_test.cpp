@@ -1,5 +1,6 @@
 // The forest missions as a user flies them: tools/fly on launch/forest_mission.yaml (the
-// graph tools/demo flies, with a shorter lawnmower) writes its results folder with
+// graph tools/demo flies, on estimator.vislam in mode slam, with a shorter modified
+// lawnmower) writes its results folder with
 // metrics.json, trajectories, world, map, plots and report; and the same seeded run twice
 // gives the same bytes. (The two-process graph: forest_two_process_test.cpp.)
 #include <gmock/gmock.h>
@@ -22,7 +23,8 @@ using ::testing::Not;
 
 constexpr double kFlightTimeout_s = 600;  // a few minutes on a busy 2-core machine
 
-// Three goals, 28 m: long enough to build submaps and plan, short enough for CI.
+// Four goals, about 35 m (two lanes of 12 m, 4 m apart, and back over the first):
+// long enough to build submaps and plan, short enough for CI.
 const std::vector<std::string> kShortLawnmower = {
     "--set", "mission.length_m=12", "--set", "mission.width_m=4", "--set", "mission.lane_spacing_m=4"};
 
@@ -68,23 +70,25 @@ TEST(ForestMission, FliesAndWritesTheResultsFolderTheSameWayTwice) {
   EXPECT_THAT(first.err, HasSubstr("recorder: flown"));  // the progress line
   const fs::path a = dir.path() / "a";
   for (const char* file : {"metrics.json", "stats.json", "flight.json", "truth.tum", "estimate.tum",
-                           "reference.tum", "trees.csv", "world.ply", "map.ply", "overhead.png", "speed.png",
-                           "error.png", "report.html", "run.log"}) {
+                           "reference.tum", "keyframes.tum", "trees.csv", "world.ply", "map.ply",
+                           "overhead.png", "speed.png", "error.png", "report.html", "run.log"}) {
     EXPECT_TRUE(fs::exists(a / file)) << file;
   }
   const std::string metrics = read(a / "metrics.json");
   EXPECT_THAT(metrics, HasSubstr("\"completed\": true"));
   EXPECT_THAT(metrics, HasSubstr("\"collisions\": 0,"));
-  EXPECT_THAT(metrics, HasSubstr("\"goals_reached\": 3,"));
-  EXPECT_THAT(metrics, HasSubstr("\"goals_total\": 3,"));
+  EXPECT_THAT(metrics, HasSubstr("\"goals_reached\": 4,"));
+  EXPECT_THAT(metrics, HasSubstr("\"goals_total\": 4,"));
   EXPECT_THAT(metrics, HasSubstr("\"graph\": \"forest_mission\""));
   EXPECT_THAT(metrics, HasSubstr("\"sim.forest.seed\": 1"));
   for (const char* key :
        {"\"distance_m\"", "\"duration_sim_s\"", "\"real_time_factor\"", "\"q25\"", "\"q75\"", "\"rmse_m\"",
         "\"completeness_0.2\"", "\"completeness_0.5\"", "\"memory_bytes\"", "\"submaps\"", "\"integration\"",
-        "\"depth\"", "\"anchoring\"", "\"planning\"", "\"submap_pose_update\"", "\"peak_rss_bytes\""}) {
+        "\"depth\"", "\"anchoring\"", "\"planning\"", "\"submap_pose_update\"", "\"peak_rss_bytes\"",
+        "\"keyframes_rmse_m\""}) {
     EXPECT_THAT(metrics, HasSubstr(key));
   }
+  EXPECT_THAT(metrics, ContainsRegex("\"loops\": \\{\\s+\"closed\": [0-9]+,\\s+\"false\": 0,"));
   // The autonomy's CPU budget: its instances, not the simulator's or the recorder's.
   const std::string cpu = autonomy_cpu_section(metrics);
   EXPECT_THAT(cpu, ContainsRegex("\"core_s_per_s\": [0-9]"));
@@ -117,8 +121,7 @@ TEST(ForestMission, FliesWithAnotherRigFile) {
   const std::string log = read(dir.path() / "run" / "run.log");
   EXPECT_THAT(log, HasSubstr("submapper: integrating the depth of C1: 640×480, f 380 px, up to 6.5 m, "
                              "optical axis in S (0.985, 0, -0.174)"));
-  EXPECT_THAT(log, HasSubstr("estimator: covisibility camera C1: 640×480, f 380 px, optical axis in S "
-                             "(0.985, 0, -0.174)"));
+  EXPECT_THAT(log, HasSubstr("estimator: camera 640×480, f 380 px, baseline 0.08 m"));
   const std::string metrics = read(dir.path() / "run" / "metrics.json");
   EXPECT_THAT(metrics, HasSubstr("\"completed\": true"));
   EXPECT_THAT(metrics, HasSubstr("\"collisions\": 0,"));

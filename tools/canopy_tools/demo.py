@@ -1,6 +1,6 @@
-"""Sets up, builds and flies Canopy's default mission (launch/forest_mission.yaml: a short
-lawnmower through a simulated forest of 378 trees/ha, lockstep and seeded) with the whole
-stack, then evaluates it:
+"""Sets up, builds and flies Canopy's default mission (launch/forest_mission.yaml: the
+paper's modified lawnmower, short, through a simulated forest of 378 trees/ha, on
+visual-inertial SLAM, lockstep and seeded) with the whole stack, then evaluates it:
 
     tools/demo [tools/fly's options]
 
@@ -26,7 +26,9 @@ def main(argv):
             m = json.load(f)
         print(f"tools/demo: mission completed: {str(m['mission']['completed']).lower()}, "
               f"{m['mission']['goals_reached']}/{m['mission']['goals_total']} goals, "
-              f"{m['mission']['collisions']} collisions, {m['distance_m']:.0f} m, ATE {m['ate']['rmse_m']:.3f} m, "
+              f"{m['mission']['collisions']} collisions, {m['distance_m']:.0f} m, "
+              f"{m['loops']['closed']} loops closed ({m['loops']['false']} false), ATE {m['ate']['rmse_m']:.3f} m "
+              f"(keyframes as finally estimated: {m['ate'].get('keyframes_rmse_m') or float('nan'):.3f} m), "
               f"map RMSE {m['map'].get('rmse_m', float('nan')):.3f} m")
     except (OSError, KeyError, json.JSONDecodeError) as e:
         print(f"tools/demo: no metrics to summarise ({e})", file=sys.stderr)

@@ -67,6 +67,8 @@ DEPTH_TRUTH = {"type": "depth.truth", "process": "autonomy", "params": {"max_dep
 # estimator.vislam in the loop as launch/forest_vio_mission.yaml flies it: VIO from the
 # simulator's stereo pair and IMU (which the mission graph's simulator must then publish).
 VIO_GRAPH = os.path.join(LAUNCH, "forest_vio_mission.yaml")
+# The autonomy stack the mission graphs include, with the drift stand-in as its estimator.
+AUTONOMY_GRAPH = os.path.join(LAUNCH, "forest_autonomy.yaml")
 
 
 def included_files(path, graph):
@@ -109,8 +111,8 @@ def variant(run_dir, graph, anchor=None, estimator=None, truth_depth=False):
         sim = own("sim")
         swapped["sim"] = dict(sim, outputs=dict(sim["outputs"], imu="/imu"))
         swapped["estimator"] = own("estimator", VIO_GRAPH)
-    elif estimator:
-        body = dict(own("estimator"), type=estimator)
+    elif estimator:  # the drift stand-in's definition, whatever the graph flies on
+        body = dict(own("estimator", AUTONOMY_GRAPH), type=estimator)
         if estimator == "estimator.truth":
             body.pop("params", None)  # the drift stand-in's parameters
         swapped["estimator"] = body
@@ -269,7 +271,7 @@ def anchoring(args, out):
 def mapping(args, out):
     configs = {name: config for name, config in MAPPING_ROWS.items() if name in args.rows}
     tasks = []
-    for mission, graph in (("lawnmower", "forest_mission"), ("lawnmower_modified", "forest_lawnmower_modified")):
+    for mission, graph in (("lawnmower", "forest_lawnmower"), ("lawnmower_modified", "forest_mission")):
         for name, (config, sets) in configs.items():
             for seed in range(args.first_seed, args.first_seed + args.seeds):
                 run_dir = os.path.join(out, f"{mission}-{name}-seed{seed}")
@@ -357,7 +359,7 @@ def timing(args, out):
         table[stage] = {"stage": key, "ours_ms": ours, "paper_ms": paper}
         md.append(f"| {stage} (`{key}`) | {f'{ours:.3f}' if ours is not None else 'not timed'} | "
                   f"{paper if paper is not None else '–'} |")
-    settings = ("launch/forest_vio_mission.yaml (the default mission with estimator.vislam in the loop), on this "
+    settings = ("launch/forest_vio_mission.yaml (the default mission on estimator.vislam in mode vio), on this "
                 "machine's CPU (depth.sgbm + WLS at 320×240 instead of a learned network on a GPU), lockstep, means "
                 "over every call")
     return table, md, settings
