@@ -207,13 +207,15 @@ namespace canopy::estimator::slam {
 namespace {
 
 // A loop whose error the drift budget cannot explain (the second lap's estimate put 1 m
-// and 10° off, against a budget of 0.5 % and 0.05°/m) is not looked for: the first lap's
-// places do not verify from the second, and every kept pose stays bit-identical. With the default budget (5
-// %, 0.2°/m) the same offset is drift a loop takes out.
+// and 10° off, against a budget of 0.5 % and 0.05°/m) is not looked for: no place of the
+// first lap verifies from the second, and every keyframe of the first lap keeps its pose
+// bit-identical (the second lap may close loops on itself: it is off as a whole). With
+// the default budget (5 %, 0.2°/m) the same offset is drift a loop takes out.
 TEST_F(FigureEight, ALoopBeyondTheDriftBudgetIsNotClosedAndMovesNothing) {
   Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
   offset.linear() = Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   offset.translation() = Eigen::Vector3d(1, 0, 0);
+  constexpr double kLap2BeginsS = 40;
   for (const bool tight : {true, false}) {
     LoopCloserOptions options;
     if (tight)
@@ -221,21 +223,22 @@ TEST_F(FigureEight, ALoopBeyondTheDriftBudgetIsNotClosedAndMovesNothing) {
     LoopCloser closer(options, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), sequence_->camera(),
                       sequence_->T_SC());
     std::vector<Eigen::Isometry3d> given;
-    std::optional<LoopClosure> closure;
+    std::vector<LoopClosure> to_lap_1;
     // Lap 2, until it would revisit itself (lap 3 begins at about 80 s).
-    for (std::size_t k = 0; (*keyframes_)[k].t < 75 && !closure; ++k) {
+    for (std::size_t k = 0; (*keyframes_)[k].t < 75; ++k) {
       const TrueKeyframe& keyframe = (*keyframes_)[k];
-      given.push_back(keyframe.t < 40 ? keyframe.T_WS : offset * keyframe.T_WS);  // lap 2 off
-      closure = closer.add_keyframe({k, keyframe.t, given.back(), keyframe.keypoints});
+      given.push_back(keyframe.t < kLap2BeginsS ? keyframe.T_WS : offset * keyframe.T_WS);
+      const auto closure = closer.add_keyframe({k, keyframe.t, given.back(), keyframe.keypoints});
+      if (closure && closure->revisited_t_s < kLap2BeginsS) to_lap_1.push_back(*closure);
     }
     if (!tight) {
-      ASSERT_TRUE(closure.has_value());
-      EXPECT_TRUE(closure->accepted()) << closure->correction.refusal;
-      EXPECT_GT(closure->correction.position_error_m, 0.5);
+      ASSERT_FALSE(to_lap_1.empty());
+      EXPECT_TRUE(to_lap_1.front().accepted()) << to_lap_1.front().correction.refusal;
+      EXPECT_GT(to_lap_1.front().correction.position_error_m, 0.5);
       continue;
     }
-    EXPECT_FALSE(closure.has_value());
-    for (std::size_t k = 0; k < given.size(); ++k)
+    EXPECT_TRUE(to_lap_1.empty());
+    for (std::size_t k = 0; (*keyframes_)[k].t < kLap2BeginsS; ++k)
       EXPECT_TRUE(closer.pose(k)->matrix() == given[k].matrix()) << "keyframe " << k << " moved";
     EXPECT_THROW(closer.add_keyframe({0, 100, Eigen::Isometry3d::Identity(), {}}), std::invalid_argument);
   }
