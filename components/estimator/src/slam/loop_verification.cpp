@@ -10,8 +10,6 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "canopy/estimator/vio/so3.hpp"
-
 namespace canopy::estimator::slam {
 
 namespace {
@@ -337,8 +335,9 @@ LoopVerification verify_loop(const std::vector<Landmark3d>& candidate,
     const auto D = two_point_correction(
         landmarks[static_cast<std::size_t>(c1.landmark)], landmarks[static_cast<std::size_t>(c2.landmark)],
         *measured[static_cast<std::size_t>(c1.keypoint)], *measured[static_cast<std::size_t>(c2.keypoint)]);
-    if (!D || !within_budget(pose_of(*D))) continue;
+    if (!D) continue;
     Eigen::Isometry3d pose = pose_of(*D);
+    if (!within_budget(pose)) continue;
     std::vector<Candidate> inliers = scorer.inliers(pose);
     if (inliers.size() <= best.size()) continue;
     // A better pose: refined on its inliers until they stop growing (local optimisation).
