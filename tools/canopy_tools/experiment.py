@@ -4,7 +4,8 @@
                                [--estimator drift|vislam] [--imu-noise K]
                                [--depth truth|sgbm] [--strategies anchor.none,anchor.rigid,anchor.elastic]
                                                      (Table I; every failure classified, tools/diagnose)
-    tools/experiment mapping   [--seeds N] [--rows gt,drift,vio,slam]       (Table II)
+    tools/experiment mapping   [--seeds N] [--rows gt,drift,vio,slam] [--missions lawnmower,lawnmower_modified]
+                                                     (Table II)
     tools/experiment timing    [--seeds N]                   (Table III)
     common: [--out DIR] [--jobs J] [--first-seed N] [--set INSTANCE.PARAM=VALUE]...
 
@@ -41,6 +42,8 @@ PAPER_TABLE_II = {  # mission → configuration → (RMSE m, completeness 20 cm 
     "lawnmower_modified": {"gt": (0.058, 36.71, 54.65, None), "vio": (0.334, 24.90, 46.38, 1.26),
                            "slam": (0.118, 30.91, 50.13, 0.51)},
 }
+# Table II's missions and the graphs that fly them.
+MAPPING_MISSIONS = {"lawnmower": "forest_lawnmower", "lawnmower_modified": "forest_mission"}
 # Table II's rows: the instances swapped into the mission graphs, and --set lines.
 MAPPING_ROWS = {"gt": (dict(estimator="estimator.truth", truth_depth=True), []),
                 "drift": (dict(estimator="estimator.drift", truth_depth=False), []),
@@ -271,7 +274,9 @@ def anchoring(args, out):
 def mapping(args, out):
     configs = {name: config for name, config in MAPPING_ROWS.items() if name in args.rows}
     tasks = []
-    for mission, graph in (("lawnmower", "forest_lawnmower"), ("lawnmower_modified", "forest_mission")):
+    for mission, graph in MAPPING_MISSIONS.items():
+        if mission not in args.missions:
+            continue
         for name, (config, sets) in configs.items():
             for seed in range(args.first_seed, args.first_seed + args.seeds):
                 run_dir = os.path.join(out, f"{mission}-{name}-seed{seed}")
@@ -294,7 +299,7 @@ def mapping(args, out):
         entry = {"map_rmse_m": m["map"]["rmse_m"], "completeness_0.2": m["map"]["completeness_0.2"],
                  "completeness_0.5": m["map"]["completeness_0.5"], "ate_m": m["ate"]["rmse_m"],
                  "ate_unaligned_m": m["ate"]["rmse_unaligned_m"], "ate_keyframes_m": m["ate"].get("keyframes_rmse_m"),
-                 "loops": m["loops"],
+                 "loops": m["loops"], "memory_bytes": m["map"]["memory_bytes"], "distance_m": m["distance_m"],
                  "completed": m["mission"]["completed"], "collisions": m["mission"]["collisions"],
                  "paper": paper}
         table[key] = entry
@@ -332,6 +337,24 @@ def ate_ratios(table):
             lines.append(f"| {mission}: mean ATE SLAM / VIO over {n} seeds | | | | | {so:.3f} / {vo:.3f} = "
                          f"{so / vo:.2f} | {sk:.3f} / {vk:.3f} = {sk / vk:.2f} | | | paper: {rows['slam'][3]} / "
                          f"{rows['vio'][3]} = {paper:.2f} |")
+    return lines
+
+
+def slam_mission_lines(table, args):
+    """tools/bench slam_mission: each seed of the modified lawnmower on SLAM, beside VIO."""
+    lines = []
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        slam = table.get(f"lawnmower_modified/slam/seed{seed}", {})
+        vio = table.get(f"lawnmower_modified/vio/seed{seed}", {})
+        if "ate_m" not in slam:
+            continue
+        lines.append({"bench": "slam_mission", "mission": "lawnmower_modified", "estimator": "vislam", "mode": "slam",
+                      "seed": seed, "loops": slam["loops"]["closed"], "false_loops": slam["loops"]["false"],
+                      "ate_m": slam["ate_m"], "ate_keyframes_m": slam["ate_keyframes_m"],
+                      "ate_vio_m": vio.get("ate_m"), "ate_vio_keyframes_m": vio.get("ate_keyframes_m"),
+                      "map_rmse_m": slam["map_rmse_m"], "completeness_0.2": slam["completeness_0.2"],
+                      "memory_bytes": slam["memory_bytes"], "distance_m": slam["distance_m"],
+                      "collisions": slam["collisions"]})
     return lines
 
 
@@ -385,19 +408,24 @@ def main(argv):
                         help="anchoring: comma-separated subset of " + ",".join(PAPER_TABLE_I))
     parser.add_argument("--rows", type=lambda text: text.split(","), default=list(MAPPING_ROWS),
                         help="mapping: comma-separated subset of " + ",".join(MAPPING_ROWS))
+    parser.add_argument("--missions", type=lambda text: text.split(","), default=list(MAPPING_MISSIONS),
+                        help="mapping: comma-separated subset of " + ",".join(MAPPING_MISSIONS))
     parser.add_argument("--depth", choices=["truth", "sgbm"], default="truth",
                         help="anchoring: depth.truth isolates trajectory adaptation from depth errors")
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time")
     parser.add_argument("--set", action="append", default=[], metavar="INSTANCE.PARAM=VALUE",
                         help="a parameter for every run (a variant to measure), repeatable")
     parser.add_argument("--bench", action="store_true",
-                        help="anchoring: also print one JSON line per strategy (tools/bench anchoring_missions)")
+                        help="also print the JSON lines tools/bench collects: anchoring one per strategy "
+                             "(anchoring_missions), mapping one per seed of the modified lawnmower on SLAM "
+                             "(slam_mission)")
     parser.add_argument("--out", help="results folder")
     args = parser.parse_args(argv)
     EXTRA_SETS.extend(args.set)
-    unknown_rows = [r for r in args.rows if r not in MAPPING_ROWS]
-    if unknown_rows:
-        parser.error(f"unknown --rows {', '.join(unknown_rows)}; valid: {', '.join(MAPPING_ROWS)}")
+    for option, given, valid in (("--rows", args.rows, MAPPING_ROWS), ("--missions", args.missions, MAPPING_MISSIONS)):
+        unknown = [v for v in given if v not in valid]
+        if unknown:
+            parser.error(f"unknown {option} {', '.join(unknown)}; valid: {', '.join(valid)}")
     unknown = [s for s in args.strategies if s not in PAPER_TABLE_I]
     if unknown:
         sys.exit(f"tools/experiment: unknown strategy {', '.join(unknown)}; valid: {', '.join(PAPER_TABLE_I)}")
@@ -414,6 +442,9 @@ def main(argv):
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write(text)
     print(text + f"\ntools/experiment: {out}")
+    if args.bench and args.name == "mapping":
+        for line in slam_mission_lines(table, args):
+            print(json.dumps(line))
     if args.bench and args.name == "anchoring":  # the lines tools/bench collects
         for strategy, row in table.items():
             print(json.dumps({"bench": "anchoring_missions", "strategy": strategy, "depth": args.depth,
