@@ -132,8 +132,7 @@ LoopClosure LoopCloser::close(std::uint64_t revisited, const KeyframeObservation
   closure.current_t_s = keyframe.t_s;
   closure.verification = verification;
   closure.T_SrevisitedScurrent = T_SC_ * verification.T_ColdCnew * T_SC_.inverse();
-  const Eigen::Isometry3d T_WS_measured =
-      keyframes_.at(revisited).T_WS * T_SC_ * verification.T_ColdCnew * T_SC_.inverse();
+  const Eigen::Isometry3d T_WS_measured = keyframes_.at(revisited).T_WS * closure.T_SrevisitedScurrent;
   std::vector<std::uint64_t> ids;
   std::vector<Eigen::Isometry3d> chain;
   for (auto it = keyframes_.find(revisited); it != keyframes_.end(); ++it) {
