@@ -96,8 +96,7 @@ std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_p
   auto eligible = [&](std::uint64_t id) {
     const Kept& old = keyframes_.at(id);
     if (old.t_s > keyframe.t_s - options_.min_age_s) return false;
-    const double drift_m =
-        std::max(budget.min_position_m, budget.max_drift_fraction * (travelled_m - old.travelled_m));
+    const double drift_m = budget.position_budget_m(travelled_m - old.travelled_m);
     return ((old.T_WS * T_SC_).translation() - centre).norm() <= drift_m + options_.view_distance_m;
   };
   const auto query_start = Clock::now();
@@ -109,10 +108,8 @@ std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_p
     const auto verification_start = Clock::now();
     const Kept& old = keyframes_.at(c.keyframe);
     const double since_m = travelled_m - old.travelled_m;
-    const LoopPrior prior{
-        old.T_WS * T_SC_, keyframe.T_WS * T_SC_,
-        std::max(budget.min_position_m, budget.max_drift_fraction * since_m),
-        std::max(budget.min_rotation_deg, budget.max_rotation_deg_per_m * since_m) * M_PI / 180};
+    const LoopPrior prior{old.T_WS * T_SC_, keyframe.T_WS * T_SC_, budget.position_budget_m(since_m),
+                          budget.rotation_budget_deg(since_m) * M_PI / 180};
     const LoopVerification v =
         verify_loop(old.landmarks, keyframe.keypoints, camera_, prior, options_.verification);
     timings_.verification_ms += ms_since(verification_start);

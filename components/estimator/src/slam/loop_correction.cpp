@@ -48,9 +48,8 @@ LoopCorrection correct_loop(const std::vector<Eigen::Isometry3d>& chain,
   target.translation() = T_WS_current.translation();
   c.position_error_m = (target.translation() - chain[n].translation()).norm();
   c.rotation_error_deg = rotation_error.norm() * 180 / M_PI;
-  const double position_budget = std::max(options.min_position_m, options.max_drift_fraction * c.distance_m);
-  const double rotation_budget =
-      std::max(options.min_rotation_deg, options.max_rotation_deg_per_m * c.distance_m);
+  const double position_budget = options.position_budget_m(c.distance_m);
+  const double rotation_budget = options.rotation_budget_deg(c.distance_m);
   if (c.position_error_m > position_budget || c.rotation_error_deg > rotation_budget) {
     std::ostringstream why;
     why << "the loop's error (" << c.position_error_m << " m, " << c.rotation_error_deg << " deg after "

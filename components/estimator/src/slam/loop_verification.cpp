@@ -29,8 +29,11 @@ struct StereoPoint {
   double range_sigma_m = 0;
 };
 
-double relative_depth_sigma(double z, const vio::StereoCamera& camera, const LoopVerificationOptions& o) {
-  return z * o.disparity_sigma_px / (camera.fx * camera.baseline_m);
+// In front of the camera, with its stereo depth known well enough to place it.
+bool placeable(const Eigen::Vector3d& p_C, const vio::StereoCamera& camera,
+               const LoopVerificationOptions& o) {
+  return p_C.allFinite() && p_C.z() > kMinDepthM &&
+         p_C.z() * o.disparity_sigma_px / (camera.fx * camera.baseline_m) <= o.max_relative_depth_sigma;
 }
 
 StereoPoint stereo_point(const Eigen::Vector3d& p_C, const Eigen::Isometry3d& T_WC,
@@ -289,22 +292,18 @@ LoopVerification verify_loop(const std::vector<Landmark3d>& candidate,
   // Landmarks whose stereo depth is too uncertain to place them (far ones) take no part.
   std::vector<Landmark3d> placed;
   for (const Landmark3d& l : candidate)
-    if (l.p_C.z() > kMinDepthM &&
-        relative_depth_sigma(l.p_C.z(), camera, options) <= options.max_relative_depth_sigma)
-      placed.push_back(l);
+    if (placeable(l.p_C, camera, options)) placed.push_back(l);
   const std::vector<Candidate> candidates = candidate_matches(placed, current, options, &v.matches);
   if (v.matches < options.min_inliers) return v;
 
   std::vector<StereoPoint> landmarks;
-  landmarks.reserve(candidate.size());
+  landmarks.reserve(placed.size());
   for (const Landmark3d& l : placed) landmarks.push_back(stereo_point(l.p_C, prior.T_WCold, camera, options));
   std::vector<std::optional<StereoPoint>> measured(current.size());
   for (std::size_t k = 0; k < current.size(); ++k) {
     if (!current[k].has_stereo()) continue;
     const Eigen::Vector3d p = vio::triangulate(camera, current[k].uv, current[k].right_u);
-    if (p.allFinite() && p.z() > kMinDepthM &&
-        relative_depth_sigma(p.z(), camera, options) <= options.max_relative_depth_sigma)
-      measured[k] = stereo_point(p, prior.T_WCnew, camera, options);
+    if (placeable(p, camera, options)) measured[k] = stereo_point(p, prior.T_WCnew, camera, options);
   }
   std::vector<Candidate> sampleable;
   for (const Candidate& c : candidates)
@@ -347,8 +346,9 @@ LoopVerification verify_loop(const std::vector<Landmark3d>& candidate,
     for (int round = 0; round < 2 && !beyond_budget; ++round) {
       const Eigen::Isometry3d refined = scorer.refine(pose, inliers);
       beyond_budget = !within_budget(refined);
+      if (beyond_budget) break;
       std::vector<Candidate> more = scorer.inliers(refined);
-      if (beyond_budget || more.size() < inliers.size()) break;
+      if (more.size() < inliers.size()) break;
       pose = refined, inliers = std::move(more);
     }
     if (beyond_budget) continue;

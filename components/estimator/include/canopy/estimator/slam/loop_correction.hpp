@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,13 @@ struct LoopCorrectionOptions {
   double min_position_m = 0.3;
   double max_rotation_deg_per_m = 0.2;
   double min_rotation_deg = 2.0;
+  // The budget after travelling distance_m.
+  double position_budget_m(double distance_m) const {
+    return std::max(min_position_m, max_drift_fraction * distance_m);
+  }
+  double rotation_budget_deg(double distance_m) const {
+    return std::max(min_rotation_deg, max_rotation_deg_per_m * distance_m);
+  }
   bool IsValid(std::string* error) const;
   template <class Visit>
   void visit_fields(Visit&& visit) {
