@@ -134,6 +134,8 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/loop_verification_test.cpp
   estimator/relative_pose_edge_test.cpp
   estimator/loop_correction_test.cpp
+  estimator/pose_graph_test.cpp
+  estimator/slam_backend_merge_test.cpp
   LINK canopy_estimator_vio_core canopy_sim_core)
 target_include_directories(estimator_vio_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/estimator/src)
 
@@ -169,6 +171,10 @@ set_target_properties(slam_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 target_include_directories(slam_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 add_dependencies(slam_bench canopy_default_vocabulary)
 target_compile_definitions(slam_bench PRIVATE CANOPY_DEFAULT_VOCABULARY="${CANOPY_DEFAULT_VOCABULARY}")
+add_executable(pose_graph_bench bench/pose_graph_bench.cpp)
+target_link_libraries(pose_graph_bench PRIVATE canopy_vio_sequences)
+set_target_properties(pose_graph_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(pose_graph_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 
 canopy_add_test(depth_unit_tests unit SOURCES depth/depth_model_test.cpp depth/learned_stereo_test.cpp
   depth/stereo_matcher_test.cpp

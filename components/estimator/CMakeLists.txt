@@ -25,6 +25,7 @@ add_library(canopy_estimator_vio_core STATIC
   src/slam/loop_correction.cpp
   src/slam/loop_closer.cpp
   src/slam/relative_pose_edge.cpp
+  src/slam/pose_graph.cpp
   src/slam/slam_backend.cpp)
 target_include_directories(canopy_estimator_vio_core PUBLIC include PRIVATE src)
 target_link_libraries(canopy_estimator_vio_core PUBLIC Eigen3::Eigen canopy::base Ceres::ceres PRIVATE ${OpenCV_LIBS})

@@ -171,8 +171,8 @@ class GraphLoader {
     include_stack_.push_back(canonical);
 
     static const std::vector<std::string> top_keys = {
-        "graph",          "clock",   "executor", "realtime_factor", "on_error",
-        "stop_timeout_s", "extends", "include",  "components",      "dds"};
+        "graph",        "clock",   "executor", "realtime_factor", "on_error", "stop_timeout_s",
+        "job_jitter_s", "extends", "include",  "components",      "dds"};
     static const std::vector<std::string> include_keys = {"include", "components"};
     const auto& allowed = top_level ? top_keys : include_keys;
     // The graph extended comes first, whatever the key order: this file's settings
@@ -208,6 +208,8 @@ class GraphLoader {
             if (auto v = read_number(value, path, key, 0.0)) graph.realtime_factor = *v;
           } else if (key == "stop_timeout_s") {
             if (auto v = read_number(value, path, key, 0.0)) graph.stop_timeout = seconds_to_duration(*v);
+          } else if (key == "job_jitter_s") {
+            if (auto v = read_number(value, path, key, 0.0)) graph.job_jitter = seconds_to_duration(*v);
           } else if (key == "on_error") {
             read_enum<ErrorPolicy>(value, path, key,
                                    {{"stop", ErrorPolicy::stop},

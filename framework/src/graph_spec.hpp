@@ -58,6 +58,9 @@ struct GraphSpec {
   double realtime_factor = 1.0;  // sim seconds per wall second; 0 = as fast as possible
   ErrorPolicy on_error = ErrorPolicy::stop;
   Duration stop_timeout = std::chrono::milliseconds(500);
+  // Each background job first sleeps a random wall time up to this: a test that a run does
+  // not depend on how long its jobs take (0: off).
+  Duration job_jitter{};
   SourceLocation clock_where;
   SourceLocation executor_where;
   DdsSettings dds;

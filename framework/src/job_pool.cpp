@@ -3,6 +3,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <random>
 #include <thread>
 
 namespace canopy::detail {
@@ -16,11 +17,14 @@ struct JobPool::State {
   bool closing = false;
 };
 
-JobPool::JobPool(unsigned workers) : state_(std::make_shared<State>()) {
+JobPool::JobPool(unsigned workers, std::chrono::nanoseconds jitter) : state_(std::make_shared<State>()) {
   state_->alive = workers;
   for (unsigned i = 0; i < workers; ++i) {
     // Each worker holds the state, so it may outlive a pool that gave up waiting.
-    std::thread([state = state_] {
+    std::thread([state = state_, jitter] {
+      // Wall-clock randomness on purpose: the jitter tests independence of thread timing.
+      std::minstd_rand random(std::random_device{}());
+      std::uniform_int_distribution<std::int64_t> sleep_ns(0, jitter.count());
       std::unique_lock lock(state->mutex);
       for (;;) {
         state->changed.wait(lock, [&] { return state->closing || !state->queue.empty(); });
@@ -29,6 +33,7 @@ JobPool::JobPool(unsigned workers) : state_(std::make_shared<State>()) {
         state->queue.pop_front();
         state->running.push_back(label);
         lock.unlock();
+        if (jitter.count() > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(sleep_ns(random)));
         job();  // jobs catch their own exceptions (see ExecutorBase::submit_job)
         lock.lock();
         state->running.erase(std::find(state->running.begin(), state->running.end(), label));

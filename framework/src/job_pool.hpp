@@ -1,5 +1,6 @@
 // Worker threads for components' background jobs. Jobs run in submission order,
-// `workers` at a time. Shutdown waits a bounded time and reports what is still running.
+// `workers` at a time, each after a random sleep of up to `jitter` (a graph's
+// job_jitter_s). Shutdown waits a bounded time and reports what is still running.
 #pragma once
 
 #include <chrono>
@@ -12,7 +13,7 @@ namespace canopy::detail {
 
 class JobPool {
  public:
-  explicit JobPool(unsigned workers);
+  explicit JobPool(unsigned workers, std::chrono::nanoseconds jitter = {});
   ~JobPool();
   JobPool(const JobPool&) = delete;
   JobPool& operator=(const JobPool&) = delete;

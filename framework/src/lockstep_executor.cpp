@@ -28,7 +28,7 @@ class LockstepExecutor final : public Executor, private ExecutorHooks {
   ExecutionReport run(BuiltGraph& graph, StopControl& stop, const ExecutionLimits& limits) override {
     graph_ = &graph;
     stop_ = &stop;
-    JobPool pool(std::max(1u, std::thread::hardware_concurrency()));
+    JobPool pool(std::max(1u, std::thread::hardware_concurrency()), graph.spec.job_jitter);
     pool_ = &pool;
     for (auto& runtime : graph.components) runtime->attach(this);
     for (auto& runtime : graph.components) timers_.schedule(*runtime, now_);

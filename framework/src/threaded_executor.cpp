@@ -22,7 +22,7 @@ class ThreadedExecutor final : public Executor, private ExecutorHooks {
     graph_ = &graph;
     stop_ = &stop;
     sim_ = graph.spec.clock == ClockKind::sim;
-    JobPool pool(std::max(1u, std::thread::hardware_concurrency()));
+    JobPool pool(std::max(1u, std::thread::hardware_concurrency()), graph.spec.job_jitter);
     pool_ = &pool;
     for (auto& runtime : graph.components) runtime->attach(this);
     {

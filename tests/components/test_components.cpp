@@ -60,8 +60,6 @@ class Worker final : public Component {
     iterations_ =
         ctx.param<std::int64_t>("iterations", 100, "draws per message", Bounds::range(0, 10'000'000));
     background_ = ctx.param("background", false, "do the work in background jobs");
-    jitter_us_ = ctx.param<std::int64_t>("jitter_us", 0, "random wall-clock sleep per job (unseeded)",
-                                         Bounds::range(0, 100000));
     out_ = ctx.publisher<SampleMessage>("out", "work results");
     ticks_ = ctx.publisher<SampleMessage>("ticks", "timer firings");
     ctx.subscribe<SampleMessage>(
@@ -78,23 +76,16 @@ class Worker final : public Component {
       out_.publish(to_message(Sample{s.stamp_ns, seeded_work(s.value, seed_, iterations_)}));
       return;
     }
-    const auto seed = seed_, iterations = iterations_, jitter = jitter_us_;
+    const auto seed = seed_, iterations = iterations_;
     ctx_->run_in_background(
-        "work",
-        [value = s.value, seed, iterations, jitter] {
-          if (jitter > 0) {
-            std::random_device entropy;  // deliberately unseeded: shakes thread timing
-            std::this_thread::sleep_for(std::chrono::microseconds(entropy() % static_cast<unsigned>(jitter)));
-          }
-          return seeded_work(value, seed, iterations);
-        },
+        "work", [value = s.value, seed, iterations] { return seeded_work(value, seed, iterations); },
         [this, stamp = s.stamp_ns](double result) {
           out_.publish(to_message(Sample{stamp, result}));
         });
   }
 
   Context* ctx_ = nullptr;
-  std::int64_t seed_ = 7, iterations_ = 100, jitter_us_ = 0;
+  std::int64_t seed_ = 7, iterations_ = 100;
   bool background_ = false;
   double tick_count_ = 0;
   Publisher<SampleMessage> out_, ticks_;

@@ -3,8 +3,10 @@
 // submapper's and the anchor's outputs). The second outbound leg closes a loop, and the
 // update contract holds: the loop's update names the moved keyframes and the loop edge,
 // submaps move and the anchored trajectory deforms after it, and no odometry from the
-// corrected estimate comes before it. Two runs of the same seeds in lockstep give the same
-// bytes, loop closing included (the graph bounds the optimisation by iterations, not time).
+// corrected estimate comes before it; the loops' pose graph is solved in the background
+// and merged. Two runs of the same seeds in lockstep give the same bytes, loop closing and
+// background solves included (the graph bounds the optimisation by iterations, not time),
+// the second with every background job delayed by a random wall time (job_jitter_s).
 // At 2 m/s, not the planner's 3, and in forest 2: at 3 m/s the revisit verified 2
 // candidates and closed a loop or none depending on the path flown (loop closing at speed
 // is issue 18's); at 2 m/s forest 1's revisit verifies 10 of 120 candidates and closes
@@ -34,10 +36,11 @@ using ::testing::HasSubstr;
 
 constexpr double kFlightTimeout_s = 300;  // about 25 s on an idle 2-core machine
 
-test::ProcessResult fly(const fs::path& out) {
+test::ProcessResult fly(const fs::path& out, double job_jitter_s = 0) {
   fs::create_directories(out);
   const fs::path graph = out / "graph.yaml";
   std::ofstream(graph) << "extends: " CANOPY_SOURCE_DIR "/tests/graphs/forest_slam_flight.yaml\n"
+                       << "job_jitter_s: " << job_jitter_s << "\n"
                        << "components:\n"
                           "  loop_log:\n"
                           "    type: test.loop_log\n"
@@ -160,11 +163,14 @@ TEST(ForestSlamFlight, ClosesALoopUnderTheUpdateContractAndTwoLockstepRunsGiveTh
   const std::string metrics = test::read_file((a / "metrics.json").string());
   EXPECT_THAT(metrics, HasSubstr("\"completed\": true"));
   EXPECT_THAT(metrics, HasSubstr("\"collisions\": 0,"));
-  const std::vector<LoopLine> loops = loops_in(test::read_file((a / "run.log").string()));
+  const std::string log = test::read_file((a / "run.log").string());
+  const std::vector<LoopLine> loops = loops_in(log);
   ASSERT_FALSE(loops.empty()) << "no loop closed: nothing below would test loop closing";
   expect_update_contract(log_lines(a / "loop_log.txt"), loops.front());
+  EXPECT_THAT(log, HasSubstr("estimator: background pose graph of "));
+  EXPECT_THAT(log, ::testing::Not(HasSubstr("not merged: the solver failed")));
 
-  const auto second = fly(b);
+  const auto second = fly(b, 0.02);
   ASSERT_EQ(second.exit_code, 0) << second.err;
   for (const char* file : {"estimate.tum", "truth.tum", "reference.tum", "loop_log.txt"}) {
     EXPECT_EQ(test::read_file((a / file).string()), test::read_file((b / file).string()))

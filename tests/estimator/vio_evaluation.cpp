@@ -27,8 +27,10 @@ VioOptions options_for(const SimulatedSequence& sequence) {
   return o;
 }
 
-VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, slam::SlamBackend* slam) {
+VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, slam::SlamBackend* slam,
+               const slam::PoseGraphOptions& pose_graph) {
   VisualInertialOdometry vio(options);
+  std::optional<std::pair<slam::BackgroundSolve, slam::PoseGraphSolution>> solved;
   const auto& imu = sequence.imu();
   std::size_t next_imu = 0;
   VioRun run;
@@ -54,6 +56,16 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, sla
       if (closure && closure->accepted()) {
         ++run.loops;
         run.closures.push_back(*closure);
+      }
+      // As estimator.vislam in lockstep: a graph solved after the frame it was taken at,
+      // merged at the next.
+      if (solved) {
+        if (slam->merge(solved->first, solved->second, vio, *update).merged) ++run.merges;
+        solved.reset();
+      }
+      if (auto solve = slam->take_pose_graph()) {
+        slam::PoseGraphSolution solution = slam::optimise_pose_graph(solve->graph, pose_graph);
+        solved.emplace(std::move(*solve), std::move(solution));
       }
     }
     for (const VioState& s : update->changed) {

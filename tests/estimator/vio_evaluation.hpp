@@ -18,7 +18,8 @@ namespace canopy::estimator::vio::test {
 
 struct VioRun {
   double distance_m = 0, ate_m = 0, keyframe_ate_m = 0, drift_pct = 0;
-  int loops = 0;  // accepted, with a SlamBackend
+  int loops = 0;   // accepted, with a SlamBackend
+  int merges = 0;  // pose-graph solutions merged
   int frames = 0, lost = 0;
   double mean_detect_ms = 0, mean_match_ms = 0, mean_optimise_ms = 0, mean_total_ms = 0;
   std::vector<double> total_ms;  // per frame
@@ -34,9 +35,10 @@ struct VioRun {
 // The estimator's options for the sequence's camera, mount and IMU noise (the rest default).
 VioOptions options_for(const SimulatedSequence& sequence);
 
-// With `slam`, every update goes through it (estimator.vislam's mode slam).
+// With `slam`, every update goes through it (estimator.vislam's mode slam), and every
+// pose graph it hands out is solved with `pose_graph` and merged at the next frame.
 VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options,
-               slam::SlamBackend* slam = nullptr);
+               slam::SlamBackend* slam = nullptr, const slam::PoseGraphOptions& pose_graph = {});
 
 // The estimator over an EuRoC folder, rectified as dataset.euroc does, with its
 // calibration's T_SC and IMU noise: every update with its frame's stamp.

@@ -111,9 +111,10 @@ TEST(Cli, LockstepWithBackgroundJobsIsRepeatable) {
   const auto graph = dir.write("g.yaml", R"(clock: sim
 executor: lockstep
 realtime_factor: 0
+job_jitter_s: 0.0002
 components:
   src: {type: example.signal, owns_clock: true, params: {noise_stddev: 1, duration_s: 2}, outputs: {out: /raw}}
-  work: {type: test.worker, params: {background: true, jitter_us: 200}, inputs: {in: /raw}, outputs: {out: /r}}
+  work: {type: test.worker, params: {background: true}, inputs: {in: /raw}, outputs: {out: /r}}
   rec: {type: example.recorder, inputs: {in: /r}}
 )");
   const auto a = test::run_canopy({"run", graph});

@@ -12,16 +12,16 @@ namespace {
 using ::testing::HasSubstr;
 
 // A clock-owning seeded source, seeded work (optionally in background jobs with
-// random wall-clock delays), a timer-driven output, and two recorders.
+// random wall-clock delays: the graph's job_jitter_s), a timer-driven output, and two recorders.
 std::string worker_graph(const test::TempDir& dir, bool background) {
   std::ostringstream yaml;
-  yaml << "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\ncomponents:\n"
+  yaml << "clock: sim\nexecutor: lockstep\nrealtime_factor: 0\njob_jitter_s: " << (background ? 0.0003 : 0)
+       << "\ncomponents:\n"
        << "  src:\n    type: example.signal\n    owns_clock: true\n"
        << "    params: {rate_hz: 100, noise_stddev: 0.3, seed: 11, duration_s: 1.0}\n"
        << "    outputs: {out: /raw}\n"
        << "  work:\n    type: test.worker\n"
-       << "    params: {seed: 5, iterations: 2000, background: " << (background ? "true" : "false")
-       << ", jitter_us: " << (background ? 300 : 0) << "}\n"
+       << "    params: {seed: 5, iterations: 2000, background: " << (background ? "true" : "false") << "}\n"
        << "    inputs: {in: /raw}\n    outputs: {out: /result, ticks: /ticks}\n"
        << "  avg: {type: example.moving_average, inputs: {in: /result}, outputs: {out: /smooth}}\n"
        << "  rec_smooth: {type: example.recorder, params: {path: " << (dir.path() / "smooth.csv").string()

@@ -25,6 +25,7 @@ BENCHES = {
     "depth": [os.path.join(BIN, "depth_bench")],
     "vio": [os.path.join(BIN, "vio_bench")],
     "slam": [os.path.join(BIN, "slam_bench")],
+    "pose_graph": [os.path.join(BIN, "pose_graph_bench")],
     "closed_loop": [os.path.join(BIN, "closed_loop_bench")],
     "autonomy_cpu": [sys.executable, os.path.join(ROOT, "tools", "canopy_tools", "autonomy_cpu.py")],
     "slam_mission": [os.path.join(ROOT, "tools", "experiment"), "mapping", "--rows", "vio,slam", "--missions",

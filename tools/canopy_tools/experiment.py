@@ -5,6 +5,7 @@
                                [--depth truth|sgbm] [--strategies anchor.none,anchor.rigid,anchor.elastic]
                                                      (Table I; every failure classified, tools/diagnose)
     tools/experiment mapping   [--seeds N] [--rows gt,drift,vio,slam] [--missions lawnmower,lawnmower_modified]
+                               (at the paper's scale: --missions lawnmower_paper,lawnmower_modified_paper)
                                                      (Table II)
     tools/experiment timing    [--seeds N]                   (Table III)
     common: [--out DIR] [--jobs J] [--first-seed N] [--set INSTANCE.PARAM=VALUE]...
@@ -42,8 +43,16 @@ PAPER_TABLE_II = {  # mission → configuration → (RMSE m, completeness 20 cm 
     "lawnmower_modified": {"gt": (0.058, 36.71, 54.65, None), "vio": (0.334, 24.90, 46.38, 1.26),
                            "slam": (0.118, 30.91, 50.13, 0.51)},
 }
-# Table II's missions and the graphs that fly them.
-MAPPING_MISSIONS = {"lawnmower": "forest_lawnmower", "lawnmower_modified": "forest_mission"}
+# The paper's figures are for its missions of about 1.9 and 2.4 km; the default ones are small versions.
+PAPER_TABLE_II["lawnmower_paper"] = PAPER_TABLE_II["lawnmower"]
+PAPER_TABLE_II["lawnmower_modified_paper"] = PAPER_TABLE_II["lawnmower_modified"]
+# Table II's missions, the graphs that fly them and their size.
+MAPPING_MISSIONS = {"lawnmower": "forest_lawnmower", "lawnmower_modified": "forest_mission",
+                    "lawnmower_paper": "forest_paper_lawnmower",
+                    "lawnmower_modified_paper": "forest_paper_lawnmower_modified"}
+MISSION_SIZES = {"lawnmower": "30 m × 20 m, 3 lanes", "lawnmower_modified": "30 m × 20 m, 3 lanes",
+                 "lawnmower_paper": "116 m × 112 m, 15 lanes (1.85 km)",
+                 "lawnmower_modified_paper": "116 m × 110 m, 11 lanes (2.43 km)"}
 # Table II's rows: the instances swapped into the mission graphs, and --set lines.
 MAPPING_ROWS = {"gt": (dict(estimator="estimator.truth", truth_depth=True), []),
                 "drift": (dict(estimator="estimator.drift", truth_depth=False), []),
@@ -285,19 +294,23 @@ def mapping(args, out):
                 tasks.append(((mission, name, seed), lambda r=run_dir, g=g, s=seed, c=config, x=sets: fly(
                     r, g, s, sets=x, seed_estimator=estimator_seeded(c["estimator"]))))
     results = run_all(args.jobs, tasks)
-    md = ["| mission | poses + depth | map RMSE m | compl. 20 cm % | compl. 50 cm % | ATE odometry m | "
-          "ATE keyframes m | loops | collisions | paper (RMSE, 20 cm, 50 cm, ATE) |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+    md = ["| mission | poses + depth | map RMSE m (track band / whole world) | compl. 20 / 50 cm % (paper's: whole world) | "
+          "compl. 20 / 50 cm % (track band) | ATE odometry m | ATE keyframes m | loops | map memory MB | collisions | "
+          "paper (RMSE, 20 cm, 50 cm, ATE) |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
     table = {}
     for (mission, name, seed), m in results:
         paper = PAPER_TABLE_II[mission][name if name in ("gt", "slam") else "vio"]
         key = f"{mission}/{name}/seed{seed}"
         if not m or "rmse_m" not in m["map"]:
             table[key] = {"error": "run or evaluation failed"}
-            md.append(f"| {mission} | {name} | – | – | – | – | {paper} |")
+            md.append(f"| {mission} (seed {seed}) | {name} | – | – | – | – | – | – | – | – | {paper} |")
             continue
         entry = {"map_rmse_m": m["map"]["rmse_m"], "completeness_0.2": m["map"]["completeness_0.2"],
-                 "completeness_0.5": m["map"]["completeness_0.5"], "ate_m": m["ate"]["rmse_m"],
+                 "completeness_0.5": m["map"]["completeness_0.5"],
+                 "completeness_world_0.2": m["map"].get("completeness_world_0.2"),
+                 "completeness_world_0.5": m["map"].get("completeness_world_0.5"),
+                 "map_rmse_world_m": m["map"].get("rmse_world_m"), "ate_m": m["ate"]["rmse_m"],
                  "ate_unaligned_m": m["ate"]["rmse_unaligned_m"], "ate_keyframes_m": m["ate"].get("keyframes_rmse_m"),
                  "loops": m["loops"], "memory_bytes": m["map"]["memory_bytes"], "distance_m": m["distance_m"],
                  "completed": m["mission"]["completed"], "collisions": m["mission"]["collisions"],
@@ -307,12 +320,20 @@ def mapping(args, out):
                  "vio": "estimator.vislam (VIO) + depth.sgbm", "slam": "estimator.vislam (SLAM) + depth.sgbm"}[name]
         paper_label = {"gt": "GT", "slam": "SLAM"}.get(name, "VIO")
         loops = f"{entry['loops']['closed']} ({entry['loops']['false']} false)" if name == "slam" else "–"
-        md.append(f"| {mission} (seed {seed}) | {label} | {entry['map_rmse_m']:.3f} | "
-                  f"{100 * entry['completeness_0.2']:.1f} | {100 * entry['completeness_0.5']:.1f} | "
-                  f"{entry['ate_m']:.3f} | {entry['ate_keyframes_m'] or float('nan'):.3f} | {loops} | {entry['collisions']} | "
+        pct = lambda v: "–" if v is None else f"{100 * v:.1f}"
+        world_rmse = "–" if entry["map_rmse_world_m"] is None else f"{entry['map_rmse_world_m']:.3f}"
+        md.append(f"| {mission} (seed {seed}) | {label} | {entry['map_rmse_m']:.3f} / {world_rmse} | "
+                  f"{pct(entry['completeness_world_0.2'])} / {pct(entry['completeness_world_0.5'])} | "
+                  f"{pct(entry['completeness_0.2'])} / {pct(entry['completeness_0.5'])} | "
+                  f"{entry['ate_m']:.3f} | {entry['ate_keyframes_m'] or float('nan'):.3f} | {loops} | "
+                  f"{entry['memory_bytes'] / 1e6:.0f} | {entry['collisions']} | "
                   f"{paper_label}: {paper[0]}, {paper[1]}, {paper[2]}, {paper[3] or '–'} |")
     md += ate_ratios(table)
-    settings = ("0.1 m voxels, 30 m × 20 m lawnmower (3 lanes), 378 trees/ha; ATE after SE(3) alignment; a loop is "
+    sizes = "; ".join(f"{mission} {MISSION_SIZES[mission]}" for mission in MAPPING_MISSIONS if mission in args.missions)
+    settings = (f"0.1 m voxels, 378 trees/ha, {sizes}; completeness as the paper's (the share of the world mesh's "
+                "vertices with a reconstructed point within 20 / 50 cm, over the whole world) and within the track "
+                "band (the world inside the track's extent grown by the depth range, 0–3 m above the ground); "
+                "ATE after SE(3) alignment; a loop is "
                 f"false when its measured motion errs by more than {loops_module.FALSE_POSITION_M} m or "
                 f"{loops_module.FALSE_YAW_DEG}° from the truth's")
     return table, md, settings
@@ -335,7 +356,7 @@ def ate_ratios(table):
             (so, vo, n), (sk, vk, _) = means
             paper = rows["slam"][3] / rows["vio"][3]
             lines.append(f"| {mission}: mean ATE SLAM / VIO over {n} seeds | | | | | {so:.3f} / {vo:.3f} = "
-                         f"{so / vo:.2f} | {sk:.3f} / {vk:.3f} = {sk / vk:.2f} | | | paper: {rows['slam'][3]} / "
+                         f"{so / vo:.2f} | {sk:.3f} / {vk:.3f} = {sk / vk:.2f} | | | | paper: {rows['slam'][3]} / "
                          f"{rows['vio'][3]} = {paper:.2f} |")
     return lines
 

@@ -8,7 +8,9 @@ map.ply (submapper.octomap export_mesh) — and measures it with build/bin/canop
 ATE of the estimate against ground truth (SE(3) alignment, 0.01 s association) — of the
 odometry flown on and of the keyframes as finally estimated (keyframes.tum) — and the
 map's accuracy and completeness against the world inside the region the vehicle could
-see (its track's extent grown by the depth range, 0–3 m above the ground).
+see (its track's extent grown by the depth range, 0–3 m above the ground), and as the
+paper measures them: against the whole world's mesh (every trunk to its top, and the
+ground), sampled every 0.2 m.
 """
 import argparse
 import json
@@ -175,6 +177,10 @@ def metrics_of(run, with_mesh):
                          "completeness_0.5": q.get("completeness_0.5"), "region": region})
         if "error" in q:
             m["map"]["error"] = q["error"]
+        world = canopy_eval(["mesh", "--ref", os.path.join(run, "world.ply"), "--rec", mesh_path,
+                             "--spacing", "0.2"])
+        m["map"].update({"rmse_world_m": world.get("rmse"), "completeness_world_0.2": world.get("completeness_0.2"),
+                         "completeness_world_0.5": world.get("completeness_0.5")})
     return m
 
 

@@ -1,7 +1,9 @@
 // estimator.vislam — stereo visual-inertial odometry (OKVIS2-like sliding window; see
 //                    canopy/estimator/vio/visual_inertial_odometry.hpp). mode: vio, or
 //                    slam: the same with loop closures (canopy/estimator/slam/slam_backend.hpp)
-//                    that move the window and the past keyframes.
+//                    that move the window and the past keyframes, and the keyframes' pose
+//                    graph optimised in the background after each loop (merged at the
+//                    frame after its solve, so lockstep runs stay repeatable).
 //   inputs:  stereo (canopy_msgs/msg/StereoFrame, rectified mono8; intrinsics and baseline
 //            from its CameraInfo P matrices), imu (sensor_msgs/msg/Imu, in S)
 //            tf_static (tf2_msgs/msg/TFMessage): camera 1's mount in S (frames wait for it)
@@ -9,7 +11,8 @@
 //            propagated with the IMU (pose of S in W, twist in S)
 //            update (canopy_msgs/msg/EstimatorUpdate) per frame: latest and changed states,
 //            keyframe flags, covisibility, tracking quality and status; with a loop
-//            closure, loop_closure set, every moved state and the loop edge
+//            closure, loop_closure set, every moved state and the loop edge; the frame
+//            that merges a background solve carries every state the merge moved
 //   The IMU noise densities are parameters, or come from an EuRoC calibration folder
 //   (calibration.euroc: mav0/).
 #include <cmath>
@@ -75,6 +78,9 @@ class VislamComponent final : public Component {
     vocabulary_path_ = ctx.param("loop.vocabulary", std::string(CANOPY_DEFAULT_VOCABULARY),
                                  "bag-of-words vocabulary file of mode slam (canopy-vocab)");
     ctx.params(loop_options_, "loop.");
+    optimise_in_background_ = ctx.param("loop.optimise_in_background", true,
+                                        "mode slam: optimise the keyframes' pose graph after each loop");
+    ctx.params(pose_graph_options_, "loop.pose_graph.");
     VioOptions& o = options_;
     const std::string euroc = ctx.param(
         "calibration.euroc", "", "EuRoC mav0/ folder: IMU noise from its imu0/sensor.yaml ('' = imu.*)");
@@ -91,6 +97,7 @@ class VislamComponent final : public Component {
 
     std::string error;
     if (!o.SettingsValid(&error)) throw std::invalid_argument("estimator settings: " + error);
+    if (!pose_graph_options_.IsValid(&error)) throw std::invalid_argument("loop.pose_graph: " + error);
     odometry_ =
         ctx.publisher<nav_msgs::msg::Odometry>("odometry", "latest estimate propagated to each IMU sample");
     update_ = ctx.publisher<canopy_msgs::msg::EstimatorUpdate>("update",
@@ -234,6 +241,8 @@ class VislamComponent final : public Component {
         if (loop) ctx_->record_stage_time("loop correction", timings->correction_ms * 1e-3);
       }
       if (loop) log_loop(*loop);
+      if (solved_) merge_background_solve(*update);
+      if (optimise_in_background_ && !solving_) start_background_solve();
     }
     ctx_->record_stage_time("keypoint detection", update->timings.detect_ms * 1e-3);
     ctx_->record_stage_time("matching", update->timings.match_ms * 1e-3);
@@ -267,6 +276,39 @@ class VislamComponent final : public Component {
                      loop.correction.position_error_m, " m and ", loop.correction.rotation_error_deg,
                      " deg after ", loop.correction.distance_m, " m, ", loop.moved.size(),
                      " keyframes moved");
+  }
+
+  void start_background_solve() {
+    auto solve = slam_->take_pose_graph();
+    if (!solve) return;
+    solving_ = true;
+    auto shared = std::make_shared<const slam::BackgroundSolve>(std::move(*solve));
+    ctx_->run_in_background(
+        "pose graph",
+        [shared, options = pose_graph_options_] { return slam::optimise_pose_graph(shared->graph, options); },
+        [this, shared](slam::PoseGraphSolution solution) {
+          solving_ = false;
+          solved_.emplace(shared, std::move(solution));
+        });
+  }
+
+  // At the frame after the solve: a fixed point in the frame sequence whatever the
+  // solve's wall time in lockstep (the clock waits for background jobs).
+  void merge_background_solve(VioUpdate& update) {
+    const auto [solve, solution] = std::move(*solved_);
+    solved_.reset();
+    const slam::MergeReport merge = slam_->merge(*solve, solution, *vio_, update);
+    const std::size_t loops = slam_->loop_edges();
+    if (!merge.merged) {
+      ctx_->log().warn("background pose graph of ", solve->graph.nodes.size(), " keyframes and ",
+                       solve->loops, " loops not merged: ", merge.why_not);
+      return;
+    }
+    ctx_->log().info("background pose graph of ", solve->graph.nodes.size(), " keyframes and ", loops,
+                     " loops merged: ", solution.iterations, " iterations, cost ", solution.initial_cost,
+                     " -> ", solution.final_cost, ", worst loop chi2 ", solution.worst_loop_chi2,
+                     "; the window moved ", merge.newest_moved_m, " m and ", merge.newest_turned_deg,
+                     " deg, ", merge.moved, " states moved");
   }
 
   void reject(const std::string& why) {
@@ -312,6 +354,10 @@ class VislamComponent final : public Component {
   slam::LoopCloserOptions loop_options_;
   std::optional<slam::Vocabulary> vocabulary_;  // until the estimator starts
   std::optional<slam::SlamBackend> slam_;
+  bool optimise_in_background_ = true;
+  slam::PoseGraphOptions pose_graph_options_;
+  bool solving_ = false;  // a background solve is under way
+  std::optional<std::pair<std::shared_ptr<const slam::BackgroundSolve>, slam::PoseGraphSolution>> solved_;
   double mount_timeout_s_ = 5;
   std::optional<msgs::StaticTransforms> mounts_;
   std::deque<ImuMeasurement> early_imu_;

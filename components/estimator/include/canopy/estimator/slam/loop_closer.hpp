@@ -103,6 +103,7 @@ class LoopCloser {
   void set_pose(std::uint64_t id, const Eigen::Isometry3d& T_WS);
 
   std::optional<Eigen::Isometry3d> pose(std::uint64_t id) const;
+  const LoopCloserOptions& options() const { return options_; }
   // The kept keyframe the last added one verified against, if any (confirmed or not).
   const std::optional<std::uint64_t>& last_verified_place() const { return last_verified_place_; }
   std::size_t keyframes() const { return keyframes_.size(); }
