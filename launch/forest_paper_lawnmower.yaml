@@ -1,8 +1,9 @@
 # The paper's lawnmower at the paper's scale (Table II: 1869.78 m on average): 15 lanes
 # of 116 m, 8 m apart, over 116 m × 112 m of a 256 m forest of 378 trees/ha (the start,
 # the simulator's origin, is the first lane's start: the lanes cover x 0–116 m, y 0–112 m),
-# 1.85 km in all, mapped at 10 cm on estimator.vislam in mode slam. About 17 minutes of
-# flight; in lockstep on 2 cores, about half an hour.
+# 1.85 km in all, mapped at 10 cm on estimator.vislam in mode slam. Not finished today:
+# the odometry's height drifts about 1 % of the distance flown, and after 200–250 s of
+# flight the drone is above the trunks.
 #   tools/fly launch/forest_paper_lawnmower.yaml
 graph: forest_paper_lawnmower
 extends:

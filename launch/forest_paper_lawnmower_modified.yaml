@@ -2,8 +2,8 @@
 # 11 lanes of 116 m, 11 m apart, and after each lane from the second on back over the
 # middle of the previous one (loop closures), over 116 m × 110 m of a 256 m forest of
 # 378 trees/ha (the start is the first lane's start), 2.43 km in all, mapped at 10 cm on
-# estimator.vislam in mode slam. About 22 minutes of flight; in lockstep on 2 cores,
-# about 40 minutes.
+# estimator.vislam in mode slam. Not finished today: the odometry's height drifts about
+# 1 % of the distance flown, and after 200–250 s of flight the drone is above the trunks.
 #   tools/fly launch/forest_paper_lawnmower_modified.yaml
 graph: forest_paper_lawnmower_modified
 extends:
