@@ -23,6 +23,7 @@
 
 #include "canopy/component.hpp"
 #include "canopy/estimator/slam/slam_backend.hpp"
+#include "canopy/estimator/vio/so3.hpp"
 #include "canopy/estimator/vio/visual_inertial_odometry.hpp"
 #include "canopy/msgs/canopy_msgs/EstimatorUpdate.hpp"
 #include "canopy/msgs/canopy_msgs/StereoFrame.hpp"
@@ -266,10 +267,9 @@ class VislamComponent final : public Component {
     // The measured motion (the current body in the revisited one) lets an evaluation
     // tell a true loop from a false one against the ground truth.
     const Eigen::Vector3d& p = loop.T_SrevisitedScurrent.translation();
-    const Eigen::Matrix3d& R = loop.T_SrevisitedScurrent.linear();
     ctx_->log().info("loop closed from keyframe ", loop.current, " (t ", loop.current_t_s, " s) to ",
                      loop.revisited, " (t ", loop.revisited_t_s, " s), measured motion [", p.x(), " ", p.y(),
-                     " ", p.z(), "] m, yaw ", std::atan2(R(1, 0), R(0, 0)) * 180 / M_PI,
+                     " ", p.z(), "] m, yaw ", vio::yaw_of(loop.T_SrevisitedScurrent.linear()) * 180 / M_PI,
                      " deg: ", loop.verification.inliers, " of ", loop.verification.matches,
                      " matched landmarks agree (yaw to ", loop.verification.yaw_sigma_rad * 180 / M_PI,
                      " deg, position to ", loop.verification.position_sigma_m, " m), corrected ",
@@ -298,13 +298,12 @@ class VislamComponent final : public Component {
     const auto [solve, solution] = std::move(*solved_);
     solved_.reset();
     const slam::MergeReport merge = slam_->merge(*solve, solution, *vio_, update);
-    const std::size_t loops = slam_->loop_edges();
     if (!merge.merged) {
       ctx_->log().warn("background pose graph of ", solve->graph.nodes.size(), " keyframes and ",
                        solve->loops, " loops not merged: ", merge.why_not);
       return;
     }
-    ctx_->log().info("background pose graph of ", solve->graph.nodes.size(), " keyframes and ", loops,
+    ctx_->log().info("background pose graph of ", solve->graph.nodes.size(), " keyframes and ", solve->loops,
                      " loops merged: ", solution.iterations, " iterations, cost ", solution.initial_cost,
                      " -> ", solution.final_cost, ", worst loop chi2 ", solution.worst_loop_chi2,
                      "; the window moved ", merge.newest_moved_m, " m and ", merge.newest_turned_deg,

@@ -32,6 +32,12 @@ bool LoopCloserOptions::IsValid(std::string* error) const {
   return verification.IsValid(error) && correction.IsValid(error);
 }
 
+bool LoopCloserOptions::moved(const Eigen::Isometry3d& before, const Eigen::Isometry3d& after) const {
+  const double moved_m = (after.translation() - before.translation()).norm();
+  const double turned_deg = vio::log_so3(after.linear() * before.linear().transpose()).norm() * 180 / M_PI;
+  return moved_m > moved_position_m || turned_deg > moved_rotation_deg;
+}
+
 LoopCloser::LoopCloser(const LoopCloserOptions& options, Vocabulary vocabulary,
                        const vio::StereoCamera& camera, const Eigen::Isometry3d& T_SC)
     : options_(options), vocabulary_(std::move(vocabulary)), camera_(camera), T_SC_(T_SC) {
@@ -145,14 +151,11 @@ LoopClosure LoopCloser::close(std::uint64_t revisited, const KeyframeObservation
   for (std::size_t k = 1; k < ids.size(); ++k) {
     Kept& kept = keyframes_.at(ids[k]);
     const Eigen::Isometry3d& corrected = closure.correction.chain[k];
-    const double moved_m = (corrected.translation() - kept.T_WS.translation()).norm();
-    const double turned_deg =
-        vio::log_so3(corrected.linear() * kept.T_WS.linear().transpose()).norm() * 180 / M_PI;
+    const bool moved = options_.moved(kept.T_WS, corrected);
     kept.T_WS = corrected;
     kept.travelled_m = keyframes_.at(ids[k - 1]).travelled_m +
                        (corrected.translation() - closure.correction.chain[k - 1].translation()).norm();
-    if (moved_m > options_.moved_position_m || turned_deg > options_.moved_rotation_deg)
-      closure.moved.emplace_back(ids[k], corrected);
+    if (moved) closure.moved.emplace_back(ids[k], corrected);
   }
   return closure;
 }

@@ -8,13 +8,6 @@
 
 namespace canopy::estimator::slam {
 
-namespace {
-
-// The heading of the body's x axis about W's z.
-double yaw_of(const Eigen::Matrix3d& R_WS) { return std::atan2(R_WS(1, 0), R_WS(0, 0)); }
-
-}  // namespace
-
 bool LoopCorrectionOptions::IsValid(std::string* error) const {
   if (!(max_drift_fraction >= 0))
     return invalid(error, "LoopCorrectionOptions: max_drift_fraction must be >= 0, got ", max_drift_fraction);
@@ -42,7 +35,7 @@ LoopCorrection correct_loop(const std::vector<Eigen::Isometry3d>& chain,
   c.distance_m = travelled[n];
   // Yaw and position only: roll and pitch are not the loop's to correct (see the header).
   const Eigen::Vector3d rotation_error(
-      0, 0, std::remainder(yaw_of(T_WS_current.linear()) - yaw_of(chain[n].linear()), 2 * M_PI));
+      0, 0, std::remainder(vio::yaw_of(T_WS_current.linear()) - vio::yaw_of(chain[n].linear()), 2 * M_PI));
   Eigen::Isometry3d target = chain[n];
   target.linear() = vio::exp_so3(rotation_error) * chain[n].linear();
   target.translation() = T_WS_current.translation();

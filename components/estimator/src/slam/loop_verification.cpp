@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "canopy/estimator/vio/so3.hpp"
+
 namespace canopy::estimator::slam {
 
 namespace {
@@ -260,8 +262,6 @@ std::optional<Eigen::Isometry3d> two_point_correction(const StereoPoint& a1, con
   return D;
 }
 
-double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
 }  // namespace
 
 bool LoopVerificationOptions::IsValid(std::string* error) const {
@@ -318,7 +318,7 @@ LoopVerification verify_loop(const std::vector<Landmark3d>& candidate,
   const auto within_budget = [&](const Eigen::Isometry3d& T_CnewCold) {
     const Eigen::Isometry3d T_WCnew = prior.T_WCold * T_CnewCold.inverse();
     const Eigen::Matrix3d turn = T_WCnew.linear() * prior.T_WCnew.linear().transpose();
-    return std::abs(yaw_of(turn)) <= prior.max_yaw_error_rad &&
+    return std::abs(vio::yaw_of(turn)) <= prior.max_yaw_error_rad &&
            (T_WCnew.translation() - centre).norm() <= prior.max_position_error_m;
   };
   v.verdict = LoopVerdict::too_few_inliers;

@@ -9,11 +9,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "canopy/estimator/vio/so3.hpp"
+
 namespace canopy::estimator::slam {
 
 namespace {
-
-double yaw_of(const Eigen::Matrix3d& R_WS) { return std::atan2(R_WS(1, 0), R_WS(0, 0)); }
 
 Eigen::Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).matrix(); }
 
@@ -92,7 +92,7 @@ PoseGraphSolution optimise_pose_graph(const PoseGraph& graph, const PoseGraphOpt
     index[n.id] = k;
     const Eigen::Vector3d p = n.T_WS.translation();
     nodes[k].position = {p.x(), p.y(), p.z()};
-    nodes[k].yaw = yaw_of(n.T_WS.linear());
+    nodes[k].yaw = vio::yaw_of(n.T_WS.linear());
     nodes[k].tilt = yaw_rotation(-nodes[k].yaw) * n.T_WS.linear();
   }
   const auto node_of = [&](std::uint64_t id) -> std::size_t {
@@ -110,7 +110,7 @@ PoseGraphSolution optimise_pose_graph(const PoseGraph& graph, const PoseGraphOpt
   for (const PoseGraphEdge& e : graph.edges) {
     const std::size_t a = node_of(e.from), b = node_of(e.to);
     const Eigen::Matrix3d R_A = graph.nodes[a].T_WS.linear();
-    const double measured_yaw = yaw_of(R_A * e.T_AB.linear()) - yaw_of(R_A);
+    const double measured_yaw = vio::yaw_of(R_A * e.T_AB.linear()) - vio::yaw_of(R_A);
     const double initial_yaw = nodes[b].yaw - nodes[a].yaw;
     EdgeError err{nodes[a].tilt, e.T_AB.translation(),
                   initial_yaw - std::remainder(initial_yaw - measured_yaw, 2 * M_PI)};

@@ -126,17 +126,11 @@ MergeReport SlamBackend::merge(const BackgroundSolve& solve, const PoseGraphSolu
   report.newest_turned_deg = vio::log_so3(T_WnewW.linear()).norm() * 180 / M_PI;
   const std::set<std::uint64_t> in_window = move_window(vio, update, T_WnewW);
   report.moved = in_window.size();
-  const LoopCloserOptions& o = closer_.options();
   for (std::size_t k = 0; k < solve.graph.nodes.size(); ++k) {
     const std::uint64_t id = solve.graph.nodes[k].id;
     if (in_window.contains(id)) continue;
-    vio::VioState& past = keyframes_.at(id);
-    const Eigen::Isometry3d& T_WS = solution.T_WS[k];
-    const double moved_m = (T_WS.translation() - past.T_WS.translation()).norm();
-    const double turned_deg =
-        vio::log_so3(T_WS.linear() * past.T_WS.linear().transpose()).norm() * 180 / M_PI;
-    if (moved_m <= o.moved_position_m && turned_deg <= o.moved_rotation_deg) continue;
-    move_past_keyframe(id, T_WS, update);
+    if (!closer_.options().moved(keyframes_.at(id).T_WS, solution.T_WS[k])) continue;
+    move_past_keyframe(id, solution.T_WS[k], update);
     ++report.moved;
   }
   report.merged = true;

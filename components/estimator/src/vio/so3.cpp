@@ -34,4 +34,6 @@ Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& phi) {
          (angle - std::sin(angle)) / (a2 * angle) * W * W;
 }
 
+double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
 }  // namespace canopy::estimator::vio

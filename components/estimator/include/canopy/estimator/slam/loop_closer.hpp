@@ -36,6 +36,8 @@ struct LoopCloserOptions {
   LoopVerificationOptions verification;
   LoopCorrectionOptions correction;
   bool IsValid(std::string* error) const;
+  // A keyframe moved from `before` to `after` by more than the thresholds above.
+  bool moved(const Eigen::Isometry3d& before, const Eigen::Isometry3d& after) const;
   template <class Visit>
   void visit_fields(Visit&& visit) {
     visit(field("min_age_s", min_age_s, "loop candidates: at least this much older than the keyframe [s]",

@@ -63,7 +63,6 @@ class SlamBackend {
                     vio::VisualInertialOdometry& vio, vio::VioUpdate& update);
 
   const LoopCloser& loop_closer() const { return closer_; }
-  std::size_t loop_edges() const { return loops_.size(); }
 
  private:
   // Records the odometry's relative motion between consecutive keyframes, as the window
