@@ -67,6 +67,8 @@ add_dependencies(framework_integration_tests canopy ${canopy_plugins} canopy_tes
 canopy_add_test(tools_integration_tests integration SOURCES tools/experiment_variants_test.cpp
                 tools/diagnosis_test.cpp tools/loops_test.cpp)
 add_dependencies(tools_integration_tests canopy ${canopy_plugins})
+canopy_add_test(tools_e2e_tests e2e SOURCES tools/experiment_cluster_test.cpp)
+add_dependencies(tools_e2e_tests canopy canopy-world ${canopy_plugins})
 
 canopy_add_test(example_unit_tests unit SOURCES
   example/moving_average_test.cpp

@@ -277,7 +277,9 @@ TEST(StraightFlight, TwoHundredMetresCloseNoLoopEvenWithTheSpatialGateOpen) {
               << c.verified << " verified, " << loops << " loops\n";
     EXPECT_EQ(loops, 0);
     EXPECT_EQ(c.verified, 0U);
-    if (gate_open) EXPECT_GT(c.verifications, 0U);  // the gate open, verification decides
+    if (gate_open) {
+      EXPECT_GT(c.verifications, 0U);  // the gate open, verification decides
+    }
   }
 }
 

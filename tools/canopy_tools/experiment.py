@@ -8,7 +8,7 @@
                                (at the paper's scale: --missions lawnmower_paper,lawnmower_modified_paper)
                                                      (Table II)
     tools/experiment timing    [--seeds N]                   (Table III)
-    common: [--out DIR] [--jobs J] [--first-seed N] [--set INSTANCE.PARAM=VALUE]...
+    common: [--out DIR] [--jobs J | --cluster tcp://SCHEDULER:PORT] [--first-seed N] [--set INSTANCE.PARAM=VALUE]...
 
 Each run flies (canopy_tools.fly) a variant of a launch/forest_*.yaml graph: a graph
 file in the run's folder that `extends` the launch graph, leaving out the instances it
@@ -16,10 +16,11 @@ swaps and defining them anew (the launch graph's own definition with its type ch
 or a ground-truth stage), with the run's seeds (forest, sensor noise, drift, planner)
 set by --set. Results: DIR (default results/experiment-NAME-<time>/) with one folder per
 run, table.md and table.json. Defaults finish in tens of minutes on 2 cores; the paper's
-scale is `anchoring --seeds 20 --distance 80` and `mapping --seeds 5` (hours).
+scale is `anchoring --seeds 20 --distance 80` and `mapping --seeds 5` (hours). With
+--cluster the runs are tasks on a Dask distributed cluster (README.md, "Experiments on more
+machines", says how to start one); the tables come out the same.
 """
 import argparse
-import concurrent.futures
 import datetime
 import json
 import math
@@ -32,6 +33,7 @@ import yaml
 from canopy_tools import BIN, ROOT, diagnosis
 from canopy_tools import loops as loops_module
 from canopy_tools.fly import fly as fly_graph
+from canopy_tools.runs import Run, run_all
 
 EXTRA_SETS = []  # --set: applied to every run
 LAUNCH = os.path.join(ROOT, "launch")
@@ -78,7 +80,8 @@ DEPTH_TRUTH = {"type": "depth.truth", "process": "autonomy", "params": {"max_dep
 
 # estimator.vislam in the loop as launch/forest_vio_mission.yaml flies it: VIO from the
 # simulator's stereo pair and IMU (which the mission graph's simulator must then publish).
-VIO_GRAPH = os.path.join(LAUNCH, "forest_vio_mission.yaml")
+VIO_MISSION = "forest_vio_mission"
+VIO_GRAPH = os.path.join(LAUNCH, VIO_MISSION + ".yaml")
 # The autonomy stack the mission graphs include, with the drift stand-in as its estimator.
 AUTONOMY_GRAPH = os.path.join(LAUNCH, "forest_autonomy.yaml")
 
@@ -145,26 +148,24 @@ def estimator_seeded(estimator):
     return estimator == "estimator.drift"
 
 
-def fly(run_dir, graph_path, seed, sets=(), mesh=True, seed_estimator=True):
-    """One run of the experiment, its output in run_dir/fly.log; its metrics or None."""
-    seeds = [f"sim.forest.seed={seed}", f"sim.seed={seed}", f"planner.seed={seed}"]
-    if seed_estimator:
-        seeds.append(f"estimator.seed={seed}")
+def fly_run(run, run_dir):
+    """Flies one run into run_dir (its graph, fly.log and results there), here or on a
+    cluster's worker."""
+    graph_path = (variant(run_dir, run.graph, **dict(run.swaps)) if run.swaps
+                  else os.path.join(LAUNCH, run.graph + ".yaml"))
+    seeds = [f"sim.forest.seed={run.seed}", f"sim.seed={run.seed}", f"planner.seed={run.seed}"]
+    if run.seed_estimator:
+        seeds.append(f"estimator.seed={run.seed}")
     with open(os.path.join(run_dir, "fly.log"), "w") as log:
         try:
-            fly_graph(graph_path, run_dir, mesh=mesh, plots=False, sets=seeds + list(sets) + EXTRA_SETS, echo=log)
+            fly_graph(graph_path, run_dir, mesh=run.mesh, plots=False, sets=seeds + list(run.sets), echo=log)
         except (SystemExit, OSError, ValueError, KeyError) as e:  # a failed evaluation fails this run only
             log.write(f"tools/experiment: the run's evaluation failed: {e}\n")
-    try:
-        with open(os.path.join(run_dir, "metrics.json")) as f:
-            return json.load(f)
-    except (FileNotFoundError, json.JSONDecodeError):
-        return None
 
 
-def run_all(jobs, tasks):
-    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        return list(pool.map(lambda t: (t[0], t[1]()), tasks))
+def run_experiment(runs, args, out):
+    """[(run, metrics or None)] of every run, flown as --jobs / --cluster say."""
+    return run_all(runs, out, fly_run, jobs=args.jobs, cluster=args.cluster)
 
 
 def clear_origin_y(seed, args, out):
@@ -214,36 +215,33 @@ def anchoring_estimator(args):
 
 
 def anchoring(args, out):
-    tasks = []
+    runs = []
     estimator, estimator_sets = anchoring_estimator(args)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     origins = {seed: clear_origin_y(seed, args, out) for seed in seeds}
     strategies = [s for s in PAPER_TABLE_I if s in args.strategies]
     for strategy in strategies:
         for seed in seeds:
-            run_dir = os.path.join(out, f"{strategy}-seed{seed}")
-            os.makedirs(run_dir, exist_ok=True)
-            graph = variant(run_dir, "forest_out_and_back", anchor=strategy, estimator=estimator,
-                            truth_depth=args.depth == "truth")
             sets = [f"mission.distance_m={args.distance}", f"mission.origin.y={origins[seed]}",
-                    f"sim.forest.size_m={args.forest_size}"] + estimator_sets
-            tasks.append(((strategy, seed), lambda r=run_dir, g=graph, s=seed, x=sets:
-                          fly(r, g, s, x, mesh=False, seed_estimator=estimator is None)))
-    results = run_all(args.jobs, tasks)
+                    f"sim.forest.size_m={args.forest_size}"] + estimator_sets + EXTRA_SETS
+            swaps = (("anchor", strategy), ("estimator", estimator), ("truth_depth", args.depth == "truth"))
+            runs.append(Run(f"{strategy}-seed{seed}", "forest_out_and_back", swaps, seed, tuple(sets), mesh=False,
+                            seed_estimator=estimator is None))
+    results = run_experiment(runs, args, out)
     rows, table = [], {}
     for strategy in strategies:
         paper = PAPER_TABLE_I[strategy]
         runs = []
-        for (s, seed), m in results:
-            if s != strategy:
+        for run, m in results:
+            if dict(run.swaps)["anchor"] != strategy:
                 continue
-            run_dir = os.path.join(out, f"{strategy}-seed{seed}")
+            run_dir = os.path.join(out, run.name)
             if m is None:
-                runs.append({"seed": seed, "completed": False, "collisions": 0, "cause": "run_failed",
+                runs.append({"seed": run.seed, "completed": False, "collisions": 0, "cause": "run_failed",
                              "detail": f"no metrics.json: see {run_dir}/fly.log"})
                 continue
             d = diagnosis.diagnose(run_dir)
-            d["seed"] = seed
+            d["seed"] = run.seed
             runs.append(d)
         done = [r for r in runs if r["completed"]]
         collisions = sum(r["collisions"] for r in runs)
@@ -282,18 +280,17 @@ def anchoring(args, out):
 
 def mapping(args, out):
     configs = {name: config for name, config in MAPPING_ROWS.items() if name in args.rows}
-    tasks = []
+    runs, keys = [], {}
     for mission, graph in MAPPING_MISSIONS.items():
         if mission not in args.missions:
             continue
         for name, (config, sets) in configs.items():
             for seed in range(args.first_seed, args.first_seed + args.seeds):
-                run_dir = os.path.join(out, f"{mission}-{name}-seed{seed}")
-                os.makedirs(run_dir, exist_ok=True)
-                g = variant(run_dir, graph, **config)
-                tasks.append(((mission, name, seed), lambda r=run_dir, g=g, s=seed, c=config, x=sets: fly(
-                    r, g, s, sets=x, seed_estimator=estimator_seeded(c["estimator"]))))
-    results = run_all(args.jobs, tasks)
+                run = Run(f"{mission}-{name}-seed{seed}", graph, tuple(config.items()), seed, tuple(sets + EXTRA_SETS),
+                          seed_estimator=estimator_seeded(config["estimator"]))
+                runs.append(run)
+                keys[run.name] = (mission, name, seed)
+    results = [(keys[run.name], m) for run, m in run_experiment(runs, args, out)]
     md = ["| mission | poses + depth | map RMSE m (track band / whole world) | compl. 20 / 50 cm % (paper's: whole world) | "
           "compl. 20 / 50 cm % (track band) | ATE odometry m | ATE keyframes m | loops | map memory MB | collisions | "
           "paper (RMSE, 20 cm, 50 cm, ATE) |",
@@ -380,12 +377,9 @@ def slam_mission_lines(table, args):
 
 
 def timing(args, out):
-    tasks = []
-    for seed in range(args.first_seed, args.first_seed + args.seeds):
-        run_dir = os.path.join(out, f"forest_vio_mission-seed{seed}")
-        os.makedirs(run_dir, exist_ok=True)
-        tasks.append((seed, lambda r=run_dir, s=seed: fly(r, VIO_GRAPH, s, mesh=False, seed_estimator=False)))
-    results = [m for _, m in run_all(args.jobs, tasks) if m]
+    runs = [Run(f"forest_vio_mission-seed{seed}", VIO_MISSION, (), seed, tuple(EXTRA_SETS), mesh=False,
+                seed_estimator=False) for seed in range(args.first_seed, args.first_seed + args.seeds)]
+    results = [m for _, m in run_experiment(runs, args, out) if m]
     if not results:
         sys.exit(f"tools/experiment: no run of {VIO_GRAPH} was evaluated; see the fly.log files in {out}")
     # The stages are named by the components that time them (timing_ms.<stage>): a row
@@ -434,6 +428,9 @@ def main(argv):
     parser.add_argument("--depth", choices=["truth", "sgbm"], default="truth",
                         help="anchoring: depth.truth isolates trajectory adaptation from depth errors")
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time")
+    parser.add_argument("--cluster", metavar="tcp://SCHEDULER:PORT",
+                        help="run every flight as a task on this Dask distributed cluster (its workers: Canopy "
+                             "checkouts at this commit, built; see canopy_tools.runs) instead of here")
     parser.add_argument("--set", action="append", default=[], metavar="INSTANCE.PARAM=VALUE",
                         help="a parameter for every run (a variant to measure), repeatable")
     parser.add_argument("--bench", action="store_true",
