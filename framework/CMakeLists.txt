@@ -33,6 +33,22 @@ target_include_directories(canopy_framework
 target_link_libraries(canopy_framework PRIVATE yaml-cpp fastrtps PUBLIC canopy::msgs Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(canopy_framework PROPERTIES OUTPUT_NAME canopy)
 
+# The digest of the headers every plugin compiles against (framework, base, messages):
+# the plugin loader refuses a plugin built against other headers (a stale build, a half
+# finished one) with the reason, instead of crashing inside it.
+set(digest_roots ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/base/include ${CMAKE_SOURCE_DIR}/idl)
+file(GLOB_RECURSE digest_inputs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/base/include/*.hpp ${CMAKE_SOURCE_DIR}/idl/*.hpp ${CMAKE_SOURCE_DIR}/idl/*.idl)
+set(digest_header ${CMAKE_CURRENT_BINARY_DIR}/generated/canopy/framework_digest.hpp)
+add_custom_command(OUTPUT ${digest_header}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${digest_header} "-DROOTS=${digest_roots}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/framework_digest.cmake
+  DEPENDS ${digest_inputs} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/framework_digest.cmake
+  COMMENT "Digest of the framework's headers" VERBATIM)
+add_custom_target(canopy_framework_digest DEPENDS ${digest_header})
+add_dependencies(canopy_framework canopy_framework_digest)
+target_include_directories(canopy_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+
 # The framework with its internal headers, for its CLI and tests only (never for components).
 add_library(canopy_framework_internals INTERFACE)
 target_include_directories(canopy_framework_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -62,7 +62,7 @@ canopy_add_test(framework_integration_tests integration SOURCES
   LINK fastrtps canopy_dataset_core)
 get_property(canopy_plugins GLOBAL PROPERTY CANOPY_PLUGINS)  # `canopy check` of every launch graph
 add_dependencies(framework_integration_tests canopy ${canopy_plugins} canopy_test_components
-                 canopy_not_a_plugin canopy_wrong_abi_plugin canopy_readme_example)
+                 canopy_not_a_plugin canopy_wrong_abi_plugin canopy_stale_plugin canopy_readme_example)
 
 canopy_add_test(tools_integration_tests integration SOURCES tools/experiment_variants_test.cpp
                 tools/diagnosis_test.cpp tools/loops_test.cpp)

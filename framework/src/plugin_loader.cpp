@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "canopy/framework_digest.hpp"
 #include "canopy/plugin_abi.hpp"
 
 namespace canopy::detail {
@@ -53,6 +54,13 @@ void load_plugin(const std::string& path, ComponentRegistry& registry) {
     dlclose(handle);
     throw std::runtime_error("plugin " + path + " was built with compiler " + compiler + ", this host with " +
                              __VERSION__ + ": rebuild the plugin");
+  }
+  const std::string digest = info->framework_digest != nullptr ? info->framework_digest : "";
+  if (digest != kFrameworkDigest) {
+    dlclose(handle);
+    throw std::runtime_error("plugin " + path + " was built against other Canopy framework headers (digest " +
+                             digest + ", this host " + kFrameworkDigest +
+                             "): a stale or half-finished build; rebuild it (tools/build)");
   }
   for (const auto& factory : *info->factories) registry.add(factory, path);
 }

@@ -19,3 +19,7 @@ add_library(canopy_wrong_abi_plugin MODULE wrong_abi_plugin.cpp)
 target_link_libraries(canopy_wrong_abi_plugin PRIVATE canopy::framework)
 set_target_properties(canopy_wrong_abi_plugin PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/canopy-bad/wrong-abi)
+add_library(canopy_stale_plugin MODULE stale_plugin.cpp)
+target_link_libraries(canopy_stale_plugin PRIVATE canopy::framework)
+set_target_properties(canopy_stale_plugin PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/canopy-bad/stale)

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "canopy/framework_digest.hpp"
 #include "test_support.hpp"
 
 namespace canopy::detail {
@@ -53,7 +54,17 @@ TEST(PluginLoader, AbiMismatch) {
   ComponentRegistry registry;
   const std::string path = std::string(CANOPY_BAD_PLUGIN_DIR) + "/wrong-abi/libcanopy_wrong_abi_plugin.so";
   EXPECT_THAT(load_error(path, registry),
-              HasSubstr("plugin " + path + " was built for Canopy plugin ABI 101, this host has ABI 1"));
+              HasSubstr("plugin " + path + " was built for Canopy plugin ABI 102, this host has ABI 2"));
+}
+
+TEST(PluginLoader, BuiltAgainstOtherFrameworkHeaders) {
+  ComponentRegistry registry;
+  const std::string path = std::string(CANOPY_BAD_PLUGIN_DIR) + "/stale/libcanopy_stale_plugin.so";
+  EXPECT_THAT(load_error(path, registry),
+              HasSubstr("plugin " + path +
+                        " was built against other Canopy framework headers (digest "
+                        "0123456789abcdef, this host " +
+                        std::string(kFrameworkDigest) + ")"));
 }
 
 TEST(PluginLoader, DuplicateTypeNamesBothFiles) {
