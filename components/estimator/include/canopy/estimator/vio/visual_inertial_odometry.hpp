@@ -96,6 +96,12 @@ struct VioOptions {
                 "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
     visit(field("optimisation.max_iterations", max_iterations, "Ceres iterations per frame",
                 Bounds::range(1, 100)));
+    visit(field("window.gyro_bias_prior_sigma", gyro_bias_prior_sigma,
+                "gyroscope-bias prior the oldest state passes on when it leaves the window [rad/s]",
+                Bounds::range(1e-8, 1)));
+    visit(field("window.accel_bias_prior_sigma", accel_bias_prior_sigma,
+                "accelerometer-bias prior the oldest state passes on when it leaves the window [m/s^2]",
+                Bounds::range(1e-6, 10)));
     visit(field("optimisation.max_time_s", max_optimisation_time_s,
                 "wall-clock budget of one optimisation [s] (0: iterations only, repeatable in lockstep)",
                 Bounds::range(0, 10)));
