@@ -36,12 +36,11 @@ set_target_properties(canopy_framework PROPERTIES OUTPUT_NAME canopy)
 # The digest of the headers every plugin compiles against (framework, base, messages):
 # the plugin loader refuses a plugin built against other headers (a stale build, a half
 # finished one) with the reason, instead of crashing inside it.
-set(digest_roots ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/base/include ${CMAKE_SOURCE_DIR}/idl)
 file(GLOB_RECURSE digest_inputs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp
      ${CMAKE_CURRENT_SOURCE_DIR}/base/include/*.hpp ${CMAKE_SOURCE_DIR}/idl/*.hpp ${CMAKE_SOURCE_DIR}/idl/*.idl)
 set(digest_header ${CMAKE_CURRENT_BINARY_DIR}/generated/canopy/framework_digest.hpp)
 add_custom_command(OUTPUT ${digest_header}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${digest_header} "-DROOTS=${digest_roots}"
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${digest_header} "-DINPUTS=${digest_inputs}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/framework_digest.cmake
   DEPENDS ${digest_inputs} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/framework_digest.cmake
   COMMENT "Digest of the framework's headers" VERBATIM)

@@ -1,12 +1,8 @@
-# cmake -DOUTPUT=FILE -DROOTS="DIR;DIR" -P framework_digest.cmake
-# Writes FILE, a header with kFrameworkDigest: a SHA-256 over every header and IDL file
-# under ROOTS, i.e. over everything a plugin's compiled code assumes about the framework.
-# The file is rewritten only when the digest changes, so unchanged headers rebuild nothing.
-set(inputs)
-foreach(root IN LISTS ROOTS)
-  file(GLOB_RECURSE found "${root}/*.hpp" "${root}/*.idl")
-  list(APPEND inputs ${found})
-endforeach()
+# cmake -DOUTPUT=FILE -DINPUTS="FILE;FILE" -P framework_digest.cmake
+# Writes FILE, a header with kFrameworkDigest: a SHA-256 over the INPUTS (the headers and
+# IDL files framework/CMakeLists.txt lists, everything a plugin's compiled code assumes
+# about the framework). Rewritten only when the digest changes, so nothing rebuilds needlessly.
+set(inputs ${INPUTS})
 list(SORT inputs)
 set(text "")
 foreach(input IN LISTS inputs)
