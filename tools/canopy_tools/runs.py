@@ -119,6 +119,19 @@ def check_workers(client, address):
     return sorted(theirs)
 
 
+def unpack(archive, run_dir, name):
+    """A worker's gzipped run folder into run_dir; refused when an entry is not a plain
+    file or folder inside it."""
+    inside = os.path.realpath(run_dir)
+    with tarfile.open(fileobj=io.BytesIO(archive), mode="r:gz") as tar:
+        bad = [m.name for m in tar.getmembers() if not (m.isfile() or m.isdir()) or
+               os.path.commonpath([inside, os.path.realpath(os.path.join(inside, m.name))]) != inside]
+        if bad:
+            sys.exit(f"tools/experiment: the cluster's result for {name} has entries outside its folder or "
+                     f"not files: {', '.join(bad[:5])}")
+        tar.extractall(run_dir)
+
+
 def on_cluster(runs, out, fly_run, address):
     client = connect(address)
     try:
@@ -137,14 +150,7 @@ def on_cluster(runs, out, fly_run, address):
                     log.write(f"tools/experiment: the run failed on the cluster: {type(e).__name__}: {e}\n")
                 results.append((run, None))
                 continue
-            with tarfile.open(fileobj=io.BytesIO(archive), mode="r:gz") as tar:
-                outside = [m.name for m in tar.getmembers()
-                           if not os.path.realpath(os.path.join(run_dir, m.name)).startswith(os.path.realpath(run_dir))
-                           or not (m.isfile() or m.isdir())]
-                if outside:
-                    sys.exit(f"tools/experiment: the cluster's result for {run.name} has entries outside its "
-                             f"folder or not files: {', '.join(outside[:5])}")
-                tar.extractall(run_dir)
+            unpack(archive, run_dir, run.name)
             results.append((run, read_metrics(run_dir)))
         return results
     finally:
