@@ -198,8 +198,10 @@ add_dependencies(mpc_integration_tests canopy canopy_sim canopy_mpc canopy_estim
 find_package(octomap REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core)
 canopy_add_test(submapper_unit_tests unit SOURCES submapper/submap_collection_test.cpp submapper/submap_mesh_test.cpp
+  submapper/frame_carving_test.cpp submapper/batch_octree_test.cpp
   LINK canopy_submapper_core canopy_sim_core ${OCTOMAP_LIBRARIES})
 target_include_directories(submapper_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(submapper_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/submapper/src)
 
 add_executable(submapper_bench bench/submapper_bench.cpp)
 target_link_libraries(submapper_bench PRIVATE canopy_submapper_core canopy_sim_core)

@@ -1,10 +1,12 @@
 #include "canopy/submapper/submap_collection.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "canopy/rig/rig_file.hpp"
 #include "canopy/sim/stereo_camera.hpp"
@@ -74,7 +76,7 @@ TEST(SubmapCollection, PoseUpdatesMoveOnlyTheirSubmap) {
   SubmapperOptions options;
   options.keyframes_per_submap = 1;
   SubmapCollection map(options);
-  std::vector<float> depth(40 * 30, 3.0f);  // a wall 3 m ahead
+  std::vector<float> depth(40 * 30, 2.95f);  // a wall 2.95 m ahead, mid-voxel
   for (std::uint64_t k = 0; k < 3; ++k) {
     const Eigen::Isometry3d T_WS = pose(10.0 * k, 0, 1.5, 0);
     map.add_keyframe(k, T_WS);
@@ -84,7 +86,7 @@ TEST(SubmapCollection, PoseUpdatesMoveOnlyTheirSubmap) {
   ASSERT_EQ(map.size(), 3u);
   EXPECT_TRUE(map.frozen(0));
   EXPECT_FALSE(map.frozen(2));
-  const Eigen::Vector3d wall_point(10 + 0.1 + 3.0, 0.05, 1.5);
+  const Eigen::Vector3d wall_point(10 + 0.1 + 2.95, 0.05, 1.5);
   ASSERT_TRUE(map.occupied(1, wall_point));
   const auto before = map.log_odds(1, wall_point);
   const Eigen::Isometry3d correction = pose(0.4, -0.3, 0.1, 0.2);
@@ -94,6 +96,25 @@ TEST(SubmapCollection, PoseUpdatesMoveOnlyTheirSubmap) {
   EXPECT_EQ(map.log_odds(1, correction * wall_point), before);  // the same voxel, moved
   EXPECT_TRUE(map.T_WK(0).isApprox(pose(0, 0, 1.5, 0)));
   EXPECT_TRUE(map.T_WK(2).isApprox(pose(20, 0, 1.5, 0)));
+}
+
+TEST(SubmapCollection, ACameraPoseOutsideTheKeySpaceIsAnErrorNamingIt) {
+  SubmapCollection map(SubmapperOptions{});
+  map.add_keyframe(0, pose(0, 0, 1.5, 0));
+  const std::vector<float> depth(4 * 3, 2.0f);
+  const DepthImage image{4, 3, 3, 3, 1.5, 1, depth.data()};
+  const Eigen::Isometry3d T_SC = rig::camera_mount({0.10, 0.0475, 0.0}, {0, 0, 0});
+  Eigen::Isometry3d far_away = pose(5000, 0, 1.5, 0), not_finite = pose(0, 0, 1.5, 0);
+  not_finite.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& T_WS : {far_away, not_finite}) {
+    try {
+      map.integrate(image, T_WS, T_SC);
+      ADD_FAILURE() << "integrated a camera at " << T_WS.translation().transpose();
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("must be finite and within"));
+    }
+  }
+  EXPECT_EQ(map.version(0), 0u);
 }
 
 TEST(SubmapCollection, IntegrateBeforeAnyKeyframeIsAnError) {

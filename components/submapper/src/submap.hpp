@@ -2,8 +2,7 @@
 // the core's sources, so that OctoMap's headers stay out of the public ones).
 #pragma once
 
-#include <octomap/OcTree.h>
-
+#include "batch_octree.hpp"
 #include "canopy/submapper/submap_collection.hpp"
 
 namespace canopy::submapper {
@@ -16,7 +15,7 @@ struct SubmapCollection::Submap {
   Eigen::Isometry3d T_WK;
   std::uint32_t version = 0;
   bool frozen = false;
-  octomap::OcTree tree;
+  BatchOcTree tree;
 };
 
 }  // namespace canopy::submapper

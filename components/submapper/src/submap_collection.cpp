@@ -27,7 +27,8 @@ Eigen::Isometry3d camera_in_submap(const Eigen::Isometry3d& T_WK, const Eigen::I
   return T_WK.inverse() * T_WS * T_SC;
 }
 
-SubmapCollection::SubmapCollection(const SubmapperOptions& options) : options_(options) {
+SubmapCollection::SubmapCollection(const SubmapperOptions& options)
+    : options_(options), carver_(std::make_unique<FrameCarver>()) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
 }
@@ -62,8 +63,13 @@ std::vector<std::size_t> SubmapCollection::update_poses(
 IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eigen::Isometry3d& T_WS,
                                               const Eigen::Isometry3d& T_SC) {
   if (submaps_.empty()) throw std::logic_error("SubmapCollection::integrate before the first keyframe");
-  if (image.depth == nullptr || image.width <= 0 || image.height <= 0 || !(image.fx > 0) || !(image.fy > 0)) {
-    throw std::invalid_argument("SubmapCollection::integrate: empty image or non-positive focal length");
+  if (image.depth == nullptr || image.width <= 0 || image.height <= 0 || !(image.fx > 0) || !(image.fy > 0) ||
+      !std::isfinite(image.fx) || !std::isfinite(image.fy) || !std::isfinite(image.cx) ||
+      !std::isfinite(image.cy)) {
+    throw std::invalid_argument(
+        "SubmapCollection::integrate: empty image, or focal length not positive and finite, or principal "
+        "point "
+        "not finite");
   }
   const double range =
       image.max_range_m > 0 ? std::min(image.max_range_m, options_.max_range_m) : options_.max_range_m;
@@ -74,28 +80,21 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
   }
   Submap& submap = *submaps_.back();
   const Eigen::Isometry3d T_KC = camera_in_submap(submap.T_WK, T_WS, T_SC);
-  const Eigen::Matrix3d R = T_KC.rotation();
-  const Eigen::Vector3d t = T_KC.translation();
-  octomap::Pointcloud cloud;
-  const int stride = options_.pixel_stride;
-  for (int v = 0; v < image.height; v += stride) {
-    for (int u = 0; u < image.width; u += stride) {
-      float z = image.depth[static_cast<std::size_t>(v) * image.width + u];
-      if (!(z > 0)) continue;  // NaN (no measurement) too
-      // Farther than the range (+Inf: nothing in range): the ray is free up to the range;
-      // OctoMap truncates beams longer than max_range and marks no end point.
-      if (z > range) z = static_cast<float>(2 * range);
-      const Eigen::Vector3d p_C((u - image.cx) / image.fx * z, (v - image.cy) / image.fy * z, z);
-      const Eigen::Vector3d p_K = R * p_C + t;
-      cloud.push_back(static_cast<float>(p_K.x()), static_cast<float>(p_K.y()), static_cast<float>(p_K.z()));
-    }
+  // OctoMap's 16-bit keys span ±32768 voxels; the rays reach twice the range (frame_carving.cpp).
+  const double reach_m = (32768 - 2 * (std::ceil(range / options_.resolution_m) + 3)) * options_.resolution_m;
+  if (!T_KC.matrix().allFinite() || T_KC.translation().cwiseAbs().maxCoeff() > reach_m) {
+    std::ostringstream what;
+    what << "SubmapCollection::integrate: the camera in submap " << submaps_.size() - 1 << " is at ("
+         << T_KC.translation().transpose() << ") m: it must be finite and within " << reach_m
+         << " m of the submap's keyframe on every axis (OctoMap's key space at " << options_.resolution_m
+         << " m)";
+    throw std::invalid_argument(what.str());
   }
-  submap.tree.insertPointCloud(
-      cloud,
-      octomap::point3d(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z())),
-      range, false, options_.discretize);
+  const FrameEvidence& evidence =
+      carver_->carve(image, T_KC, range, options_.resolution_m, options_.pixel_stride, options_.discretize);
+  submap.tree.apply(evidence);
   ++submap.version;
-  return {cloud.size(), submaps_.size() - 1, range};
+  return {evidence.points, submaps_.size() - 1, range};
 }
 
 std::size_t SubmapCollection::size() const { return submaps_.size(); }

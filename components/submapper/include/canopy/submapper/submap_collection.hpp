@@ -19,6 +19,8 @@
 
 namespace canopy::submapper {
 
+class FrameCarver;  // src/frame_carving.hpp
+
 struct SubmapperOptions {
   double resolution_m = 0.1;
   double max_range_m = 6.5;       // the farthest depth integrated, whatever the image's own range
@@ -119,6 +121,7 @@ class SubmapCollection {
   SubmapperOptions options_;
   std::vector<std::unique_ptr<Submap>> submaps_;
   std::uint64_t keyframes_ = 0;
+  std::unique_ptr<FrameCarver> carver_;  // its buffers, reused by every integration
 };
 
 }  // namespace canopy::submapper
