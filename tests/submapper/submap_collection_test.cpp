@@ -98,6 +98,27 @@ TEST(SubmapCollection, PoseUpdatesMoveOnlyTheirSubmap) {
   EXPECT_TRUE(map.T_WK(2).isApprox(pose(20, 0, 1.5, 0)));
 }
 
+// Memory is kept per submap version: it follows every integration, and the total is the
+// sum of the submaps'.
+TEST(SubmapCollection, MemoryFollowsIntegrations) {
+  SubmapperOptions options;
+  options.keyframes_per_submap = 1;
+  SubmapCollection map(options);
+  const Eigen::Isometry3d T_SC = rig::camera_mount({0.10, 0.0475, 0.0}, {0, 0, 0});
+  std::vector<float> depth(40 * 30, 2.95f);
+  map.add_keyframe(0, pose(0, 0, 1.5, 0));
+  const std::size_t empty = map.memory_bytes(0);
+  map.integrate({40, 30, 30, 30, 19.5, 14.5, depth.data()}, pose(0, 0, 1.5, 0), T_SC);
+  const std::size_t one_frame = map.memory_bytes(0);
+  EXPECT_GT(one_frame, empty);
+  std::fill(depth.begin(), depth.end(), 5.95f);  // a farther wall: more voxels
+  map.integrate({40, 30, 30, 30, 19.5, 14.5, depth.data()}, pose(0, 0.3, 1.5, 0.1), T_SC);
+  EXPECT_GT(map.memory_bytes(0), one_frame);
+  map.add_keyframe(1, pose(1, 0, 1.5, 0));
+  map.integrate({40, 30, 30, 30, 19.5, 14.5, depth.data()}, pose(1, 0, 1.5, 0), T_SC);
+  EXPECT_EQ(map.memory_bytes(), map.memory_bytes(0) + map.memory_bytes(1));
+}
+
 TEST(SubmapCollection, ACameraPoseOutsideTheKeySpaceIsAnErrorNamingIt) {
   SubmapCollection map(SubmapperOptions{});
   map.add_keyframe(0, pose(0, 0, 1.5, 0));

@@ -2,6 +2,9 @@
 // the core's sources, so that OctoMap's headers stay out of the public ones).
 #pragma once
 
+#include <optional>
+#include <utility>
+
 #include "batch_octree.hpp"
 #include "canopy/submapper/submap_collection.hpp"
 
@@ -16,6 +19,9 @@ struct SubmapCollection::Submap {
   std::uint32_t version = 0;
   bool frozen = false;
   BatchOcTree tree;
+  // OctoMap's memoryUsage() walks the whole tree: kept for the version it was taken at,
+  // so that a status of all submaps costs the changed ones only.
+  mutable std::optional<std::pair<std::uint32_t, std::size_t>> memory;
 };
 
 }  // namespace canopy::submapper

@@ -150,11 +150,15 @@ std::vector<Eigen::Vector3d> SubmapCollection::occupied_voxels_W(std::size_t i) 
   return centres;
 }
 
-std::size_t SubmapCollection::memory_bytes(std::size_t i) const { return submaps_.at(i)->tree.memoryUsage(); }
+std::size_t SubmapCollection::memory_bytes(std::size_t i) const {
+  const Submap& s = *submaps_.at(i);
+  if (!s.memory || s.memory->first != s.version) s.memory.emplace(s.version, s.tree.memoryUsage());
+  return s.memory->second;
+}
 
 std::size_t SubmapCollection::memory_bytes() const {
   std::size_t total = 0;
-  for (const auto& s : submaps_) total += s->tree.memoryUsage();
+  for (std::size_t i = 0; i < submaps_.size(); ++i) total += memory_bytes(i);
   return total;
 }
 
