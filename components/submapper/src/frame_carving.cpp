@@ -65,11 +65,7 @@ class KeyBox {
     set_.clear();
     low_ = centre.array() - half_width;
   }
-  bool inside(const Eigen::Vector3i& key) const {
-    const Eigen::Vector3i k = key - low_;
-    return (k.array() >= 0).all() && (k.array() < side_).all();
-  }
-  // For a key inside().
+  // For a key within half_width of the centre on every axis.
   std::int64_t index(const Eigen::Vector3i& key) const {
     const Eigen::Vector3i k = key - low_;
     return (static_cast<std::int64_t>(k.z()) * side_ + k.y()) * side_ + k.x();
@@ -155,7 +151,17 @@ void sort_codes(std::vector<std::uint64_t>& codes) {
   }
 }
 
+// Every voxel a ray within the range can reach, with a margin for end voxels' centres;
+// the rays aimed twice the range away reach twice as far.
+int box_half_width(double range_m, double resolution_m) {
+  return static_cast<int>(std::ceil(range_m / resolution_m)) + 2;
+}
+
 }  // namespace
+
+double key_space_reach_m(double range_m, double resolution_m) {
+  return (kTreeMaxVal - 2 * (box_half_width(range_m, resolution_m) + 1)) * resolution_m;
+}
 
 std::uint64_t morton_code(std::uint16_t x, std::uint16_t y, std::uint16_t z) {
   return spread_bits(x) | (spread_bits(y) << 1) | (spread_bits(z) << 2);
@@ -182,8 +188,7 @@ const FrameEvidence& FrameCarver::carve(const DepthImage& image, const Eigen::Is
   const Eigen::Matrix3d R = T_KC.rotation();
   const Eigen::Vector3d origin = T_KC.translation();
   const Eigen::Vector3i origin_key = space.key(origin);
-  // Every voxel a ray within the range can reach, with a margin for end voxels' centres.
-  const int half_width = static_cast<int>(std::ceil(range_m / resolution_m)) + 2;
+  const int half_width = box_half_width(range_m, resolution_m);
   Scratch& s = *scratch_;
   s.hit.reset(origin_key, half_width);
   s.passed.reset(origin_key, half_width);
@@ -217,7 +222,7 @@ const FrameEvidence& FrameCarver::carve(const DepthImage& image, const Eigen::Is
       // voxel with discretize: rays half a voxel apart at the range), cut at the range.
       const Eigen::Vector3d beyond = origin + ray_K.normalized() * (2 * range_m);
       const Eigen::Vector3i key = space.key(beyond);
-      if ((s.aimed.inside(key) && s.aimed.insert(s.aimed.index(key))) || !discretize) {
+      if (s.aimed.insert(s.aimed.index(key)) || !discretize) {
         const Eigen::Vector3d aim = discretize ? space.centre(key) : beyond;
         s.free_ends.push_back(origin + (aim - origin).normalized() * range_m);
       }

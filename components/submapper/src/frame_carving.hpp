@@ -27,6 +27,10 @@ struct FrameEvidence {
   std::size_t points = 0;               // depth pixels used (valid, or beyond the range)
 };
 
+// How far from the submap's origin, on every axis, the camera may be for FrameCarver:
+// the boxes its rays reach stay inside OctoMap's 16-bit key space.
+double key_space_reach_m(double range_m, double resolution_m);
+
 // Keeps its bitsets and lists between frames (cleared by what a frame set, not by size).
 class FrameCarver {
  public:
@@ -37,8 +41,9 @@ class FrameCarver {
 
   // The evidence of `image` seen from T_KC (camera in the submap's frame K) up to
   // `range_m`, every `stride`-th pixel, in the key space of an octree of `resolution_m`
-  // with 16 levels; valid until the next call. `discretize`: one ray per end voxel;
-  // otherwise one ray per pixel (the same voxels, more work).
+  // with 16 levels (the camera within key_space_reach_m); valid until the next call.
+  // `discretize`: one ray per end voxel; otherwise one ray per pixel (the same voxels,
+  // more work).
   const FrameEvidence& carve(const DepthImage& image, const Eigen::Isometry3d& T_KC, double range_m,
                              double resolution_m, int stride, bool discretize);
 

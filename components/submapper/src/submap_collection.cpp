@@ -67,9 +67,8 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
       !std::isfinite(image.fx) || !std::isfinite(image.fy) || !std::isfinite(image.cx) ||
       !std::isfinite(image.cy)) {
     throw std::invalid_argument(
-        "SubmapCollection::integrate: empty image, or focal length not positive and finite, or principal "
-        "point "
-        "not finite");
+        "SubmapCollection::integrate: empty image, or focal length not positive and finite, "
+        "or principal point not finite");
   }
   const double range =
       image.max_range_m > 0 ? std::min(image.max_range_m, options_.max_range_m) : options_.max_range_m;
@@ -80,8 +79,7 @@ IntegrationReport SubmapCollection::integrate(const DepthImage& image, const Eig
   }
   Submap& submap = *submaps_.back();
   const Eigen::Isometry3d T_KC = camera_in_submap(submap.T_WK, T_WS, T_SC);
-  // OctoMap's 16-bit keys span ±32768 voxels; the rays reach twice the range (frame_carving.cpp).
-  const double reach_m = (32768 - 2 * (std::ceil(range / options_.resolution_m) + 3)) * options_.resolution_m;
+  const double reach_m = key_space_reach_m(range, options_.resolution_m);
   if (!T_KC.matrix().allFinite() || T_KC.translation().cwiseAbs().maxCoeff() > reach_m) {
     std::ostringstream what;
     what << "SubmapCollection::integrate: the camera in submap " << submaps_.size() - 1 << " is at ("
