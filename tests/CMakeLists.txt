@@ -216,14 +216,18 @@ find_package(ompl REQUIRED)
 add_library(canopy_planner_test_maps STATIC planner/planner_test_maps.cpp)
 target_link_libraries(canopy_planner_test_maps PUBLIC canopy_planner_core canopy_submapper_core canopy_sim_core)
 canopy_add_test(planner_unit_tests unit SOURCES
+  planner/ball_dilation_test.cpp
   planner/covisibility_test.cpp
   planner/free_space_grid_test.cpp
+  planner/octomap_leaves_test.cpp
   planner/path_planner_test.cpp
   planner/reachability_flood_test.cpp
   planner/replanner_test.cpp
   planner/submap_space_test.cpp
   planner/trajectory_generator_test.cpp
-  LINK canopy_planner_test_maps)
+  LINK canopy_planner_test_maps ${OCTOMAP_LIBRARIES})
+target_include_directories(planner_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(planner_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/components/planner/src)
 
 canopy_add_test(mission_unit_tests unit SOURCES mission/mission_test.cpp LINK canopy_mission_core)
 canopy_add_test(recorder_unit_tests unit SOURCES
@@ -255,7 +259,7 @@ add_dependencies(closed_loop_tests canopy canopy_sim canopy_depth canopy_estimat
                  canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_test_components)
 
 add_executable(planner_bench bench/planner_bench.cpp)
-target_link_libraries(planner_bench PRIVATE canopy_planner_core canopy_sim_core)
+target_link_libraries(planner_bench PRIVATE canopy_planner_core canopy_sim_core canopy_submapper_core)
 set_target_properties(planner_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(planner_bench PRIVATE ${CMAKE_SOURCE_DIR}/framework/src)  # bench_statistics.hpp
 

@@ -1,6 +1,8 @@
 // Planner benchmarks (JSON lines):
 //   free_space_grid: building one submap's grid (DESIGN's map: 40 m × 40 m × 4 m at
 //                    0.1 m, trunks of the default forest), ms and voxels;
+//   free_space_grid_submap: the grid of a submap as the mission sends it (the real
+//                    submapper's OctoMap stream after 15 m of flight), p50 ms;
 //   segment_check:   one 5 m segment checked in that map, µs (p50, p99);
 //   planning:        per planner, the same 20 seeded start–goal pairs (≥ 20 m apart)
 //                    in that map, 0.5 s each: success rate, time to the first solution
@@ -15,6 +17,9 @@
 #include "canopy/planner/path_planner.hpp"
 #include "canopy/planner/submap_space.hpp"
 #include "canopy/sim/forest.hpp"
+#include "canopy/sim/stereo_camera.hpp"
+#include "canopy/sim/world.hpp"
+#include "canopy/submapper/submap_collection.hpp"
 
 namespace {
 
@@ -123,6 +128,42 @@ void run(double trees_per_hectare) {
   }
 }
 
+// The mission's camera (320×240, f = 190 px, depth at 5 Hz) flying 15 m straight at
+// 1.5 m/s and 1.5 m height through the forest, integrated by the real submapper into one
+// submap; its OctoMap stream read into a grid, as the planner does for every snapshot.
+void submap_grid(double trees_per_hectare) {
+  canopy::sim::ForestOptions fo;
+  fo.trees_per_hectare = trees_per_hectare;
+  const canopy::sim::World world(canopy::sim::generate_forest(fo));
+  const canopy::sim::PinholeCamera camera{320, 240, 190, 190, 159.5, 119.5};
+  canopy::submapper::SubmapperOptions options;
+  canopy::submapper::SubmapCollection map(options);
+  map.add_keyframe(0, Eigen::Isometry3d::Identity());
+  std::vector<float> depth(320 * 240);
+  std::vector<std::uint8_t> image(320 * 240);
+  const Eigen::Isometry3d T_SC = canopy::sim::StereoRig{}.T_SC1;  // looking forward
+  const int frames = 50;
+  for (int f = 0; f < frames; ++f) {
+    Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+    T_WS.translation() = Vector3d(-7.5 + 0.3 * f, 0.0, 1.5);
+    canopy::sim::render_view(world, camera, T_WS * T_SC, {}, image.data(), depth.data(), 1);
+    map.integrate({320, 240, 190, 190, 159.5, 119.5, depth.data()}, T_WS, T_SC);
+  }
+  const std::string binary = map.binary(0);
+  std::vector<double> ms;
+  std::size_t safe = 0;
+  for (int k = 0; k < 15; ++k) {
+    const auto t = clock_type::now();
+    const auto grid = canopy::planner::FreeSpaceGrid::from_octomap_binary(binary, options.resolution_m, 0.35);
+    ms.push_back(ms_since(t));
+    safe = grid.safe_voxels();
+  }
+  std::printf(
+      "{\"bench\":\"free_space_grid_submap\",\"trees_per_hectare\":%.0f,\"frames\":%d,\"stream_bytes\":%zu,"
+      "\"safe_voxels\":%zu,\"ms\":%.2f,\"p90_ms\":%.2f}\n",
+      trees_per_hectare, frames, binary.size(), safe, percentile(ms, 0.5), percentile(ms, 0.9));
+}
+
 }  // namespace
 
 // The paper's forest (378 trees/ha) and DESIGN.md's planning budget map (200 trunks
@@ -130,4 +171,5 @@ void run(double trees_per_hectare) {
 int main() {
   run(378);
   run(1250);
+  submap_grid(378);
 }

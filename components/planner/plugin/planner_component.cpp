@@ -125,15 +125,17 @@ class PlannerComponent final : public Component {
   }
 
   void on_submap(const canopy_msgs::msg::Submap& submap) {
-    if (!submap.octomap().binary()) {
-      ctx_->log().warn("ignored submap ", submap.id(),
-                       ": only binary octomaps are supported (input 'submaps')");
+    if (!submap.octomap().binary() || submap.octomap().id() != "OcTree") {
+      ctx_->log().warn(
+          "ignored submap ", submap.id(), ": only binary octomaps of id OcTree are supported, got ",
+          submap.octomap().binary() ? "binary" : "full", " '", submap.octomap().id(), "' (input 'submaps')");
       return;
     }
     const auto& data = submap.octomap().data();
     const auto began = std::chrono::steady_clock::now();
     replanner_->space().set_submap(submap.id(), submap.anchor_state_id(), submap.version(),
-                                   msgs::to_eigen(submap.pose()), std::string(data.begin(), data.end()),
+                                   msgs::to_eigen(submap.pose()),
+                                   std::string_view(reinterpret_cast<const char*>(data.data()), data.size()),
                                    submap.octomap().resolution());
     ctx_->log().debug(
         "submap ", submap.id(), " version ", submap.version(), " (", data.size(), " bytes): ",

@@ -26,7 +26,7 @@ SubmapSpace::SubmapSpace(const SubmapSpaceOptions& options) : options_(options) 
 }
 
 void SubmapSpace::set_submap(std::uint64_t id, std::uint64_t anchor_state, std::uint32_t version,
-                             const Eigen::Isometry3d& T_WK, const std::string& octomap_binary,
+                             const Eigen::Isometry3d& T_WK, std::string_view octomap_binary,
                              double resolution_m) {
   if (has(id, version)) {
     set_pose(id, T_WK);

@@ -4,19 +4,19 @@
 //
 // How: the non-free voxels (occupied, and unknown — including everything outside the
 // observed box) are dilated by the set of voxel offsets d a ball centred anywhere in a
-// voxel can reach, Σ max(0, |d_i| − 1)² · res² ≤ r² (the ball ⊕ the 3×3×3 cube), with
-// three separable min-plus passes. The test is conservative by at most one voxel,
-// never optimistic. A query is one bit lookup.
+// voxel can reach, Σ max(0, |d_i| − 1)² · res² ≤ r² (the ball ⊕ the 3×3×3 cube), as
+// ORs of bit rows. The test is conservative by at most one voxel, never optimistic.
+// A query is one bit lookup.
 // A second bit per voxel says the ball reaches no observed *occupied* voxel (unknown
 // allowed), for the vehicle's own neighbourhood, which its forward camera cannot see.
-// OctoMap stays in the implementation.
+// The OctoMap stream is read directly; no OctoMap type is in this interface.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <string>
+#include <string_view>
 #include <vector>
 
 namespace canopy::planner {
@@ -36,7 +36,7 @@ class FreeSpaceGrid {
   static FreeSpaceGrid from_voxels(const DenseVoxels& voxels, double clearance_m);
   // From OctoMap's binary stream (octomap_msgs binary data) of a tree at `resolution_m`.
   // Throws std::invalid_argument when the data does not parse.
-  static FreeSpaceGrid from_octomap_binary(const std::string& data, double resolution_m, double clearance_m);
+  static FreeSpaceGrid from_octomap_binary(std::string_view data, double resolution_m, double clearance_m);
 
   // The ball of the clearance radius around p (in the submap frame) is observed free.
   bool safe(const Eigen::Vector3d& p) const {
@@ -55,25 +55,31 @@ class FreeSpaceGrid {
   std::size_t memory_bytes() const { return (safe_.size() + unobstructed_.size()) * sizeof(std::uint64_t); }
 
  private:
+  // From the bits (rows of whole words) of voxels whose clearance ball is observed free,
+  // and of those it keeps off observed occupied voxels.
+  FreeSpaceGrid(double resolution_m, const std::array<int, 3>& origin, const std::array<int, 3>& size,
+                std::vector<std::uint64_t> safe, std::vector<std::uint64_t> unobstructed);
+
   static constexpr std::int64_t kOutside = -1, kNotANumber = -2;
   static bool bit(const std::vector<std::uint64_t>& words, std::int64_t i) {
     return ((words[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U) != 0;
   }
+  // Bit index: rows of x start at whole words, row_bits_ bits apart.
   std::int64_t index_of(const Eigen::Vector3d& p) const {
-    std::int64_t index = 0, scale = 1;
+    std::array<std::int64_t, 3> cell{};
     for (int a = 0; a < 3; ++a) {
-      const double cell = std::floor(p[a] * inverse_resolution_) - origin_[a];
-      if (std::isnan(cell)) return kNotANumber;
-      if (!(cell >= 0 && cell < size_[a])) return kOutside;
-      index += static_cast<std::int64_t>(cell) * scale;
-      scale *= size_[a];
+      const double c = std::floor(p[a] * inverse_resolution_) - origin_[a];
+      if (std::isnan(c)) return kNotANumber;
+      if (!(c >= 0 && c < size_[a])) return kOutside;
+      cell[a] = static_cast<std::int64_t>(c);
     }
-    return index;
+    return (cell[2] * size_[1] + cell[1]) * row_bits_ + cell[0];
   }
 
   double resolution_ = 0.1, inverse_resolution_ = 10;
   std::array<int, 3> origin_{0, 0, 0};
   std::array<int, 3> size_{0, 0, 0};
+  std::int64_t row_bits_ = 0;
   std::vector<std::uint64_t> safe_, unobstructed_;
   std::size_t safe_count_ = 0;
 };

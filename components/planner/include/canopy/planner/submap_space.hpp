@@ -39,6 +39,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "canopy/fields.hpp"
@@ -84,7 +85,7 @@ class SubmapSpace {
   // A submap's content; rebuilt only when (id, version) is new. Throws
   // std::invalid_argument when the octree does not parse.
   void set_submap(std::uint64_t id, std::uint64_t anchor_state, std::uint32_t version,
-                  const Eigen::Isometry3d& T_WK, const std::string& octomap_binary, double resolution_m);
+                  const Eigen::Isometry3d& T_WK, std::string_view octomap_binary, double resolution_m);
   // Dense voxels from elsewhere (tests, tools).
   void set_submap(std::uint64_t id, std::uint64_t anchor_state, std::uint32_t version,
                   const Eigen::Isometry3d& T_WK, const FreeSpaceGrid::DenseVoxels& voxels);
