@@ -6,7 +6,10 @@
 //   segment_check:   one 5 m segment checked in that map, µs (p50, p99);
 //   planning:        per planner, the same 20 seeded start–goal pairs (≥ 20 m apart)
 //                    in that map, 0.5 s each: success rate, time to the first solution
-//                    and path length over the straight line (medians).
+//                    and path length over the straight line (medians), and the mean
+//                    time per attempt (planners stop early at a path within
+//                    near_straight_fraction of the straight line; Informed RRT* also
+//                    without).
 #include <chrono>
 #include <cstdio>
 #include <random>
@@ -105,16 +108,25 @@ void run(double trees_per_hectare) {
     if ((a - b).norm() >= 20) queries.emplace_back(a, b);
   }
   canopy::planner::seed_planning(1);
-  for (const std::string planner : {"InformedRRTstar", "RRTConnect", "BITstar"}) {
+  // Informed RRT* also without stopping at a near-straight path, to its time limit.
+  const std::vector<std::pair<std::string, double>> planners{
+      {"InformedRRTstar", canopy::planner::PathPlannerOptions{}.near_straight_fraction},
+      {"InformedRRTstar", 0.0},
+      {"RRTConnect", canopy::planner::PathPlannerOptions{}.near_straight_fraction},
+      {"BITstar", canopy::planner::PathPlannerOptions{}.near_straight_fraction}};
+  for (const auto& [planner, near_straight] : planners) {
     canopy::planner::PathPlannerOptions o;
     o.planner = planner;
+    o.near_straight_fraction = near_straight;
     o.time_limit_s = 0.5;
     o.altitude_min_m = 0.8;
     o.altitude_max_m = 2.7;
     std::vector<double> first_ms, ratio;
+    double total_ms = 0;  // every attempt, solved or not
     int solved = 0;
     for (const auto& [a, b] : queries) {
       const auto result = canopy::planner::plan_path(space, a, b, o);
+      total_ms += result.total_ms;
       if (!result.ok()) continue;
       ++solved;
       first_ms.push_back(result.first_solution_ms);
@@ -122,9 +134,11 @@ void run(double trees_per_hectare) {
     }
     std::printf(
         "{\"bench\":\"planning\",\"planner\":\"%s\",\"trees_per_hectare\":%.0f,\"trunks\":%d,\"queries\":%zu,"
-        "\"time_limit_s\":0.5,\"success_rate\":%.3f,\"first_solution_ms\":%.2f,\"length_ratio\":%.4f}\n",
+        "\"time_limit_s\":0.5,\"success_rate\":%.3f,\"first_solution_ms\":%.2f,\"length_ratio\":%.4f,"
+        "\"near_straight_fraction\":%.2f,\"attempt_ms_mean\":%.2f}\n",
         planner.c_str(), trees_per_hectare, trunks, queries.size(),
-        static_cast<double>(solved) / queries.size(), percentile(first_ms, 0.5), percentile(ratio, 0.5));
+        static_cast<double>(solved) / queries.size(), percentile(first_ms, 0.5), percentile(ratio, 0.5),
+        near_straight, total_ms / static_cast<double>(queries.size()));
   }
 }
 

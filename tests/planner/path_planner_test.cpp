@@ -59,6 +59,22 @@ TEST_P(PlannerByName, FindsTheGapInTheWall) {
 INSTANTIATE_TEST_SUITE_P(Planners, PlannerByName,
                          ::testing::Values("InformedRRTstar", "RRTConnect", "BITstar"));
 
+// A free straight line: with a 2 s budget, the planner stops at the first path within
+// 5 % of it instead of optimising to the limit.
+TEST(PlanPath, StopsAtANearStraightPath) {
+  const SubmapSpace space = walled_space(false);
+  const Vector3d start(2, 2, 1.5), goal(8, 5, 1.5);
+  PathPlannerOptions o = fast("InformedRRTstar");
+  o.time_limit_s = 2;
+  o.near_straight_fraction = 0.05;
+  const PathResult result = plan_path(space, start, goal, o);
+  ASSERT_TRUE(result.ok()) << name_of(result.outcome);
+  EXPECT_LT(result.total_ms, 1000);
+  EXPECT_LE(result.length_m, 1.05 * (goal - start).norm());
+  o.near_straight_fraction = -0.1;
+  EXPECT_THROW(plan_path(space, start, goal, o), std::invalid_argument);
+}
+
 TEST(PlanPath, ClosedWallHasNoSolution) {
   const SubmapSpace space = walled_space(true);
   const PathResult result = plan_path(space, {2, 2, 1.5}, {18, 2, 1.5}, fast("RRTConnect"));

@@ -124,6 +124,9 @@ bool PathPlannerOptions::IsValid(std::string* error) const {
     return invalid(error, "PathPlannerOptions: time_limit_s must be > 0, got ", time_limit_s);
   if (iterations < 0) return invalid(error, "PathPlannerOptions: iterations must be >= 0, got ", iterations);
   if (!(range_m >= 0)) return invalid(error, "PathPlannerOptions: range_m must be >= 0, got ", range_m);
+  if (!(near_straight_fraction >= 0))
+    return invalid(error, "PathPlannerOptions: near_straight_fraction must be >= 0, got ",
+                   near_straight_fraction);
   if (!(altitude_max_m > altitude_min_m))
     return invalid(error, "PathPlannerOptions: altitude_max_m must be > altitude_min_m, got ", altitude_max_m,
                    " and ", altitude_min_m);
@@ -196,7 +199,11 @@ PathResult plan_path(const SubmapSpace& space, const Eigen::Vector3d& start, con
   set_state(from, start);
   set_state(to, goal);
   problem->setStartAndGoalStates(from, to, options.goal_tolerance_m);
-  problem->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  // OMPL's default threshold (0) is never met: the planner runs to its limit.
+  if (options.near_straight_fraction > 0)
+    objective->setCostThreshold(ob::Cost((1 + options.near_straight_fraction) * (goal - start).norm()));
+  problem->setOptimizationObjective(objective);
   bool first = true;
   problem->setIntermediateSolutionCallback(
       [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost&) {

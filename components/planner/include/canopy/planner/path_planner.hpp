@@ -24,6 +24,9 @@ struct PathPlannerOptions {
   // time_limit_s stays a safety limit.
   int iterations = 0;
   double range_m = 0;  // longest tree extension (0: OMPL's default, a fifth of the space's extent)
+  // > 0: stop as soon as a path at most this fraction longer than the straight line (the
+  // shortest any path can be) is found: optimising on cannot gain more than that.
+  double near_straight_fraction = 0.02;
   bool simplify = true;
   double altitude_min_m = 0.5;  // planning bounds in z of W (under the canopy, above the ground)
   double altitude_max_m = 4.0;
@@ -43,6 +46,9 @@ void PathPlannerOptions::visit_fields(Visit&& visit) {
               "> 0: stop after this many planner iterations instead (deterministic runs)",
               Bounds::range(0, 100000000)));
   visit(field("range_m", range_m, "longest tree extension [m] (0: OMPL's default)", Bounds::at_least(0)));
+  visit(field("near_straight_fraction", near_straight_fraction,
+              "> 0: stop once a path at most this much longer than the straight line is found",
+              Bounds::range(0, 10)));
   visit(field("simplify", simplify, "shorten and smooth the path (OMPL's PathSimplifier)"));
   visit(field("altitude.min_m", altitude_min_m, "lowest planned altitude in W [m]"));
   visit(field("altitude.max_m", altitude_max_m, "highest planned altitude in W [m]"));
