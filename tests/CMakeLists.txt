@@ -254,6 +254,9 @@ canopy_add_test(forest_two_process_tests e2e SOURCES e2e/forest_two_process_test
 add_dependencies(forest_two_process_tests canopy canopy_sim canopy_depth canopy_estimator_reference
                  canopy_submapper canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_recorder)
 
+canopy_add_test(planner_integration_tests integration SOURCES planner/planner_component_test.cpp)
+add_dependencies(planner_integration_tests canopy canopy_planner canopy_example canopy_test_components)
+
 canopy_add_test(closed_loop_tests e2e SOURCES planner/closed_loop_test.cpp)
 add_dependencies(closed_loop_tests canopy canopy_sim canopy_depth canopy_estimator_reference canopy_submapper
                  canopy_planner canopy_anchor canopy_mpc canopy_mission canopy_test_components)

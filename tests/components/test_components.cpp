@@ -388,6 +388,40 @@ class FrameDigest final : public Component {
   LineWriter out_;
 };
 
+// Submaps as a hostile or broken publisher might send them: `count` samples whose
+// OctoMap data is `bytes` bytes of `fill`, with id `octomap_id`.
+class SubmapSource final : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    bytes_ = ctx.param<std::int64_t>("bytes", 40, "OctoMap data size", Bounds::range(0, 100000000));
+    fill_ = ctx.param<std::int64_t>("fill", 255, "the value of every data byte", Bounds::range(0, 255));
+    count_ = ctx.param<std::int64_t>("count", 1, "samples to send, one per 0.1 s", Bounds::range(0, 1000));
+    id_ = ctx.param<std::string>("octomap_id", "OcTree", "the octomap message's id");
+    out_ = ctx.publisher<canopy_msgs::msg::Submap>("out");
+    ctx.timer("publish", std::chrono::milliseconds(100), [this] {
+      if (sent_ >= count_) return;
+      canopy_msgs::msg::Submap m;
+      m.header().stamp(msgs::to_msg(ctx_->now()));
+      m.id(static_cast<std::uint64_t>(7 + sent_));
+      m.version(1);
+      m.pose().orientation().w(1);
+      m.octomap().binary(true);
+      m.octomap().id(id_);
+      m.octomap().resolution(0.1);
+      m.octomap().data().assign(static_cast<std::size_t>(bytes_), static_cast<char>(fill_));
+      out_.publish(std::move(m));
+      ++sent_;
+    });
+  }
+
+ private:
+  Context* ctx_ = nullptr;
+  Publisher<canopy_msgs::msg::Submap> out_;
+  std::int64_t bytes_ = 40, fill_ = 255, count_ = 1, sent_ = 0;
+  std::string id_;
+};
+
 class LineTrajectory final : public Component {
  public:
   void configure(Context& ctx) override {
@@ -453,5 +487,7 @@ CANOPY_REGISTER_COMPONENT(canopy::testing::AttitudePattern, "test.attitude_patte
 CANOPY_REGISTER_COMPONENT(canopy::testing::TruthLog, "test.truth_log", "Writes ground-truth poses to a file");
 CANOPY_REGISTER_COMPONENT(canopy::testing::FrameDigest, "test.frame_digest",
                           "Writes a hash of every stereo frame");
+CANOPY_REGISTER_COMPONENT(canopy::testing::SubmapSource, "test.submap_source",
+                          "Sends submaps with the OctoMap data it is told to");
 CANOPY_REGISTER_COMPONENT(canopy::testing::LineTrajectory, "test.line_trajectory",
                           "A minimum-jerk straight line");

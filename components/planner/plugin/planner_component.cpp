@@ -126,20 +126,31 @@ class PlannerComponent final : public Component {
 
   void on_submap(const canopy_msgs::msg::Submap& submap) {
     if (!submap.octomap().binary() || submap.octomap().id() != "OcTree") {
-      ctx_->log().warn(
-          "ignored submap ", submap.id(), ": only binary octomaps of id OcTree are supported, got ",
-          submap.octomap().binary() ? "binary" : "full", " '", submap.octomap().id(), "' (input 'submaps')");
+      drop(submap, std::string("only binary octomaps of id OcTree are supported, got ") +
+                       (submap.octomap().binary() ? "binary" : "full") + " '" + submap.octomap().id() + "'");
       return;
     }
     const auto& data = submap.octomap().data();
     const auto began = std::chrono::steady_clock::now();
-    replanner_->space().set_submap(submap.id(), submap.anchor_state_id(), submap.version(),
-                                   msgs::to_eigen(submap.pose()),
-                                   std::string_view(reinterpret_cast<const char*>(data.data()), data.size()),
-                                   submap.octomap().resolution());
+    try {
+      replanner_->space().set_submap(
+          submap.id(), submap.anchor_state_id(), submap.version(), msgs::to_eigen(submap.pose()),
+          std::string_view(reinterpret_cast<const char*>(data.data()), data.size()),
+          submap.octomap().resolution());
+    } catch (const std::invalid_argument& e) {  // a bad sample, not a planner failure
+      drop(submap, e.what());
+      return;
+    }
     ctx_->log().debug(
         "submap ", submap.id(), " version ", submap.version(), " (", data.size(), " bytes): ",
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count(), " ms");
+  }
+
+  // The sample is dropped; the planner goes on with the submaps it has.
+  void drop(const canopy_msgs::msg::Submap& submap, const std::string& why) {
+    if (log_this_occurrence(++submaps_dropped_))
+      ctx_->log().warn("dropped submap ", submap.id(), " version ", submap.version(),
+                       " (input 'submaps'): ", why, " (", submaps_dropped_, " dropped so far)");
   }
 
   void on_anchored(const canopy_msgs::msg::Trajectory& anchored) {
@@ -248,6 +259,7 @@ class PlannerComponent final : public Component {
   std::uint32_t seed_ = 1;
   std::optional<Replanner> replanner_;
   std::optional<std::uint64_t> current_keyframe_;
+  std::uint64_t submaps_dropped_ = 0;
   bool have_state_ = false;
   Eigen::Vector3d position_ = Eigen::Vector3d::Zero(), velocity_ = Eigen::Vector3d::Zero();
   double yaw_ = 0;
