@@ -23,7 +23,6 @@ class RowBits {
 
   const std::array<int, 3>& size() const { return size_; }
   std::size_t words_per_row() const { return words_per_row_; }
-  const std::vector<std::uint64_t>& words() const { return words_; }
   std::vector<std::uint64_t> release() && { return std::move(words_); }
 
   std::uint64_t* row(int y, int z) { return words_.data() + row_offset(y, z); }

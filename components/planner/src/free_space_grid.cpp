@@ -1,7 +1,6 @@
 #include "canopy/planner/free_space_grid.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -51,13 +50,15 @@ void check_options(double resolution_m, double clearance_m) {
 // The voxels no blocking voxel's ball reaches, for both layers.
 struct ClearBits {
   std::vector<std::uint64_t> safe, unobstructed;
+  std::size_t safe_voxels = 0;
 };
 ClearBits clear_of(const BlockingVoxels& blocking, double radius_voxels) {
   RowBits safe = reached_by_ball(blocking.not_free, radius_voxels);
   RowBits unobstructed = reached_by_ball(blocking.occupied, radius_voxels);
   safe.invert();
   unobstructed.invert();
-  return {std::move(safe).release(), std::move(unobstructed).release()};
+  const std::size_t safe_voxels = safe.count();
+  return {std::move(safe).release(), std::move(unobstructed).release(), safe_voxels};
 }
 
 FreeSpaceGrid::Voxel voxel_of(const OctomapLeaf& leaf) {
@@ -68,16 +69,15 @@ FreeSpaceGrid::Voxel voxel_of(const OctomapLeaf& leaf) {
 
 FreeSpaceGrid::FreeSpaceGrid(double resolution_m, const std::array<int, 3>& origin,
                              const std::array<int, 3>& size, std::vector<std::uint64_t> safe,
-                             std::vector<std::uint64_t> unobstructed)
+                             std::vector<std::uint64_t> unobstructed, std::size_t safe_voxels)
     : resolution_(resolution_m),
       inverse_resolution_(1.0 / resolution_m),
       origin_(origin),
       size_(size),
       row_bits_(static_cast<std::int64_t>((size[0] + 63) / 64) * 64),
       safe_(std::move(safe)),
-      unobstructed_(std::move(unobstructed)) {
-  for (const std::uint64_t word : safe_) safe_count_ += static_cast<std::size_t>(std::popcount(word));
-}
+      unobstructed_(std::move(unobstructed)),
+      safe_count_(safe_voxels) {}
 
 FreeSpaceGrid FreeSpaceGrid::from_voxels(const DenseVoxels& dense, double clearance_m) {
   check_options(dense.resolution_m, clearance_m);
@@ -99,7 +99,7 @@ FreeSpaceGrid FreeSpaceGrid::from_voxels(const DenseVoxels& dense, double cleara
   }
   ClearBits clear = clear_of(blocking, clearance_m / dense.resolution_m);
   return FreeSpaceGrid(dense.resolution_m, blocking.origin, blocking.size, std::move(clear.safe),
-                       std::move(clear.unobstructed));
+                       std::move(clear.unobstructed), clear.safe_voxels);
 }
 
 FreeSpaceGrid FreeSpaceGrid::from_octomap_binary(std::string_view data, double resolution_m,
@@ -133,7 +133,7 @@ FreeSpaceGrid FreeSpaceGrid::from_octomap_binary(std::string_view data, double r
   }
   ClearBits clear = clear_of(blocking, clearance_m / resolution_m);
   return FreeSpaceGrid(resolution_m, blocking.origin, blocking.size, std::move(clear.safe),
-                       std::move(clear.unobstructed));
+                       std::move(clear.unobstructed), clear.safe_voxels);
 }
 
 Eigen::Vector3d FreeSpaceGrid::box_min() const {

@@ -58,7 +58,8 @@ class FreeSpaceGrid {
   // From the bits (rows of whole words) of voxels whose clearance ball is observed free,
   // and of those it keeps off observed occupied voxels.
   FreeSpaceGrid(double resolution_m, const std::array<int, 3>& origin, const std::array<int, 3>& size,
-                std::vector<std::uint64_t> safe, std::vector<std::uint64_t> unobstructed);
+                std::vector<std::uint64_t> safe, std::vector<std::uint64_t> unobstructed,
+                std::size_t safe_voxels);
 
   static constexpr std::int64_t kOutside = -1, kNotANumber = -2;
   static bool bit(const std::vector<std::uint64_t>& words, std::int64_t i) {
