@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <utility>
 
 namespace canopy::estimator::vio {
 namespace {
@@ -38,12 +40,28 @@ TEST(ImuInitialisation, AtRestFindsGravityAndTheGyroscopeBias) {
   EXPECT_LT((s.gyro_bias - bias).norm(), 5e-4);
 }
 
+TEST(ImuInitialisation, AtRestTheGyroscopeBiasIsAsGoodAsTheMeanOfItsSamples) {
+  // 1e-3 rad/s of noise: the mean of the 100 samples in the 0.5 s window is good to
+  // 1e-4, and of the 13 before a frame at 60 ms (a simulator's first frame) to 2.9e-4.
+  for (const auto& [frame_ns, samples] : {std::pair{495'000'000LL, 100}, std::pair{60'000'000LL, 13}}) {
+    const InitialState s = initialise_from_imu(
+        at_rest(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 1e-3), frame_ns, {});
+    ASSERT_TRUE(s.ok) << s.reason;
+    const double expected = 1e-3 / std::sqrt(samples);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GT(s.gyro_bias_standard_error[k], 0.6 * expected) << samples << " samples, axis " << k;
+      EXPECT_LT(s.gyro_bias_standard_error[k], 1.5 * expected) << samples << " samples, axis " << k;
+    }
+  }
+}
+
 TEST(ImuInitialisation, MovingLeavesTheBiasToTheOptimiser) {
   const InitialState s = initialise_from_imu(
       at_rest(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.01, 0, 0), 0.5), 995'000'000, {});
   ASSERT_TRUE(s.ok);
   EXPECT_FALSE(s.static_start);
   EXPECT_EQ(s.gyro_bias, Eigen::Vector3d::Zero());
+  EXPECT_EQ(s.gyro_bias_standard_error, Eigen::Vector3d::Zero());
   EXPECT_LT((s.R_WS.transpose() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 0.1);
 }
 

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "simulated_sequence.hpp"
@@ -72,6 +74,41 @@ TEST(VisualInertialOdometry, CountsAndSurvivesBadInput) {
           .norm();
   RecordProperty("end_error_m", std::to_string(error_m));
   EXPECT_LT(error_m, 0.3);
+}
+
+// The first seconds' few keyframes cannot tell the attitude from the accelerometer bias;
+// held by the initial prior, the bias stays near its true 0 and the height with it.
+// Measured on these four straight starts (10 m, mission camera): with the prior the bias
+// is within 0.03 m/s² and the height within 2.3 cm; without it (σ = 10 m/s²) the bias
+// reaches 0.16 m/s² and the height is 9–10 cm low on three of them.
+TEST(VisualInertialOdometry, TheInitialPriorHoldsTheAccelerometerBiasThroughTheStart) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    test::SequenceOptions so = test::mission_camera_options(6, seed);
+    so.path = test::SequencePath::straight;
+    const test::SimulatedSequence sequence(so);
+    VisualInertialOdometry vio(options_for(sequence));
+    const int w = sequence.camera().width, h = sequence.camera().height;
+    std::size_t next = 0;
+    std::optional<VioUpdate> first, last;
+    for (std::size_t f = 0; f < sequence.frame_stamps().size(); ++f) {
+      const std::int64_t stamp = sequence.frame_stamps()[f];
+      while (next < sequence.imu().size() && sequence.imu()[next].stamp_ns <= stamp) {
+        vio.add_imu(sequence.imu()[next++]);
+      }
+      const auto images = sequence.render(f);
+      if (auto u = vio.add_frame(stamp, {w, h, w, images.left.data()}, {w, h, w, images.right.data()})) {
+        if (!first) first = u;
+        last = u;
+      }
+    }
+    ASSERT_TRUE(last) << "seed " << seed;
+    EXPECT_LT(last->latest.accel_bias.norm(), 0.05) << "seed " << seed;
+    const auto at = [&](const VioUpdate& u) {
+      return sequence.T_WS(static_cast<double>(u.latest.stamp_ns) * 1e-9);
+    };
+    const Eigen::Isometry3d aligned = at(*first) * first->latest.T_WS.inverse() * last->latest.T_WS;
+    EXPECT_LT(std::abs(aligned.translation().z() - at(*last).translation().z()), 0.05) << "seed " << seed;
+  }
 }
 
 // A loop closure moves the window rigidly: the estimator goes on from there as if W had

@@ -51,7 +51,11 @@ InitialState initialise_from_imu(const std::vector<ImuMeasurement>& samples, std
   state.R_WS =
       (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
-  if (state.static_start) state.gyro_bias = gyro_mean;
+  if (state.static_start) {
+    state.gyro_bias = gyro_mean;
+    const Eigen::Vector3d variance = (gyro_sq / n - gyro_mean.cwiseAbs2()).cwiseMax(0.0);
+    state.gyro_bias_standard_error = (variance / (n - 1.0)).cwiseSqrt();
+  }
   return state;
 }
 

@@ -41,7 +41,7 @@ Eigen::Isometry3d right_camera(const WindowOptimisationOptions& o) {
 }
 
 // The bias prior: (b − b̄) / σ per component.
-struct BiasPrior {
+struct BiasPriorError {
   Eigen::Matrix<double, 6, 1> mean, inv_sigma;
   template <typename T>
   bool operator()(const T* speed_bias, T* residual) const {
@@ -136,12 +136,9 @@ WindowOptimisationResult optimise_window(Window& window, const WindowOptimisatio
     }
   }
   if (window.bias_prior) {
-    if (WindowState* state = window.find_pose(window.bias_prior->first)) {
-      auto* prior = new BiasPrior;
-      prior->mean = window.bias_prior->second;
-      prior->inv_sigma << Eigen::Vector3d::Constant(1 / o.gyro_bias_prior_sigma),
-          Eigen::Vector3d::Constant(1 / o.accel_bias_prior_sigma);
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BiasPrior, 6, 9>(prior), nullptr,
+    if (WindowState* state = window.find_pose(window.bias_prior->state_id)) {
+      auto* prior = new BiasPriorError{window.bias_prior->mean, window.bias_prior->sigma.cwiseInverse()};
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BiasPriorError, 6, 9>(prior), nullptr,
                                state->speed_bias);
     }
   }

@@ -58,6 +58,13 @@ struct PoseGraphEdge {
   std::optional<slam::RelativePoseEdge> relative_pose;
 };
 
+// (b − mean) / sigma per component, gyroscope then accelerometer.
+struct BiasPrior {
+  std::uint64_t state_id = 0;
+  Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> sigma = Eigen::Matrix<double, 6, 1>::Ones();
+};
+
 struct Window {
   std::map<std::uint64_t, WindowState> states;  // by id = time order
   std::unordered_map<std::uint64_t, Landmark> landmarks;
@@ -66,9 +73,9 @@ struct Window {
   // relative poses of `edges`.
   std::map<std::uint64_t, WindowState> pose_graph;
   std::vector<PoseGraphEdge> edges;
-  // Prior on the biases of the oldest state (of the pose graph, else the window): what the
-  // window knew of them.
-  std::optional<std::pair<std::uint64_t, Eigen::Matrix<double, 6, 1>>> bias_prior;
+  // Prior on the biases of the oldest state (of the pose graph, else the window): the
+  // initial prior on the first state, then what the window knew of them.
+  std::optional<BiasPrior> bias_prior;
   // The gauge: the oldest frame's pose (of the pose graph, else the oldest keyframe) when
   // it became the oldest. Position and yaw are held (unobservable); roll and pitch only
   // loosely, so the IMU can still correct them.
@@ -83,8 +90,6 @@ struct WindowOptimisationOptions {
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0, 0, -9.81);
   double reprojection_sigma_px = 1.0;
   double robust_loss_px = 2.0;           // Cauchy scale
-  double gyro_bias_prior_sigma = 2e-4;   // [rad/s]
-  double accel_bias_prior_sigma = 1e-2;  // [m/s²]
   double gauge_roll_pitch_sigma = 0.02;  // [rad]
   int max_iterations = 6;
   double max_time_s = 0.04;  // 0: iterations only (repeatable)

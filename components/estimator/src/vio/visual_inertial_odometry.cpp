@@ -61,6 +61,9 @@ bool VioOptions::SettingsValid(std::string* error) const {
   if (!(gyro_bias_prior_sigma > 0 && accel_bias_prior_sigma > 0))
     return fail("bias prior sigmas must be > 0, got ", gyro_bias_prior_sigma, " and ",
                 accel_bias_prior_sigma);
+  if (!(initial_gyro_bias_sigma > 0 && initial_accel_bias_sigma > 0))
+    return fail("initial bias sigmas must be > 0, got ", initial_gyro_bias_sigma, " and ",
+                initial_accel_bias_sigma);
   if (max_iterations < 1) return fail("max_iterations must be >= 1, got ", max_iterations);
   if (!(max_optimisation_time_s >= 0))
     return fail("max_optimisation_time_s must be >= 0 (0: no time limit), got ", max_optimisation_time_s);
@@ -99,6 +102,7 @@ struct Prediction {  // the IMU's guess of the new state, before the images
   WindowState state;
   std::optional<ImuPreintegration> from_previous;
   Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
+  std::optional<BiasPrior> initial_bias_prior;  // the first state's
 };
 using LandmarkMatch = std::pair<std::uint64_t, int>;  // landmark id, keypoint index
 struct Tracking {  // the matches kept and the pose the optimisation starts from
@@ -112,8 +116,6 @@ struct VisualInertialOdometry::Impl {
     window_options.T_SC = o.T_SC;
     window_options.gravity_W = Eigen::Vector3d(0, 0, -o.gravity_mps2);
     window_options.reprojection_sigma_px = o.reprojection_sigma_px;
-    window_options.gyro_bias_prior_sigma = o.gyro_bias_prior_sigma;
-    window_options.accel_bias_prior_sigma = o.accel_bias_prior_sigma;
     window_options.max_iterations = o.max_iterations;
     window_options.max_time_s = o.max_optimisation_time_s;
   }
@@ -185,6 +187,19 @@ struct VisualInertialOdometry::Impl {
       p.state.speed_bias[3] = init.gyro_bias.x();
       p.state.speed_bias[4] = init.gyro_bias.y();
       p.state.speed_bias[5] = init.gyro_bias.z();
+      // Unheld, the first seconds' few keyframes trade the attitude against the
+      // accelerometer bias (0.1–0.3 m/s² on forest take-offs), which the pass-on priors
+      // then keep: a body-fixed tilt that makes the vehicle climb while its estimate holds
+      // its height.
+      BiasPrior& prior = p.initial_bias_prior.emplace();
+      prior.state_id = p.state.id;
+      prior.mean.head<3>() = init.gyro_bias;
+      if (init.static_start) {
+        prior.sigma.head<3>() = init.gyro_bias_standard_error.cwiseMax(options.gyro_bias_prior_sigma);
+      } else {
+        prior.sigma.head<3>().setConstant(options.initial_gyro_bias_sigma);
+      }
+      prior.sigma.tail<3>().setConstant(options.initial_accel_bias_sigma);
       return p;
     }
     const WindowState& previous = window.states.rbegin()->second;
@@ -307,6 +322,7 @@ struct VisualInertialOdometry::Impl {
                          const std::vector<Keypoint>& keypoints) {
     prediction.state.set_T_WS(tracking.T_WS_initial);
     prediction.state.from_previous = std::move(prediction.from_previous);
+    if (prediction.initial_bias_prior) window.bias_prior = prediction.initial_bias_prior;
     WindowState& added =
         window.states.emplace(prediction.state.id, std::move(prediction.state)).first->second;
     ++next_state_id;
@@ -403,9 +419,11 @@ struct VisualInertialOdometry::Impl {
   // the biases stays as a prior on the successor.
   void pass_biases_on(const WindowState& leaving, WindowState& successor) {
     successor.from_previous.reset();
-    Eigen::Matrix<double, 6, 1> biases;
-    biases << leaving.gyro_bias(), leaving.accel_bias();
-    window.bias_prior = std::make_pair(successor.id, biases);
+    BiasPrior& prior = window.bias_prior.emplace();
+    prior.state_id = successor.id;
+    prior.mean << leaving.gyro_bias(), leaving.accel_bias();
+    prior.sigma << Eigen::Vector3d::Constant(options.gyro_bias_prior_sigma),
+        Eigen::Vector3d::Constant(options.accel_bias_prior_sigma);
   }
 
   // Slide: the window keeps the last T frames and the last M keyframes. A frame leaving

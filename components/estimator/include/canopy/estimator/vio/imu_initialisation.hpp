@@ -1,7 +1,8 @@
 // The first state from the IMU samples before the first frame: at rest, gravity's
-// direction in S from the mean specific force and the gyroscope bias from the mean rate
-// (static); moving, the attitude from the mean specific force only and the biases left
-// to the optimiser (moving: velocity comes from IMU and stereo in the first windows).
+// direction in S from the mean specific force and the gyroscope bias from the mean rate,
+// as good as the mean of that many samples (static); moving, the attitude from the mean
+// specific force only and the biases left to the estimator's initial prior (moving:
+// velocity comes from IMU and stereo in the first windows).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -26,6 +27,8 @@ struct InitialState {
   std::string reason;                                  // why it failed
   Eigen::Matrix3d R_WS = Eigen::Matrix3d::Identity();  // yaw 0: W's x is the initial heading
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
+  // Static start: the standard error of the mean rate per axis (sample spread / √n).
+  Eigen::Vector3d gyro_bias_standard_error = Eigen::Vector3d::Zero();
 };
 
 // Samples with stamps in [frame_ns − window, frame_ns].

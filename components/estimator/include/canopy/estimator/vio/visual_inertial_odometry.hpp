@@ -65,6 +65,11 @@ struct VioOptions {
   double min_landmark_depth_m = 0.2;  // triangulated from stereo at keyframes, within these depths
   double max_landmark_depth_m = 25;
   double reprojection_sigma_px = 1.0;
+  // The first state's bias prior (OKVIS2's sigma_bg, sigma_ba, about 0): the gyroscope's
+  // from a static start is the mean rate, as good as its samples (at least the pass-on
+  // sigma below); the accelerometer's is not observable at rest.
+  double initial_gyro_bias_sigma = 0.01;  // [rad/s] moving start
+  double initial_accel_bias_sigma = 0.1;  // [m/s²]
   // The prior passed on to the window's oldest state when the oldest keyframe leaves
   // (gyroscope: about the static initialisation's uncertainty, noise density / √0.5 s).
   double gyro_bias_prior_sigma = 2e-4;   // [rad/s]
@@ -96,6 +101,13 @@ struct VioOptions {
                 "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
     visit(field("optimisation.max_iterations", max_iterations, "Ceres iterations per frame",
                 Bounds::range(1, 100)));
+    visit(field("initial_bias.gyro_sigma", initial_gyro_bias_sigma,
+                "the first state's gyroscope-bias prior about 0 when the start is moving [rad/s] (OKVIS2's "
+                "sigma_bg)",
+                Bounds::range(1e-8, 1)));
+    visit(field("initial_bias.accel_sigma", initial_accel_bias_sigma,
+                "the first state's accelerometer-bias prior about 0 [m/s^2] (OKVIS2's sigma_ba)",
+                Bounds::range(1e-6, 10)));
     visit(field("window.gyro_bias_prior_sigma", gyro_bias_prior_sigma,
                 "gyroscope-bias prior the oldest state passes on when it leaves the window [rad/s]",
                 Bounds::range(1e-8, 1)));
