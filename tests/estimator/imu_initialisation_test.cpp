@@ -42,7 +42,7 @@ TEST(ImuInitialisation, AtRestFindsGravityAndTheGyroscopeBias) {
 
 TEST(ImuInitialisation, AtRestTheGyroscopeBiasIsAsGoodAsTheMeanOfItsSamples) {
   // 1e-3 rad/s of noise: the mean of the 100 samples in the 0.5 s window is good to
-  // 1e-4, and of the 13 before a frame at 60 ms (a simulator's first frame) to 2.9e-4.
+  // 1e-4, and of the 13 before a frame at 60 ms (a simulator's first frame) to 2.8e-4.
   for (const auto& [frame_ns, samples] : {std::pair{495'000'000LL, 100}, std::pair{60'000'000LL, 13}}) {
     const InitialState s = initialise_from_imu(
         at_rest(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 1e-3), frame_ns, {});

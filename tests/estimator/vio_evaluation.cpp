@@ -92,6 +92,7 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, sla
     last_truth = T_true;
     last_estimate = update->latest.T_WS;
     last_t = t;
+    run.latest = update->latest;
   }
   run.counters = vio.counters();
   if (run.frames < 3) return run;
@@ -109,7 +110,8 @@ VioRun run_vio(const SimulatedSequence& sequence, const VioOptions& options, sla
   run.keyframe_ate_m =
       eval::absolute_position_error(keyframe_truth, keyframe_estimate, eval::Alignment::se3, 1e-3).rmse;
   const Eigen::Isometry3d aligned_end = *first_truth * first_estimate->inverse() * last_estimate;
-  run.drift_pct = 100 * (aligned_end.translation() - last_truth.translation()).norm() / run.distance_m;
+  run.end_error_m = aligned_end.translation() - last_truth.translation();
+  run.drift_pct = 100 * run.end_error_m.norm() / run.distance_m;
   return run;
 }
 

@@ -18,8 +18,11 @@ namespace canopy::estimator::vio::test {
 
 struct VioRun {
   double distance_m = 0, ate_m = 0, keyframe_ate_m = 0, drift_pct = 0;
-  int loops = 0;   // accepted, with a SlamBackend
-  int merges = 0;  // pose-graph solutions merged
+  // The last estimate minus the truth, the first poses aligned (drift_pct is its norm).
+  Eigen::Vector3d end_error_m = Eigen::Vector3d::Zero();
+  VioState latest;  // the last update's
+  int loops = 0;    // accepted, with a SlamBackend
+  int merges = 0;   // pose-graph solutions merged
   int frames = 0, lost = 0;
   double mean_detect_ms = 0, mean_match_ms = 0, mean_optimise_ms = 0, mean_total_ms = 0;
   std::vector<double> total_ms;  // per frame

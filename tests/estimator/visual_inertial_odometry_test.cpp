@@ -86,28 +86,10 @@ TEST(VisualInertialOdometry, TheInitialPriorHoldsTheAccelerometerBiasThroughTheS
     test::SequenceOptions so = test::mission_camera_options(6, seed);
     so.path = test::SequencePath::straight;
     const test::SimulatedSequence sequence(so);
-    VisualInertialOdometry vio(options_for(sequence));
-    const int w = sequence.camera().width, h = sequence.camera().height;
-    std::size_t next = 0;
-    std::optional<VioUpdate> first, last;
-    for (std::size_t f = 0; f < sequence.frame_stamps().size(); ++f) {
-      const std::int64_t stamp = sequence.frame_stamps()[f];
-      while (next < sequence.imu().size() && sequence.imu()[next].stamp_ns <= stamp) {
-        vio.add_imu(sequence.imu()[next++]);
-      }
-      const auto images = sequence.render(f);
-      if (auto u = vio.add_frame(stamp, {w, h, w, images.left.data()}, {w, h, w, images.right.data()})) {
-        if (!first) first = u;
-        last = u;
-      }
-    }
-    ASSERT_TRUE(last) << "seed " << seed;
-    EXPECT_LT(last->latest.accel_bias.norm(), 0.05) << "seed " << seed;
-    const auto at = [&](const VioUpdate& u) {
-      return sequence.T_WS(static_cast<double>(u.latest.stamp_ns) * 1e-9);
-    };
-    const Eigen::Isometry3d aligned = at(*first) * first->latest.T_WS.inverse() * last->latest.T_WS;
-    EXPECT_LT(std::abs(aligned.translation().z() - at(*last).translation().z()), 0.05) << "seed " << seed;
+    const test::VioRun run = test::run_vio(sequence, options_for(sequence));
+    ASSERT_GE(run.frames, 3) << "seed " << seed;
+    EXPECT_LT(run.latest.accel_bias.norm(), 0.05) << "seed " << seed;
+    EXPECT_LT(std::abs(run.end_error_m.z()), 0.05) << "seed " << seed;
   }
 }
 
