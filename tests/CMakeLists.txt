@@ -134,6 +134,7 @@ canopy_add_test(estimator_vio_unit_tests unit SOURCES
   estimator/vocabulary_test.cpp
   estimator/keyframe_database_test.cpp
   estimator/loop_verification_test.cpp
+  estimator/detection_consistency_test.cpp
   estimator/relative_pose_edge_test.cpp
   estimator/loop_correction_test.cpp
   estimator/pose_graph_test.cpp

@@ -23,6 +23,7 @@ add_library(canopy_estimator_vio_core STATIC
   src/slam/keyframe_database.cpp
   src/slam/loop_verification.cpp
   src/slam/loop_correction.cpp
+  src/slam/detection_consistency.cpp
   src/slam/loop_closer.cpp
   src/slam/relative_pose_edge.cpp
   src/slam/pose_graph.cpp

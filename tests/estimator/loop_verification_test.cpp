@@ -92,6 +92,41 @@ TEST(LoopVerification, RecoversTheRelativePoseOfARevisitedPlace) {
   EXPECT_TRUE(again.T_ColdCnew.isApprox(v.T_ColdCnew, 0.0));
 }
 
+// A revisit changes descriptors: for two landmarks in three the current keypoint is 40
+// bits off, and three keypoints elsewhere in the image are nearer (20 bits). Over the
+// whole image those landmarks' nearest are the wrong ones; the pose the other third agree
+// on finds the right ones where it projects the landmarks.
+TEST(LoopVerification, SearchByProjectionFindsTheLandmarksWhoseNearestDescriptorsAreElsewhere) {
+  Scene s = make_scene();
+  std::mt19937_64 rng(7);
+  const auto flip_bits = [&](const vio::Descriptor& original, int bits) {
+    vio::Descriptor d = original;
+    while (vio::hamming_distance(d, original) < bits) {
+      const std::size_t bit = rng() % (8 * d.size());
+      const auto mask = static_cast<std::uint8_t>(1u << (bit % 8));
+      if ((d[bit / 8] ^ original[bit / 8]) & mask) continue;  // each bit flipped once
+      d[bit / 8] ^= mask;
+    }
+    return d;
+  };
+  const std::size_t landmarks = s.landmarks.size();
+  for (std::size_t l = 0; l < landmarks; ++l) {
+    if (l % 3 == 0) continue;
+    const vio::Descriptor& d = s.landmarks[l].descriptor;
+    s.keypoints[l].descriptor = flip_bits(d, 40);
+    for (int decoy = 0; decoy < 3; ++decoy) {
+      vio::Keypoint k;
+      k.uv = Eigen::Vector2d(double(rng() % 320), double(rng() % 240));
+      k.descriptor = flip_bits(d, 20);
+      s.keypoints.push_back(k);
+    }
+  }
+  const LoopVerification v = verify_loop(s.landmarks, s.keypoints, kCamera, prior_for(s), {});
+  ASSERT_TRUE(v.accepted()) << name_of(v.verdict);
+  EXPECT_GE(v.inliers, 140);
+  EXPECT_LT((v.T_ColdCnew.translation() - s.T_ColdCnew.translation()).norm(), 0.01);
+}
+
 // The image agrees with the pose but the frame's own stereo says everything is 1.5 times
 // farther: not the place the candidate's landmarks describe.
 TEST(LoopVerification, RefusesAPoseTheStereoDepthContradicts) {

@@ -25,11 +25,9 @@ bool LoopCloserOptions::IsValid(std::string* error) const {
   if (!(min_age_s >= 0)) return fail("min_age_s must be >= 0", min_age_s);
   if (max_candidates < 1) return fail("max_candidates must be >= 1", max_candidates);
   if (!(view_distance_m >= 0)) return fail("view_distance_m must be >= 0", view_distance_m);
-  if (!(same_place_m >= 0)) return fail("same_place_m must be >= 0", same_place_m);
-  if (consistent_detections < 1) return fail("consistent_detections must be >= 1", consistent_detections);
   if (!(moved_position_m >= 0)) return fail("moved_position_m must be >= 0", moved_position_m);
   if (!(moved_rotation_deg >= 0)) return fail("moved_rotation_deg must be >= 0", moved_rotation_deg);
-  return verification.IsValid(error) && correction.IsValid(error);
+  return consistency.IsValid(error) && verification.IsValid(error) && correction.IsValid(error);
 }
 
 bool LoopCloserOptions::moved(const Eigen::Isometry3d& before, const Eigen::Isometry3d& after) const {
@@ -40,7 +38,11 @@ bool LoopCloserOptions::moved(const Eigen::Isometry3d& before, const Eigen::Isom
 
 LoopCloser::LoopCloser(const LoopCloserOptions& options, Vocabulary vocabulary,
                        const vio::StereoCamera& camera, const Eigen::Isometry3d& T_SC)
-    : options_(options), vocabulary_(std::move(vocabulary)), camera_(camera), T_SC_(T_SC) {
+    : options_(options),
+      vocabulary_(std::move(vocabulary)),
+      camera_(camera),
+      T_SC_(T_SC),
+      consistency_(options.consistency) {
   std::string error;
   if (!options.IsValid(&error) || !camera.IsValid(&error)) throw std::invalid_argument(error);
 }
@@ -74,20 +76,11 @@ std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& k
   last_verified_place_.reset();
   if (place) last_verified_place_ = place->first;
   if (!place) {
-    pending_.reset();
-  } else {
-    const auto centre = [this](std::uint64_t id) -> Eigen::Vector3d {
-      return (keyframes_.at(id).T_WS * T_SC_).translation();
-    };
-    const bool same_place =
-        pending_ && (centre(pending_->revisited) - centre(place->first)).norm() <= options_.same_place_m;
-    pending_ = Detection{place->first, same_place ? pending_->count + 1 : 1};
-    if (pending_->count >= options_.consistent_detections) {
-      const auto correction_start = Clock::now();
-      closure = close(place->first, keyframe, place->second);
-      timings_.correction_ms = ms_since(correction_start);
-      pending_.reset();
-    }
+    consistency_.miss();
+  } else if (consistency_.detect(keyframe.T_WS, measured_pose(place->first, place->second))) {
+    const auto correction_start = Clock::now();
+    closure = close(place->first, keyframe, place->second);
+    timings_.correction_ms = ms_since(correction_start);
   }
   database_.add(keyframe.id, bow);
   return closure;
@@ -126,6 +119,11 @@ std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_p
   return std::nullopt;
 }
 
+Eigen::Isometry3d LoopCloser::measured_pose(std::uint64_t revisited,
+                                            const LoopVerification& verification) const {
+  return keyframes_.at(revisited).T_WS * T_SC_ * verification.T_ColdCnew * T_SC_.inverse();
+}
+
 LoopClosure LoopCloser::close(std::uint64_t revisited, const KeyframeObservation& keyframe,
                               const LoopVerification& verification) {
   LoopClosure closure;
@@ -135,7 +133,7 @@ LoopClosure LoopCloser::close(std::uint64_t revisited, const KeyframeObservation
   closure.current_t_s = keyframe.t_s;
   closure.verification = verification;
   closure.T_SrevisitedScurrent = T_SC_ * verification.T_ColdCnew * T_SC_.inverse();
-  const Eigen::Isometry3d T_WS_measured = keyframes_.at(revisited).T_WS * closure.T_SrevisitedScurrent;
+  const Eigen::Isometry3d T_WS_measured = measured_pose(revisited, verification);
   std::vector<std::uint64_t> ids;
   std::vector<Eigen::Isometry3d> chain;
   for (auto it = keyframes_.find(revisited); it != keyframes_.end(); ++it) {

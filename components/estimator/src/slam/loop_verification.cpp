@@ -19,6 +19,7 @@ namespace {
 constexpr double kMinSampleSeparationM = 0.3;  // a two-point sample's horizontal extent
 constexpr double kConfidence = 0.999;          // RANSAC stops once a better pose is this unlikely
 constexpr int kRefinementIterations = 6;
+constexpr int kGuidedRounds = 2;
 constexpr double kMinDepthM = 0.1;  // in front of the current camera
 constexpr double kMaxRangeSigmaShare = 0.25;
 
@@ -84,10 +85,13 @@ std::vector<Candidate> candidate_matches(const std::vector<Landmark3d>& landmark
 // Scores poses T_CnewCold against the candidate matches.
 class PoseScorer {
  public:
-  PoseScorer(const std::vector<StereoPoint>& landmarks, const std::vector<vio::Keypoint>& keypoints,
-             const std::vector<Candidate>& candidates, const vio::StereoCamera& camera,
-             const Eigen::Isometry3d& T_WCold, const LoopVerificationOptions& o)
-      : landmarks_(landmarks),
+  // `placed[l]` is `landmarks[l]` as the old keyframe saw it (its descriptor).
+  PoseScorer(const std::vector<Landmark3d>& placed, const std::vector<StereoPoint>& landmarks,
+             const std::vector<vio::Keypoint>& keypoints, const std::vector<Candidate>& candidates,
+             const vio::StereoCamera& camera, const Eigen::Isometry3d& T_WCold,
+             const LoopVerificationOptions& o)
+      : placed_(placed),
+        landmarks_(landmarks),
         keypoints_(keypoints),
         candidates_(candidates),
         camera_(camera),
@@ -105,11 +109,38 @@ class PoseScorer {
       return std::numeric_limits<double>::infinity();
     const Eigen::Vector2d e = camera_.project(q) - keypoints_[static_cast<std::size_t>(c.keypoint)].uv;
     // A bound on the projected covariance first: most candidates are far off.
-    const double spread = 2 * camera_.fx / q.z();
-    const double bound = o_.pixel_sigma_px * o_.pixel_sigma_px + spread * spread * (l.covariance.trace());
-    if (e.squaredNorm() > o_.inlier_chi2 * bound) return std::numeric_limits<double>::infinity();
+    if (e.squaredNorm() > gate_radius2(l, q)) return std::numeric_limits<double>::infinity();
     const Eigen::Matrix2d S = projected_covariance(T_CnewCold, l, q);
     return e.dot(S.inverse() * e);
+  }
+
+  // Search by projection: the candidates plus, for each landmark, its nearest keypoints
+  // in descriptor among those inside its inlier ellipse at the pose (up to
+  // candidates_per_landmark within max_hamming). A revisit changes descriptors enough
+  // that the right keypoint is often not among a landmark's nearest over the whole
+  // image, but it is among the nearest where the pose says the landmark is.
+  std::vector<Candidate> guided_matches(const Eigen::Isometry3d& T_CnewCold) const {
+    std::vector<Candidate> matches = candidates_;
+    std::vector<std::pair<int, int>> nearest;  // (distance, keypoint)
+    const auto keep_at_most = static_cast<std::size_t>(o_.candidates_per_landmark);
+    for (std::size_t l = 0; l < landmarks_.size(); ++l) {
+      nearest.clear();
+      const Eigen::Vector3d q = T_CnewCold * landmarks_[l].p_C;
+      if (q.z() < kMinDepthM) continue;
+      const Eigen::Vector2d uv = camera_.project(q);
+      const double radius2 = gate_radius2(landmarks_[l], q);
+      for (std::size_t k = 0; k < keypoints_.size(); ++k) {
+        if ((keypoints_[k].uv - uv).squaredNorm() > radius2) continue;
+        const int d = vio::hamming_distance(placed_[l].descriptor, keypoints_[k].descriptor);
+        const Candidate c{static_cast<int>(l), static_cast<int>(k)};
+        if (d <= o_.max_hamming && mahalanobis2(T_CnewCold, c) <= o_.inlier_chi2)
+          nearest.emplace_back(d, c.keypoint);
+      }
+      const std::size_t keep = std::min(nearest.size(), keep_at_most);
+      std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(keep), nearest.end());
+      for (std::size_t i = 0; i < keep; ++i) matches.push_back({static_cast<int>(l), nearest[i].second});
+    }
+    return matches;
   }
 
   // The landmarks that agree with the pose, each with its best candidate, a keypoint
@@ -221,6 +252,12 @@ class PoseScorer {
   }
 
  private:
+  // The squared pixel radius no inlier of landmark l, seen at q, can lie beyond: a bound
+  // on its projected covariance times the inlier threshold.
+  double gate_radius2(const StereoPoint& l, const Eigen::Vector3d& q) const {
+    const double spread = 2 * camera_.fx / q.z();
+    return o_.inlier_chi2 * (o_.pixel_sigma_px * o_.pixel_sigma_px + spread * spread * l.covariance.trace());
+  }
   Eigen::Matrix<double, 2, 3> projection_jacobian(const Eigen::Vector3d& q) const {
     Eigen::Matrix<double, 2, 3> J;
     const double iz = 1.0 / q.z();
@@ -234,6 +271,7 @@ class PoseScorer {
            J * l.covariance * J.transpose();
   }
 
+  const std::vector<Landmark3d>& placed_;
   const std::vector<StereoPoint>& landmarks_;
   const std::vector<vio::Keypoint>& keypoints_;
   const std::vector<Candidate>& candidates_;
@@ -309,7 +347,7 @@ LoopVerification verify_loop(const std::vector<Landmark3d>& candidate,
   for (const Candidate& c : candidates)
     if (measured[static_cast<std::size_t>(c.keypoint)]) sampleable.push_back(c);
 
-  const PoseScorer scorer(landmarks, current, candidates, camera, prior.T_WCold, options);
+  const PoseScorer scorer(placed, landmarks, current, candidates, camera, prior.T_WCold, options);
   const Eigen::Vector3d centre = prior.T_WCnew.translation();
   const auto pose_of = [&](const Eigen::Isometry3d& D) {  // T_CnewCold
     return (prior.T_WCold.inverse() * D * prior.T_WCnew).inverse();
@@ -355,6 +393,23 @@ LoopVerification verify_loop(const std::vector<Landmark3d>& candidate,
     best = std::move(inliers), best_pose = pose;
     const double w = static_cast<double>(best.size()) / static_cast<double>(n);
     needed = w >= 1 ? 1 : static_cast<int>(std::ceil(std::log(1 - kConfidence) / std::log(1 - w * w)));
+  }
+  // A pose half the needed landmarks agree with is worth searching around: its inliers
+  // grown by search by projection, refined while they grow. As above, where the
+  // refinement leaves the budget the place is beyond it, and nothing is verified.
+  if (2 * best.size() >= static_cast<std::size_t>(options.min_inliers)) {
+    for (int round = 0; round < kGuidedRounds; ++round) {
+      const std::vector<Candidate> guided = scorer.guided_matches(best_pose);
+      const PoseScorer guided_scorer(placed, landmarks, current, guided, camera, prior.T_WCold, options);
+      const Eigen::Isometry3d refined = scorer.refine(best_pose, guided_scorer.inliers(best_pose));
+      if (!within_budget(refined)) {
+        best.clear();
+        break;
+      }
+      std::vector<Candidate> more = guided_scorer.inliers(refined);
+      if (more.size() <= best.size()) break;
+      best = std::move(more), best_pose = refined;
+    }
   }
   v.inliers = static_cast<int>(best.size());
   if (v.inliers < options.min_inliers) return v;

@@ -2,10 +2,10 @@
 // kept with its bag of words and its own stereo landmarks; a new keyframe queries the
 // database for places it may revisit — not the recent ones (the window sees those) and
 // only where the drift budget allows the estimate to be — verifies the best candidates
-// geometrically, and a loop is accepted only when the following keyframe verifies
-// against the same place too (a single detection is how false loops get in). An accepted
-// loop bends the keyframe chain since the revisited keyframe in closed form
-// (correct_loop), and the closer reports every keyframe it moved.
+// geometrically, and a loop is accepted only when recent keyframes verified places that
+// agree on the correction (DetectionConsistency: a single detection is how false loops
+// get in). An accepted loop bends the keyframe chain since the revisited keyframe in
+// closed form (correct_loop), and the closer reports every keyframe it moved.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "canopy/estimator/slam/detection_consistency.hpp"
 #include "canopy/estimator/slam/keyframe_database.hpp"
 #include "canopy/estimator/slam/loop_correction.hpp"
 #include "canopy/estimator/slam/loop_verification.hpp"
@@ -27,12 +28,10 @@ struct LoopCloserOptions {
   double min_age_s = 20;         // a candidate is at least this much older than the query
   int max_candidates = 3;        // verified per keyframe, best score first
   double view_distance_m = 4.0;  // a revisit sees the place from up to this far
-  // Two detections of the same place: the revisited keyframes' centres this close.
-  double same_place_m = 2.0;
-  int consistent_detections = 2;
   // A moved keyframe is reported when it moved more than this.
   double moved_position_m = 0.001;
   double moved_rotation_deg = 0.05;
+  DetectionConsistencyOptions consistency;
   LoopVerificationOptions verification;
   LoopCorrectionOptions correction;
   bool IsValid(std::string* error) const;
@@ -47,11 +46,7 @@ struct LoopCloserOptions {
     visit(field("view_distance_m", view_distance_m,
                 "loop candidates: farthest a revisit sees the place from, beyond the drift budget [m]",
                 Bounds::range(0, 100)));
-    visit(field("same_place_m", same_place_m,
-                "consistent detections: revisited keyframes at most this far apart [m]",
-                Bounds::range(0, 100)));
-    visit(field("consistent_detections", consistent_detections,
-                "consecutive keyframes that must verify against the same place", Bounds::range(1, 10)));
+    consistency.visit_fields(visit);
     verification.visit_fields(visit);
     correction.visit_fields(visit);
   }
@@ -96,7 +91,7 @@ class LoopCloser {
   LoopCloser(const LoopCloserOptions& options, Vocabulary vocabulary, const vio::StereoCamera& camera,
              const Eigen::Isometry3d& T_SC);
 
-  // Looks for a loop from `keyframe`, then keeps it: a closure when the place was
+  // Looks for a loop from `keyframe`, then keeps it: a closure when places were
   // detected consistently (refused, with the reason, when the drift budget cannot explain
   // its error). Throws std::invalid_argument when its id is not greater than the last one's.
   std::optional<LoopClosure> add_keyframe(const KeyframeObservation& keyframe);
@@ -119,13 +114,11 @@ class LoopCloser {
     double travelled_m = 0;  // along the kept chain, from the first keyframe
     std::vector<Landmark3d> landmarks;
   };
-  struct Detection {
-    std::uint64_t revisited = 0;
-    int count = 0;
-  };
   // The place `keyframe` sees verified against the best eligible candidate, if any.
   std::optional<std::pair<std::uint64_t, LoopVerification>> verified_place(
       const KeyframeObservation& keyframe, const BowVector& bow, double travelled_m);
+  // Where a verification puts the current keyframe's body frame in W.
+  Eigen::Isometry3d measured_pose(std::uint64_t revisited, const LoopVerification& verification) const;
   LoopClosure close(std::uint64_t revisited, const KeyframeObservation& keyframe,
                     const LoopVerification& verification);
 
@@ -135,7 +128,7 @@ class LoopCloser {
   Eigen::Isometry3d T_SC_;
   KeyframeDatabase database_;
   std::map<std::uint64_t, Kept> keyframes_;  // ordered: the chain in the order flown
-  std::optional<Detection> pending_;         // a detection waiting for its confirmation
+  DetectionConsistency consistency_;
   std::optional<std::uint64_t> last_verified_place_;
   LoopCloserCounters counters_;
   LoopClosingTimings timings_;

@@ -12,6 +12,9 @@
 // stereo baseline is uncertain along its ray by σ_z = z²σ_d/(f b); seen from a metre to
 // the side that uncertainty moves its projection by several pixels, so every test uses
 // each landmark's own covariance (Mahalanobis distances), not one pixel threshold.
+// A pose half the needed landmarks agree with is then grown by search by projection: each
+// landmark's nearest keypoints in descriptor where the pose puts it, which recovers the
+// landmarks whose nearest descriptors over the whole image are elsewhere.
 // Two checks keep false loops out: enough landmarks agree with the pose, and the current
 // frame's own stereo depth agrees with the depth the pose gives them (a pose that
 // explains the image but not the depth is the wrong place).
