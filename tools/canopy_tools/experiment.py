@@ -423,8 +423,9 @@ def main(argv):
                         help="anchoring: comma-separated subset of " + ",".join(PAPER_TABLE_I))
     parser.add_argument("--rows", type=lambda text: text.split(","), default=list(MAPPING_ROWS),
                         help="mapping: comma-separated subset of " + ",".join(MAPPING_ROWS))
-    parser.add_argument("--missions", type=lambda text: text.split(","), default=list(MAPPING_MISSIONS),
-                        help="mapping: comma-separated subset of " + ",".join(MAPPING_MISSIONS))
+    parser.add_argument("--missions", type=lambda text: text.split(","), default=["lawnmower", "lawnmower_modified"],
+                        help="mapping: comma-separated subset of " + ",".join(MAPPING_MISSIONS)
+                        + " (default: the two default-size ones; the paper-scale ones take hours)")
     parser.add_argument("--depth", choices=["truth", "sgbm"], default="truth",
                         help="anchoring: depth.truth isolates trajectory adaptation from depth errors")
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time")
