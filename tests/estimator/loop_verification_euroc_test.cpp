@@ -31,9 +31,12 @@ TEST(EurocLoopVerification, RecoversTheRelativePoseOfTheSlicesEnds) {
     rectifier.rectify(dataset::load_mono8(frame.left_path, r.width, r.height).data(),
                       dataset::load_mono8(frame.right_path, r.width, r.height).data(), left.data(),
                       right.data());
-    return frontend
-        .detect({r.width, r.height, r.width, left.data()}, {r.width, r.height, r.width, right.data()})
-        .keypoints;
+    // Corners, as the loop closer verifies with.
+    auto keypoints =
+        frontend.detect({r.width, r.height, r.width, left.data()}, {r.width, r.height, r.width, right.data()})
+            .keypoints;
+    std::erase_if(keypoints, [](const vio::Keypoint& k) { return !k.corner; });
+    return keypoints;
   };
   const auto& first = sequence.frames.front();
   const auto& last = sequence.frames.back();
@@ -62,10 +65,10 @@ TEST(EurocLoopVerification, RecoversTheRelativePoseOfTheSlicesEnds) {
             << " inliers; error " << 1000 * position_error_m << " mm, " << angle_error_deg
             << " deg (truth moved " << 1000 * truth.translation().norm() << " mm)\n";
   EXPECT_LT(position_error_m, 0.01);
-  // Measured 0.33° against vicon2gt (issue 18 asks 0.3°). Over this nearly still pair the
-  // references disagree by more: vicon2gt turns 0.15° mostly about the body's z, the
-  // gyroscope integrated with vicon2gt's own biases 0.46° about it, the verified pose 0.25°
-  // mostly about y; 0.5° is what the data can confirm.
+  // Measured 0.045° against vicon2gt (0.33° before verification used corners only; issue
+  // 18 asks 0.3°). Over this nearly still pair the references disagree by more: vicon2gt
+  // turns 0.15° mostly about the body's z, the gyroscope integrated with vicon2gt's own
+  // biases 0.46° about it; 0.5° is what the data can confirm.
   EXPECT_LT(angle_error_deg, 0.5);
 }
 

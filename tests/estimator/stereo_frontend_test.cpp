@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <iostream>
 
 #include "canopy/sim/forest.hpp"
 #include "canopy/sim/stereo_camera.hpp"
@@ -106,6 +108,42 @@ TEST(StereoFrontend, MatchesProjectedLandmarksInTheNextFrame) {
   EXPECT_GT(close, 0.85 * matched);
 }
 
+// Bark is streaked along the trunk: half its FAST keypoints are edges, whose place along a
+// streak is undetermined; leaf litter is blotchy: its keypoints are corners. Measured on
+// this view: 0.50 of the bark's and 0.97 of the ground's keypoints are corners.
+TEST(StereoFrontend, TellsTheEdgesOfBarkStreaksFromTheCornersOfLeafLitter) {
+  const sim::StereoRig rig;
+  const StereoCamera camera = camera_of(rig);
+  const Eigen::Isometry3d T_WC = body_at(0, 0.3) * rig.T_SC1;
+  const auto images = sim::render_stereo(forest(), rig, body_at(0, 0.3), {}, 1);
+  // The share of corners among the keypoints on bark and on the ground.
+  auto corner_shares = [&](const FrontendOptions& options) {
+    const StereoFrontend frontend(options, camera);
+    std::array<int, 2> keypoints{}, corners{};  // ground, trunk
+    for (const auto& k : frontend.detect_keypoints(view(images.left, camera.width, camera.height))) {
+      const Eigen::Vector3d ray((k.uv.x() - camera.cx) / camera.fx, (k.uv.y() - camera.cy) / camera.fy, 1);
+      const auto hit = forest().cast(T_WC.translation(), T_WC.linear() * ray.normalized(), 60);
+      if (!hit) continue;
+      const int surface = hit->surface == sim::Surface::trunk;
+      ++keypoints[surface];
+      corners[surface] += k.corner;
+    }
+    EXPECT_GT(keypoints[0], 100);
+    EXPECT_GT(keypoints[1], 100);
+    return std::array<double, 2>{static_cast<double>(corners[0]) / keypoints[0],
+                                 static_cast<double>(corners[1]) / keypoints[1]};
+  };
+  const auto [ground, bark] = corner_shares({});
+  RecordProperty("bark_corner_share", std::to_string(bark));
+  RecordProperty("ground_corner_share", std::to_string(ground));
+  std::cout << "corners: " << bark << " of bark keypoints, " << ground << " of leaf litter's\n";
+  EXPECT_LT(bark, 0.65);
+  EXPECT_GT(ground, 0.9);
+  FrontendOptions every_keypoint;
+  every_keypoint.min_corner_ratio = 0;
+  EXPECT_EQ(corner_shares(every_keypoint)[1], 1.0);
+}
+
 TEST(Triangulate, InvertsTheStereoProjection) {
   const StereoCamera camera{400, 400, 320, 240, 0.1, 640, 480};
   const Eigen::Vector3d p(0.5, -0.3, 4.0);
@@ -134,6 +172,14 @@ TEST(FrontendOptions, RejectsInconsistentDisparities) {
   o.stereo_max_disparity_px = 0.1;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("min < max"), std::string::npos);
+}
+
+TEST(FrontendOptions, RejectsACornerRatioOutsideZeroToOne) {
+  FrontendOptions o;
+  std::string error;
+  o.min_corner_ratio = 1.5;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("min_corner_ratio must be in [0, 1], got 1.5"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -58,10 +58,14 @@ std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& k
     const Kept& last = keyframes_.rbegin()->second;
     kept.travelled_m = last.travelled_m + (keyframe.T_WS.translation() - last.T_WS.translation()).norm();
   }
+  // Every keypoint describes the place; only corners, which sit where they are, verify it.
   std::vector<vio::Descriptor> descriptors;
+  std::vector<vio::Keypoint> corners;
   descriptors.reserve(keyframe.keypoints.size());
   for (const vio::Keypoint& k : keyframe.keypoints) {
     descriptors.push_back(k.descriptor);
+    if (!k.corner) continue;
+    corners.push_back(k);
     if (!k.has_stereo()) continue;
     const Eigen::Vector3d p_C = vio::triangulate(camera_, k.uv, k.right_u);
     if (p_C.allFinite() && p_C.z() > 0) kept.landmarks.push_back({p_C, k.descriptor});
@@ -72,7 +76,7 @@ std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& k
   keyframes_.emplace(keyframe.id, std::move(kept));
 
   std::optional<LoopClosure> closure;
-  const auto place = verified_place(keyframe, bow, travelled_m);
+  const auto place = verified_place(keyframe, corners, bow, travelled_m);
   last_verified_place_.reset();
   if (place) last_verified_place_ = place->first;
   if (!place) {
@@ -87,7 +91,8 @@ std::optional<LoopClosure> LoopCloser::add_keyframe(const KeyframeObservation& k
 }
 
 std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_place(
-    const KeyframeObservation& keyframe, const BowVector& bow, double travelled_m) {
+    const KeyframeObservation& keyframe, const std::vector<vio::Keypoint>& corners, const BowVector& bow,
+    double travelled_m) {
   ++counters_.queries;
   const Eigen::Vector3d centre = (keyframe.T_WS * T_SC_).translation();
   const LoopCorrectionOptions& budget = options_.correction;
@@ -109,8 +114,7 @@ std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_p
     const double since_m = travelled_m - old.travelled_m;
     const LoopPrior prior{old.T_WS * T_SC_, keyframe.T_WS * T_SC_, budget.position_budget_m(since_m),
                           budget.rotation_budget_deg(since_m) * M_PI / 180};
-    const LoopVerification v =
-        verify_loop(old.landmarks, keyframe.keypoints, camera_, prior, options_.verification);
+    const LoopVerification v = verify_loop(old.landmarks, corners, camera_, prior, options_.verification);
     timings_.verification_ms += ms_since(verification_start);
     if (!v.accepted()) continue;
     ++counters_.verified;

@@ -53,6 +53,8 @@ bool FrontendOptions::IsValid(std::string* error) const {
     return fail("fast_threshold must be in [1, 255], got ", fast_threshold);
   if (pyramid_levels < 0 || pyramid_levels > 8)
     return fail("pyramid_levels must be in [0 (by image size), 8], got ", pyramid_levels);
+  if (!(min_corner_ratio >= 0 && min_corner_ratio <= 1))
+    return fail("min_corner_ratio must be in [0, 1], got ", min_corner_ratio);
   if (!(stereo_max_row_error_px > 0))
     return fail("stereo_max_row_error_px must be > 0, got ", stereo_max_row_error_px);
   if (!(stereo_min_disparity_px > 0 && stereo_max_disparity_px > stereo_min_disparity_px))
@@ -76,14 +78,47 @@ StereoFrontend::StereoFrontend(const FrontendOptions& options, const StereoCamer
 
 StereoFrontend::~StereoFrontend() = default;
 
+namespace {
+
+// Smaller over larger eigenvalue of the gradient structure tensor around `pt`, over a
+// window growing with the keypoint's pyramid scale: 1 for an isotropic corner, 0 for a
+// straight edge.
+double corner_ratio(const GrayImage& image, const cv::KeyPoint& k) {
+  const int radius = std::max(3, static_cast<int>(std::lround(3 * k.size / 31.0)));
+  const int u = static_cast<int>(std::lround(k.pt.x)), v = static_cast<int>(std::lround(k.pt.y));
+  double xx = 0, xy = 0, yy = 0;
+  for (int y = std::max(1, v - radius); y <= std::min(image.height - 2, v + radius); ++y) {
+    const std::uint8_t* row = image.data + static_cast<std::ptrdiff_t>(y) * image.stride;
+    for (int x = std::max(1, u - radius); x <= std::min(image.width - 2, u + radius); ++x) {
+      const double gx = int(row[x + 1]) - int(row[x - 1]);
+      const double gy = int(row[x + image.stride]) - int(row[x - image.stride]);
+      xx += gx * gx;
+      xy += gx * gy;
+      yy += gy * gy;
+    }
+  }
+  const double half_trace = 0.5 * (xx + yy);
+  const double spread = std::sqrt(std::max(0.0, half_trace * half_trace - (xx * yy - xy * xy)));
+  return half_trace > 0 ? (half_trace - spread) / (half_trace + spread) : 0.0;
+}
+
+}  // namespace
+
 std::vector<Keypoint> StereoFrontend::detect_keypoints(const GrayImage& image) const {
   const cv::Mat mat(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.data),
                     static_cast<std::size_t>(image.stride));
   std::vector<cv::KeyPoint> candidates;
   detector_->orb->detect(mat, candidates);
+  constexpr int kCorner = 1, kEdge = 0;  // in class_id, which description keeps
+  for (auto& k : candidates) {
+    k.class_id = options_.min_corner_ratio == 0 || corner_ratio(image, k) >= options_.min_corner_ratio
+                     ? kCorner
+                     : kEdge;
+  }
 
   // Keep the strongest of each grid cell so features cover the image (well-conditioned
-  // poses), not only its most textured part.
+  // poses), not only its most textured part: corners first, edges to fill the cell (place
+  // recognition describes the whole view with them).
   const int cells = options_.grid_cols * options_.grid_rows;
   const int per_cell = std::max(1, options_.max_keypoints / cells);
   std::vector<std::vector<cv::KeyPoint>> buckets(cells);
@@ -97,8 +132,9 @@ std::vector<Keypoint> StereoFrontend::detect_keypoints(const GrayImage& image) c
   std::vector<cv::KeyPoint> kept;
   for (auto& bucket : buckets) {
     const auto end = bucket.begin() + std::min<std::ptrdiff_t>(per_cell, bucket.size());
-    std::partial_sort(bucket.begin(), end, bucket.end(),
-                      [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+    std::partial_sort(bucket.begin(), end, bucket.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+      return a.class_id != b.class_id ? a.class_id > b.class_id : a.response > b.response;
+    });
     kept.insert(kept.end(), bucket.begin(), end);
   }
   cv::Mat descriptors;
@@ -109,6 +145,7 @@ std::vector<Keypoint> StereoFrontend::detect_keypoints(const GrayImage& image) c
     out[i].uv = Eigen::Vector2d(kept[i].pt.x, kept[i].pt.y);
     out[i].response = kept[i].response;
     out[i].octave = kept[i].octave;
+    out[i].corner = kept[i].class_id == kCorner;
     std::memcpy(out[i].descriptor.data(), descriptors.ptr(static_cast<int>(i)), out[i].descriptor.size());
   }
   return out;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <opencv2/calib3d.hpp>
@@ -44,6 +45,7 @@ bool VioOptions::SettingsValid(std::string* error) const {
                 " and ", lost_match_radius_px);
   if (max_hamming < 1 || max_hamming > 256) return fail("max_hamming must be in [1, 256], got ", max_hamming);
   if (!(ransac_threshold_px > 0)) return fail("ransac_threshold_px must be > 0, got ", ransac_threshold_px);
+  if (!(match_ratio > 0 && match_ratio <= 1)) return fail("match_ratio must be in (0, 1], got ", match_ratio);
   if (!(outlier_threshold_px > 0))
     return fail("outlier_threshold_px must be > 0, got ", outlier_threshold_px);
   if (min_tracked < 6 || good_tracked < min_tracked)
@@ -232,7 +234,7 @@ struct VisualInertialOdometry::Impl {
     }
     const auto match =
         match_projections(projected, keypoints, lost ? options.lost_match_radius_px : options.match_radius_px,
-                          options.max_hamming, options.frontend.ratio);
+                          options.max_hamming, options.match_ratio);
     std::vector<LandmarkMatch> pairs;
     for (std::size_t i = 0; i < match.size(); ++i) {
       if (match[i] >= 0) pairs.emplace_back(projected_ids[i], match[i]);
@@ -326,10 +328,11 @@ struct VisualInertialOdometry::Impl {
     WindowState& added =
         window.states.emplace(prediction.state.id, std::move(prediction.state)).first->second;
     ++next_state_id;
+    // A landmark keeps the descriptor it was triangulated with. Taking each new match's
+    // instead let tracks walk along bark streaks, one similar keypoint at a time, toward
+    // wherever the prediction pointed: a height drift that confirmed itself.
     for (const auto& [lid, k] : tracking.inliers) {
-      Landmark& l = window.landmarks.at(lid);
-      l.observations.push_back({added.id, keypoints[k].uv, keypoints[k].right_u});
-      l.descriptor = keypoints[k].descriptor;
+      window.landmarks.at(lid).observations.push_back({added.id, keypoints[k].uv, keypoints[k].right_u});
     }
     return added;
   }
@@ -567,13 +570,17 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
 
   VioUpdate update;
   const auto detect_start = Clock::now();
-  std::vector<Keypoint> keypoints = m.frontend.detect_keypoints(left);
+  std::vector<Keypoint> all_keypoints = m.frontend.detect_keypoints(left);
   const std::vector<Keypoint> right_keypoints = m.frontend.detect_keypoints(right);
   update.timings.detect_ms = ms_since(detect_start);
 
   const auto match_start = Clock::now();
-  m.frontend.match_stereo(keypoints, right_keypoints);
-  m.frontend.refine_stereo(left, right, keypoints);
+  m.frontend.match_stereo(all_keypoints, right_keypoints);
+  m.frontend.refine_stereo(left, right, all_keypoints);
+  // Corners are tracked and triangulated; place recognition gets every keypoint.
+  std::vector<Keypoint> keypoints;
+  std::copy_if(all_keypoints.begin(), all_keypoints.end(), std::back_inserter(keypoints),
+               [](const Keypoint& k) { return k.corner; });
   update.stereo_matches = static_cast<int>(
       std::count_if(keypoints.begin(), keypoints.end(), [](const Keypoint& k) { return k.has_stereo(); }));
   const Eigen::Isometry3d T_CW_predicted = (prediction->T_WS * options_.T_SC).inverse();
@@ -602,7 +609,7 @@ std::optional<VioUpdate> VisualInertialOdometry::add_frame(std::int64_t stamp_ns
   m.slide_window();
 
   m.publish_window(update);
-  if (new_keyframe) update.keyframe_keypoints = std::move(keypoints);
+  if (new_keyframe) update.keyframe_keypoints = std::move(all_keypoints);
   update.status = tracking ? TrackingStatus::kTracking : TrackingStatus::kLost;
   update.tracking_quality =
       first ? 1.0f

@@ -114,9 +114,11 @@ class LoopCloser {
     double travelled_m = 0;  // along the kept chain, from the first keyframe
     std::vector<Landmark3d> landmarks;
   };
-  // The place `keyframe` sees verified against the best eligible candidate, if any.
+  // The place `keyframe` sees verified, with its corner keypoints, against the best
+  // eligible candidate, if any.
   std::optional<std::pair<std::uint64_t, LoopVerification>> verified_place(
-      const KeyframeObservation& keyframe, const BowVector& bow, double travelled_m);
+      const KeyframeObservation& keyframe, const std::vector<vio::Keypoint>& corners, const BowVector& bow,
+      double travelled_m);
   // Where a verification puts the current keyframe's body frame in W.
   Eigen::Isometry3d measured_pose(std::uint64_t revisited, const LoopVerification& verification) const;
   LoopClosure close(std::uint64_t revisited, const KeyframeObservation& keyframe,

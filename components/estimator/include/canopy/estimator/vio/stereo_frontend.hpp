@@ -37,6 +37,7 @@ struct Keypoint {
   int octave = 0;
   Descriptor descriptor{};
   double right_u = -1;  // the stereo match's column in the right image; < 0: none
+  bool corner = true;   // else an edge (FrontendOptions::min_corner_ratio): not tracked
   bool has_stereo() const { return right_u >= 0; }
 };
 
@@ -51,6 +52,12 @@ struct FrontendOptions {
   int levels_for(int image_width) const {
     return pyramid_levels > 0 ? pyramid_levels : image_width >= 480 ? 3 : 1;
   }
+  // A keypoint whose gradient structure tensor has a smaller/larger eigenvalue ratio
+  // than this is an edge (bark streaks, trunk silhouettes), not a corner: its place along
+  // the edge is undetermined, and tracks of such keypoints slid along them and biased the
+  // height of forest flights. Edges fill a grid cell's quota after its corners, for place
+  // recognition, but are not tracked. 0: every keypoint is a corner.
+  double min_corner_ratio = 0.25;
   double stereo_max_row_error_px = 2.0;  // epipolar check on rectified rows
   double stereo_min_disparity_px = 0.5;  // farthest point: f·b / d
   double stereo_max_disparity_px = 120;  // nearest point

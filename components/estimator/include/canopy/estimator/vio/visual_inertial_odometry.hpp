@@ -50,7 +50,11 @@ struct VioOptions {
   int pose_graph_min_landmarks = 10;  // co-observations an edge needs
   double max_imu_factor_s = 5.0;      // longer gaps between window states get no IMU error
   double keyframe_overlap = 0.6;
-  double match_radius_px = 15;       // around the IMU-predicted projection
+  double match_radius_px = 15;  // around the IMU-predicted projection
+  // Best / second-best descriptor distance of a landmark's match. Bark streaks repeat
+  // along their length: at the stereo matcher's 0.9, ambiguous keypoints along a streak
+  // matched, nearest the prediction, and confirmed its drift.
+  double match_ratio = 0.6;
   double lost_match_radius_px = 40;  // after a lost frame
   int max_hamming = 60;
   double min_projection_depth_m = 0.1;  // landmarks nearer the predicted camera are not matched
@@ -99,6 +103,13 @@ struct VioOptions {
                 Bounds::range(1, 255)));
     visit(field("frontend.pyramid_levels", frontend.pyramid_levels,
                 "ORB pyramid levels (0: 3 from 480 px wide, else 1)", Bounds::range(0, 8)));
+    visit(field("match_ratio", match_ratio,
+                "a landmark's match needs best < ratio x second-best descriptor distance",
+                Bounds::range(0.1, 1)));
+    visit(field("frontend.min_corner_ratio", frontend.min_corner_ratio,
+                "keypoints whose gradients' eigenvalue ratio is below this are edges, not corners, and "
+                "are dropped (0: keep all)",
+                Bounds::range(0, 1)));
     visit(field("optimisation.max_iterations", max_iterations, "Ceres iterations per frame",
                 Bounds::range(1, 100)));
     visit(field("initial_bias.gyro_sigma", initial_gyro_bias_sigma,
