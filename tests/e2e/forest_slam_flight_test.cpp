@@ -11,7 +11,8 @@
 // candidates and closed a loop or none depending on the path flown (loop closing at speed
 // is issue 18's); at 2 m/s forest 1's revisit verifies 10 of 120 candidates and closes
 // 4 loops, forest 2's verifies 20 of 125 and closes 9 (with the four-degree-of-freedom
-// verification of issue 19; before it, forest 1 closed one loop or none).
+// verification of issue 19; before it, forest 1 closed one loop or none). Since keypoints
+// are tracked as corners only, forest 2 closes 22 loops, with the unmodelled IMU noise below.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -53,7 +54,12 @@ test::ProcessResult fly(const fs::path& out, double job_jitter_s = 0) {
   return test::run_program(
       CANOPY_SOURCE_DIR "/tools/fly",
       {graph.string(), "--out", out.string(), "--no-mesh", "--no-plots", "--set", "mission.distance_m=12",
-       "--set", "estimator.loop.min_age_s=8", "--set", "planner.v_max=2", "--set", "sim.forest.seed=2"},
+       "--set", "estimator.loop.min_age_s=8", "--set", "planner.v_max=2", "--set", "sim.forest.seed=2",
+       // Unmodelled IMU noise of 5 × the rig's (Table I's way of making drift visible): the
+       // first loop then corrects 0.21 m, above the frames' own odometry steps; without
+       // it the estimate drifts so little that it corrects 5 cm.
+       "--set", "sim.imu.extra_gyro_noise_density=8.484e-4", "--set",
+       "sim.imu.extra_accel_noise_density=0.01"},
       {{"CANOPY_PLUGIN_PATH", CANOPY_TEST_PLUGIN_DIR}}, kFlightTimeout_s);
 }
 
