@@ -80,9 +80,8 @@ StereoFrontend::~StereoFrontend() = default;
 
 namespace {
 
-// Smaller over larger eigenvalue of the gradient structure tensor around `pt`, over a
-// window growing with the keypoint's pyramid scale: 1 for an isotropic corner, 0 for a
-// straight edge.
+// Smaller over larger eigenvalue of the gradient structure tensor around `k`, over a
+// window growing with its pyramid scale: 1 for an isotropic corner, 0 for a straight edge.
 double corner_ratio(const GrayImage& image, const cv::KeyPoint& k) {
   const int radius = std::max(3, static_cast<int>(std::lround(3 * k.size / 31.0)));
   const int u = static_cast<int>(std::lround(k.pt.x)), v = static_cast<int>(std::lround(k.pt.y));

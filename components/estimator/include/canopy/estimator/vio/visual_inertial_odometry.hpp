@@ -107,8 +107,8 @@ struct VioOptions {
                 "a landmark's match needs best < ratio x second-best descriptor distance",
                 Bounds::range(0.1, 1)));
     visit(field("frontend.min_corner_ratio", frontend.min_corner_ratio,
-                "keypoints whose gradients' eigenvalue ratio is below this are edges, not corners, and "
-                "are dropped (0: keep all)",
+                "keypoints whose gradients' eigenvalue ratio is below this are edges: not tracked, only "
+                "describing the place (0: all are corners)",
                 Bounds::range(0, 1)));
     visit(field("optimisation.max_iterations", max_iterations, "Ceres iterations per frame",
                 Bounds::range(1, 100)));
