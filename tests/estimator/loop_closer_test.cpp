@@ -285,3 +285,40 @@ TEST(StraightFlight, TwoHundredMetresCloseNoLoopEvenWithTheSpatialGateOpen) {
 
 }  // namespace
 }  // namespace canopy::estimator::slam
+
+namespace canopy::estimator::slam {
+namespace {
+
+// The way back of an out-and-back flight passes the places of the way out 5 m to the side
+// and sees their trunks from the far side: the forest's texture, not its geometry. With
+// the default view gate no keyframe of the way out is a candidate; opened to 180 degrees,
+// the way out's keyframes pass the place score and go to verification.
+TEST(OutAndBackFlight, TheFarSideOfAPlaceIsNoCandidate) {
+  vio::test::SequenceOptions options = vio::test::mission_camera_options(46);
+  options.path = vio::test::SequencePath::out_and_back;
+  const vio::test::SimulatedSequence sequence(options);
+  const auto keyframes = keyframes_of(sequence);
+  for (const bool gate_open : {false, true}) {
+    LoopCloserOptions closer_options;
+    if (gate_open) closer_options.max_view_angle_deg = 180;
+    LoopCloser closer(closer_options, Vocabulary::load(CANOPY_DEFAULT_VOCABULARY), sequence.camera(),
+                      sequence.T_SC());
+    int loops = 0;
+    for (std::size_t k = 0; k < keyframes.size(); ++k)
+      loops +=
+          closer.add_keyframe({k, keyframes[k].t, keyframes[k].T_WS, keyframes[k].keypoints}).has_value();
+    const LoopCloserCounters& c = closer.counters();
+    std::cout << keyframes.size() << " keyframes, view angle up to " << closer_options.max_view_angle_deg
+              << " deg: " << c.candidates << " candidates, " << c.verified << " verified, " << loops
+              << " loops\n";
+    if (gate_open) {
+      EXPECT_GT(c.candidates, 0U);
+    } else {
+      EXPECT_EQ(c.candidates, 0U);
+      EXPECT_EQ(loops, 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace canopy::estimator::slam

@@ -14,13 +14,39 @@ namespace {
 constexpr double kA = 14, kB = 18;        // figure-eight half-extents [m]
 constexpr double kStraightMPerRad = 8.0;  // the straight path's length per unit of u
 constexpr double kStraightStartX = -100;
+constexpr double kLegM = 50, kTurnRadiusM = 2.5;  // out and back
 constexpr double kRamp_s = 2.0;
+}  // namespace
+
+namespace {
+
+// Out along y = 0 from x = -kLegM / 2, back along y = 2 r; u in [0, 2 pi) is a lap.
+Eigen::Vector2d out_and_back(double u) {
+  const double r = kTurnRadiusM, turn = std::numbers::pi * r;
+  const double lap = 2 * kLegM + 2 * turn;
+  double s = std::fmod(u / (2 * std::numbers::pi) * lap, lap);
+  if (s < 0) s += lap;
+  const double x0 = -kLegM / 2, x1 = kLegM / 2;
+  if (s < kLegM) return {x0 + s, 0};
+  if (s < kLegM + turn) {
+    const double a = (s - kLegM) / r;
+    return {x1 + r * std::sin(a), r - r * std::cos(a)};
+  }
+  if (s < 2 * kLegM + turn) return {x1 - (s - kLegM - turn), 2 * r};
+  const double a = (s - 2 * kLegM - turn) / r;
+  return {x0 - r * std::sin(a), r + r * std::cos(a)};
+}
+
 }  // namespace
 
 Eigen::Vector3d SimulatedSequence::position(double u) const {
   const double z = 1.5 + 0.3 * std::sin(0.7 * u);
   if (options_.path == SequencePath::straight)
     return {kStraightStartX + kStraightMPerRad * u, 0.5 * std::sin(0.8 * u), z};
+  if (options_.path == SequencePath::out_and_back) {
+    const Eigen::Vector2d xy = out_and_back(u);
+    return {xy.x(), xy.y(), z};
+  }
   return {kA * std::sin(u), 0.5 * kB * std::sin(2 * u), z};
 }
 
@@ -81,7 +107,7 @@ SimulatedSequence::SimulatedSequence(const SequenceOptions& options) : options_(
   rig_.camera.cy = (options.height - 1) / 2.0;
 
   // The path as flown (a figure-eight repeats its first lap), sampled every ~5 cm.
-  const bool laps = options.path == SequencePath::figure_eight;
+  const bool laps = options.path != SequencePath::straight;
   const double u_end = laps ? 2 * std::numbers::pi : path_parameter(options.duration_s) + 1;
   const int samples = static_cast<int>(std::ceil(u_end / (2 * std::numbers::pi) * 2000));
   std::vector<Eigen::Vector3d> path;

@@ -1,6 +1,6 @@
 // A stereo + IMU sequence through the simulated forest, for the estimator's tests and
 // benchmark: a smooth figure-eight at 1.2–1.8 m (or a nearly straight line, which never
-// revisits a place), starting at rest (static initialisation), IMU from the exact motion
+// revisits a place, or out and back), starting at rest (static initialisation), IMU from the exact motion
 // through the simulator's noise model, stereo frames rendered by the simulator on
 // demand. Trunks within 1.5 m of the path are left out.
 #pragma once
@@ -20,6 +20,9 @@ namespace canopy::estimator::vio::test {
 enum class SequencePath {
   figure_eight,  // 28 × 18 m, a lap every ~100 m: every lap revisits the last
   straight,      // along +x from x = -100 m, swaying ±0.5 m sideways: no place seen twice
+  // 50 m along +x, a U-turn, 50 m back 5 m to the side, a U-turn (~46 s a lap at
+  // cruise): the way back sees the places of the way out from their far side
+  out_and_back,
 };
 
 struct SequenceOptions {

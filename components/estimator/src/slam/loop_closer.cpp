@@ -25,6 +25,8 @@ bool LoopCloserOptions::IsValid(std::string* error) const {
   if (!(min_age_s >= 0)) return fail("min_age_s must be >= 0", min_age_s);
   if (max_candidates < 1) return fail("max_candidates must be >= 1", max_candidates);
   if (!(view_distance_m >= 0)) return fail("view_distance_m must be >= 0", view_distance_m);
+  if (!(max_view_angle_deg >= 0 && max_view_angle_deg <= 180))
+    return fail("max_view_angle_deg must be in [0, 180]", max_view_angle_deg);
   if (!(moved_position_m >= 0)) return fail("moved_position_m must be >= 0", moved_position_m);
   if (!(moved_rotation_deg >= 0)) return fail("moved_rotation_deg must be >= 0", moved_rotation_deg);
   return consistency.IsValid(error) && verification.IsValid(error) && correction.IsValid(error);
@@ -94,14 +96,17 @@ std::optional<std::pair<std::uint64_t, LoopVerification>> LoopCloser::verified_p
     const KeyframeObservation& keyframe, const std::vector<vio::Keypoint>& corners, const BowVector& bow,
     double travelled_m) {
   ++counters_.queries;
-  const Eigen::Vector3d centre = (keyframe.T_WS * T_SC_).translation();
+  const Eigen::Isometry3d T_WC = keyframe.T_WS * T_SC_;
+  const double min_axis_cosine = std::cos(options_.max_view_angle_deg * M_PI / 180);
   const LoopCorrectionOptions& budget = options_.correction;
-  // Old enough, and where the drift since then lets the estimate be.
+  // Old enough, looking the same way, and where the drift since then lets the estimate be.
   auto eligible = [&](std::uint64_t id) {
     const Kept& old = keyframes_.at(id);
     if (old.t_s > keyframe.t_s - options_.min_age_s) return false;
+    const Eigen::Isometry3d T_WCold = old.T_WS * T_SC_;
+    if (T_WCold.linear().col(2).dot(T_WC.linear().col(2)) < min_axis_cosine) return false;
     const double drift_m = budget.position_budget_m(travelled_m - old.travelled_m);
-    return ((old.T_WS * T_SC_).translation() - centre).norm() <= drift_m + options_.view_distance_m;
+    return (T_WCold.translation() - T_WC.translation()).norm() <= drift_m + options_.view_distance_m;
   };
   const auto query_start = Clock::now();
   const auto candidates = database_.query(bow, static_cast<std::size_t>(options_.max_candidates), eligible);

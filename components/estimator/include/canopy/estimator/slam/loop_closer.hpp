@@ -28,6 +28,10 @@ struct LoopCloserOptions {
   double min_age_s = 20;         // a candidate is at least this much older than the query
   int max_candidates = 3;        // verified per keyframe, best score first
   double view_distance_m = 4.0;  // a revisit sees the place from up to this far
+  // A revisit looks the same way, within this angle of the optical axes: the far side of
+  // the same trunks shares the forest's texture but not its geometry, and such views
+  // verified with a rotation 5-7 degrees off (Table I's false loops, all near 180).
+  double max_view_angle_deg = 90;
   // A moved keyframe is reported when it moved more than this.
   double moved_position_m = 0.001;
   double moved_rotation_deg = 0.05;
@@ -46,6 +50,9 @@ struct LoopCloserOptions {
     visit(field("view_distance_m", view_distance_m,
                 "loop candidates: farthest a revisit sees the place from, beyond the drift budget [m]",
                 Bounds::range(0, 100)));
+    visit(field("max_view_angle_deg", max_view_angle_deg,
+                "loop candidates: largest angle between the optical axes of a revisit and the place [deg]",
+                Bounds::range(0, 180)));
     consistency.visit_fields(visit);
     verification.visit_fields(visit);
     correction.visit_fields(visit);
