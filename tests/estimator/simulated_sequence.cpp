@@ -16,9 +16,6 @@ constexpr double kStraightMPerRad = 8.0;  // the straight path's length per unit
 constexpr double kStraightStartX = -100;
 constexpr double kLegM = 50, kTurnRadiusM = 2.5;  // out and back
 constexpr double kRamp_s = 2.0;
-}  // namespace
-
-namespace {
 
 // Out along y = 0 from x = -kLegM / 2, back along y = 2 r; u in [0, 2 pi) is a lap.
 Eigen::Vector2d out_and_back(double u) {
