@@ -65,6 +65,7 @@ add_dependencies(framework_integration_tests canopy ${canopy_plugins} canopy_tes
                  canopy_not_a_plugin canopy_wrong_abi_plugin canopy_stale_plugin canopy_readme_example)
 
 canopy_add_test(tools_integration_tests integration SOURCES tools/experiment_variants_test.cpp
+                tools/experiment_density_test.cpp
                 tools/diagnosis_test.cpp tools/loops_test.cpp)
 add_dependencies(tools_integration_tests canopy ${canopy_plugins})
 canopy_add_test(tools_e2e_tests e2e SOURCES tools/experiment_cluster_test.cpp)

@@ -8,6 +8,8 @@
                                (at the paper's scale: --missions lawnmower_paper,lawnmower_modified_paper)
                                                      (Table II)
     tools/experiment timing    [--seeds N]                   (Table III)
+    tools/experiment density   [--seeds N] [--densities 378,467,700]
+                               (the default mission in denser forests: the paper's 467 trees/ha and beyond)
     common: [--out DIR] [--jobs J | --cluster tcp://SCHEDULER:PORT] [--first-seed N] [--set INSTANCE.PARAM=VALUE]...
 
 Each run flies (canopy_tools.fly) a variant of a launch/forest_*.yaml graph: a graph
@@ -81,6 +83,7 @@ DEPTH_TRUTH = {"type": "depth.truth", "process": "autonomy", "params": {"max_dep
 # estimator.vislam in the loop as launch/forest_vio_mission.yaml flies it: VIO from the
 # simulator's stereo pair and IMU (which the mission graph's simulator must then publish).
 VIO_MISSION = "forest_vio_mission"
+DEFAULT_MISSION = "forest_mission"  # tools/demo's
 VIO_GRAPH = os.path.join(LAUNCH, VIO_MISSION + ".yaml")
 # The autonomy stack the mission graphs include, with the drift stand-in as its estimator.
 AUTONOMY_GRAPH = os.path.join(LAUNCH, "forest_autonomy.yaml")
@@ -376,6 +379,56 @@ def slam_mission_lines(table, args):
     return lines
 
 
+def density(args, out):
+    """The default mission (launch/forest_mission.yaml as it is: SLAM, depth.sgbm) in forests
+    of each --densities, every seed: completion, collisions and speed, as issue 19 asks."""
+    runs, keys = [], {}
+    for trees in args.densities:
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
+            run = Run(f"trees{trees:g}-seed{seed}", DEFAULT_MISSION, (), seed,
+                      tuple([f"sim.forest.trees_per_hectare={trees:g}"] + EXTRA_SETS), mesh=False,
+                      seed_estimator=False)
+            runs.append(run)
+            keys[run.name] = (trees, seed)
+    results = [(keys[run.name], m) for run, m in run_experiment(runs, args, out)]
+    md = ["| trees/ha | seed | completed | goals | collisions | mean / max speed m/s | distance m | duration s | "
+          "ATE m | loops (false) |", "|---|---|---|---|---|---|---|---|---|---|"]
+    table = {}
+    for (trees, seed), m in results:
+        key = f"{trees:g}/seed{seed}"
+        if not m:
+            table[key] = {"error": "run or evaluation failed"}
+            md.append(f"| {trees:g} | {seed} | run failed (see {key.replace('/', '-')}/fly.log) | | | | | | | |")
+            continue
+        mission = m["mission"]
+        entry = {"trees_per_hectare": trees, "seed": seed, "completed": mission["completed"],
+                 "goals_reached": mission.get("goals_reached"), "goals_total": mission.get("goals_total"),
+                 "collisions": mission["collisions"], "ended": mission.get("ended"),
+                 "speed_mean": m["speed"]["mean"], "speed_max": m["speed"]["max"],
+                 "distance_m": m["distance_m"], "duration_s": m["duration_sim_s"], "ate_m": m["ate"]["rmse_m"],
+                 "loops": m["loops"]["closed"], "false_loops": m["loops"]["false"]}
+        table[key] = entry
+        md.append(f"| {trees:g} | {seed} | {'yes' if entry['completed'] else 'no: ' + str(entry['ended'])} | "
+                  f"{entry['goals_reached']} / {entry['goals_total']} | {entry['collisions']} | "
+                  f"{entry['speed_mean']:.2f} / {entry['speed_max']:.2f} | {entry['distance_m']:.0f} | "
+                  f"{entry['duration_s']:.0f} | {entry['ate_m']:.3f} | {entry['loops']} ({entry['false_loops']}) |")
+    for trees in args.densities:
+        rows = [e for k, e in table.items() if k.startswith(f"{trees:g}/") and "error" not in e]
+        if rows:
+            md.append(f"| **{trees:g}: all seeds** | {len(rows)} runs | {sum(e['completed'] for e in rows)} | "
+                      f"{sum(e['goals_reached'] or 0 for e in rows)} / {sum(e['goals_total'] or 0 for e in rows)} | "
+                      f"{sum(e['collisions'] for e in rows)} | "
+                      f"{sum(e['speed_mean'] for e in rows) / len(rows):.2f} (mean) | | | "
+                      f"{sum(e['ate_m'] for e in rows) / len(rows):.3f} (mean) | "
+                      f"{sum(e['loops'] for e in rows)} ({sum(e['false_loops'] for e in rows)}) |")
+    settings = (f"launch/{DEFAULT_MISSION}.yaml as it is (the modified lawnmower, 30 m × 20 m, 3 lanes, on "
+                "estimator.vislam in mode slam and depth.sgbm) in forests of "
+                f"{', '.join(f'{t:g}' for t in args.densities)} trees/ha (the paper's real forest: 467), seeds "
+                f"{args.first_seed}–{args.first_seed + args.seeds - 1}; speed over the flight"
+                + (f"; every run with {' '.join(EXTRA_SETS)}" if EXTRA_SETS else ""))
+    return table, md, settings
+
+
 def timing(args, out):
     runs = [Run(f"forest_vio_mission-seed{seed}", VIO_MISSION, (), seed, tuple(EXTRA_SETS), mesh=False,
                 seed_estimator=False) for seed in range(args.first_seed, args.first_seed + args.seeds)]
@@ -403,9 +456,23 @@ def timing(args, out):
     return table, md, settings
 
 
+def tree_densities(text):
+    """--densities: positive numbers of trees per hectare, comma-separated."""
+    densities = []
+    for item in text.split(","):
+        try:
+            value = float(item)
+        except ValueError:
+            value = None
+        if value is None or not value > 0:
+            raise argparse.ArgumentTypeError(f"'{item}' is not a number of trees per hectare (> 0), in '{text}'")
+        densities.append(value)
+    return densities
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog="tools/experiment", description=__doc__.split("\n")[0])
-    parser.add_argument("name", choices=["anchoring", "mapping", "timing"])
+    parser.add_argument("name", choices=["anchoring", "mapping", "timing", "density"])
     parser.add_argument("--seeds", type=int, default=None, help="runs per configuration")
     parser.add_argument("--first-seed", type=int, default=1, help="the seeds are N … N+seeds−1 (held-out seeds: any other N)")
     parser.add_argument("--distance", type=float, default=40, help="anchoring: out-and-back distance [m]")
@@ -426,6 +493,8 @@ def main(argv):
     parser.add_argument("--missions", type=lambda text: text.split(","), default=["lawnmower", "lawnmower_modified"],
                         help="mapping: comma-separated subset of " + ",".join(MAPPING_MISSIONS)
                         + " (default: the two default-size ones; the paper-scale ones take hours)")
+    parser.add_argument("--densities", type=tree_densities, default=[378, 467, 700],
+                        help="density: trees per hectare, comma-separated")
     parser.add_argument("--depth", choices=["truth", "sgbm"], default="truth",
                         help="anchoring: depth.truth isolates trajectory adaptation from depth errors")
     parser.add_argument("--jobs", type=int, default=1, help="runs at a time")
@@ -449,11 +518,12 @@ def main(argv):
     if unknown:
         sys.exit(f"tools/experiment: unknown strategy {', '.join(unknown)}; valid: {', '.join(PAPER_TABLE_I)}")
     if args.seeds is None:
-        args.seeds = {"anchoring": 3, "mapping": 1, "timing": 1}[args.name]
+        args.seeds = {"anchoring": 3, "mapping": 1, "timing": 1, "density": 2}[args.name]
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
     out = os.path.abspath(args.out or os.path.join(ROOT, "results", f"experiment-{args.name}-{stamp}"))
     os.makedirs(out, exist_ok=True)
-    table, md, settings = {"anchoring": anchoring, "mapping": mapping, "timing": timing}[args.name](args, out)
+    experiments = {"anchoring": anchoring, "mapping": mapping, "timing": timing, "density": density}
+    table, md, settings = experiments[args.name](args, out)
     with open(os.path.join(out, "table.json"), "w") as f:
         json.dump({"experiment": args.name, "settings": settings, "rows": table}, f, indent=2)
         f.write("\n")
