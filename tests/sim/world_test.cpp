@@ -97,17 +97,44 @@ TEST(StereoCamera, DisparityMatchesDepth) {
   EXPECT_GT(checked, 50);
 }
 
-TEST(StereoCamera, SameSeedSameImages) {
+// A stereo pair in the default forest from 1.5 m above its centre.
+StereoImages render_in_default_forest(const RenderOptions& options, std::uint64_t frame_seed) {
   const World world(generate_forest(ForestOptions{}));
   Eigen::Isometry3d T_WS = Eigen::Isometry3d::Identity();
   T_WS.translation() = Eigen::Vector3d(0, 0, 1.5);
+  return render_stereo(world, StereoRig{}, T_WS, options, frame_seed);
+}
+
+TEST(StereoCamera, SameSeedSameImages) {
   RenderOptions options;
   options.pixel_noise_stddev = 2.0;
-  const auto a = render_stereo(world, StereoRig{}, T_WS, options, 5);
-  const auto b = render_stereo(world, StereoRig{}, T_WS, options, 5);
+  const auto a = render_in_default_forest(options, 5);
+  const auto b = render_in_default_forest(options, 5);
   EXPECT_EQ(a.left, b.left);
   EXPECT_EQ(a.right, b.right);
   EXPECT_NE(a.left, a.right);
+}
+
+// The right view on a second thread changes when it is rendered, not what.
+TEST(StereoCamera, TwoThreadsRenderTheImagesOneDoes) {
+  RenderOptions one, two;
+  one.pixel_noise_stddev = two.pixel_noise_stddev = 2.0;
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = render_in_default_forest(one, 7);
+  const auto b = render_in_default_forest(two, 7);
+  EXPECT_EQ(a.left, b.left);
+  EXPECT_EQ(a.right, b.right);
+  EXPECT_EQ(a.depth, b.depth);
+}
+
+TEST(RenderOptions, RejectsThreadsOtherThanOneOrTwo) {
+  RenderOptions options;
+  EXPECT_TRUE(options.IsValid(nullptr));
+  options.threads = 3;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("threads must be 1 or 2, got 3"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -57,6 +57,11 @@ class ForestSimComponent final : public Component {
         ctx.param("camera.pixel_noise", 0.0, "Gaussian pixel noise [grey levels]", Bounds::range(0, 50));
     o.render.max_range_m =
         ctx.param("camera.max_range_m", 60.0, "farthest rendered surface [m]", Bounds::range(1, 1000));
+    o.render.threads =
+        ctx.param("camera.render_threads", 2,
+                  "threads rendering a stereo pair (2: the right view beside the left; the same "
+                  "images either way)",
+                  Bounds::range(1, 2));
     o.imu.extra_gyro_noise_density =
         ctx.param("imu.extra_gyro_noise_density", 0.0, "unmodelled extra gyroscope noise [rad/s/sqrt(Hz)]",
                   Bounds::at_least(0));

@@ -10,7 +10,7 @@ namespace canopy::sim {
 bool SimulatorOptions::IsValid(std::string* error) const {
   const auto fail = [error](const auto&... parts) { return invalid(error, "SimulatorOptions: ", parts...); };
   if (!forest.IsValid(error) || !vehicle.IsValid(error) || !imu.IsValid(error) ||
-      !camera.camera.IsValid(error)) {
+      !camera.camera.IsValid(error) || !render.IsValid(error)) {
     return false;
   }
   if (!(physics_rate_hz >= 500)) return fail("physics_rate_hz must be >= 500, got ", physics_rate_hz);

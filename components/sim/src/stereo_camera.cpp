@@ -1,9 +1,11 @@
 #include "canopy/sim/stereo_camera.hpp"
 
 #include <cmath>
+#include <future>
 #include <limits>
 #include <random>
 
+#include "canopy/fields.hpp"
 #include "canopy/sim/texture.hpp"
 
 namespace canopy::sim {
@@ -65,15 +67,32 @@ void render_view(const World& world, const PinholeCamera& camera, const Eigen::I
   }
 }
 
+bool RenderOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const auto&... parts) { return invalid(error, "RenderOptions: ", parts...); };
+  if (!(max_range_m > 0)) return fail("max_range_m must be > 0, got ", max_range_m);
+  if (!(pixel_noise_stddev >= 0)) return fail("pixel_noise_stddev must be >= 0, got ", pixel_noise_stddev);
+  if (threads != 1 && threads != 2) return fail("threads must be 1 or 2, got ", threads);
+  return true;
+}
+
 StereoImages render_stereo(const World& world, const StereoRig& rig, const Eigen::Isometry3d& T_WS,
                            const RenderOptions& options, std::uint64_t frame_seed) {
   const std::size_t pixels = static_cast<std::size_t>(rig.camera.width) * rig.camera.height;
   StereoImages images{std::vector<std::uint8_t>(pixels), std::vector<std::uint8_t>(pixels),
                       std::vector<float>(pixels)};
+  auto render_right = [&] {
+    render_view(world, rig.camera, T_WS * rig.T_SC2(), options, images.right.data(), nullptr,
+                frame_seed * 2 + 1);
+  };
+  std::future<void> right;
+  if (options.threads > 1) right = std::async(std::launch::async, render_right);
   render_view(world, rig.camera, T_WS * rig.T_SC1, options, images.left.data(), images.depth.data(),
               frame_seed * 2);
-  render_view(world, rig.camera, T_WS * rig.T_SC2(), options, images.right.data(), nullptr,
-              frame_seed * 2 + 1);
+  if (right.valid()) {
+    right.get();
+  } else {
+    render_right();
+  }
   return images;
 }
 

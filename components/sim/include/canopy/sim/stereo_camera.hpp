@@ -37,6 +37,11 @@ struct RenderOptions {
   double max_range_m = 60.0;        // farther surfaces (and the sky) have depth +Inf
   double pixel_noise_stddev = 0.0;  // grey levels of Gaussian noise per pixel
   std::uint64_t texture_seed = 1;
+  // 2: the right view renders on a second thread beside the left (the same images as 1,
+  // in about half the time where a core is free, as it is while a lockstep graph waits
+  // for its frame).
+  int threads = 2;
+  bool IsValid(std::string* error) const;
 };
 
 struct StereoImages {
