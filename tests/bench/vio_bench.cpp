@@ -4,7 +4,11 @@
 //        15 Hz, 378 trees/ha): per-frame detect, match, optimise and total ms (means;
 //        total p50/p90/max), and the ATE and drift of the same run;
 //   vio, dataset euroc_v1_01_micro: the EuRoC slice through dataset.euroc's reader and
-//        rectification (when ../shared/data is there).
+//        rectification (when ../shared/data is there);
+//   vio_altitude: straight 40 s flights at 2 m/s at the missions' 320×240, at the missions'
+//        1.5 m and at 4.5 m above the ground, forests 1–3, iteration-bounded (repeatable):
+//        the end position's error in height and across, the first poses aligned. Height is
+//        what loses a forest mission; a vehicle whose estimate sinks climbs.
 #include <cstdio>
 #include <filesystem>
 
@@ -32,6 +36,27 @@ void print_simulated() {
       so.width, so.height, so.camera_rate_hz, r.frames, r.lost, r.mean_detect_ms, r.mean_match_ms,
       r.mean_optimise_ms, r.mean_total_ms, percentile(r.total_ms, 0.5), percentile(r.total_ms, 0.9),
       percentile(r.total_ms, 1.0), r.distance_m, r.ate_m, r.drift_pct);
+}
+
+void print_altitude() {
+  for (const double altitude_m : {1.5, 4.5}) {
+    for (std::uint64_t forest = 1; forest <= 3; ++forest) {
+      test::SequenceOptions so = test::mission_camera_options(40, forest);
+      so.path = test::SequencePath::straight;
+      so.speed_mps = 2.0;
+      so.altitude_m = altitude_m;
+      const test::SimulatedSequence sequence(so);
+      VioOptions options = test::options_for(sequence);
+      options.max_optimisation_time_s = 0;
+      const test::VioRun r = test::run_vio(sequence, options);
+      std::printf(
+          "{\"bench\":\"vio_altitude\",\"altitude_m\":%.1f,\"forest_seed\":%llu,\"width\":%d,\"height\":%d,"
+          "\"distance_m\":%.1f,\"height_error_m\":%.3f,\"horizontal_error_m\":%.3f,\"ate_m\":%.3f,\"lost\":%"
+          "d}\n",
+          altitude_m, static_cast<unsigned long long>(forest), so.width, so.height, r.distance_m,
+          r.end_error_m.z(), r.end_error_m.head<2>().norm(), r.ate_m, r.lost);
+    }
+  }
 }
 
 void print_euroc_slice() {
@@ -81,4 +106,5 @@ void print_euroc_slice() {
 int main() {
   print_euroc_slice();
   print_simulated();
+  print_altitude();
 }

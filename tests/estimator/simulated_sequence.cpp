@@ -37,7 +37,7 @@ Eigen::Vector2d out_and_back(double u) {
 }  // namespace
 
 Eigen::Vector3d SimulatedSequence::position(double u) const {
-  const double z = 1.5 + 0.3 * std::sin(0.7 * u);
+  const double z = options_.altitude_m + 0.3 * std::sin(0.7 * u);
   if (options_.path == SequencePath::straight)
     return {kStraightStartX + kStraightMPerRad * u, 0.5 * std::sin(0.8 * u), z};
   if (options_.path == SequencePath::out_and_back) {

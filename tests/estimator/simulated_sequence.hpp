@@ -1,8 +1,8 @@
 // A stereo + IMU sequence through the simulated forest, for the estimator's tests and
-// benchmark: a smooth figure-eight at 1.2–1.8 m (or a nearly straight line, which never
-// revisits a place, or out and back), starting at rest (static initialisation), IMU from
-// the exact motion through the simulator's noise model, stereo frames rendered by the
-// simulator on demand. Trunks within 1.5 m of the path are left out.
+// benchmark: a smooth figure-eight at 1.2–1.8 m, or at another altitude ± 0.3 m (or a nearly straight line,
+// which never revisits a place, or out and back), starting at rest (static initialisation), IMU from the
+// exact motion through the simulator's noise model, stereo frames rendered by the simulator on demand. Trunks
+// within 1.5 m of the path are left out.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -28,8 +28,9 @@ enum class SequencePath {
 struct SequenceOptions {
   SequencePath path = SequencePath::figure_eight;
   double duration_s = 20;
-  double rest_s = 1.0;     // at rest first
-  double speed_mps = 2.5;  // cruise, reached after a 2 s ramp
+  double rest_s = 1.0;      // at rest first
+  double speed_mps = 2.5;   // cruise, reached after a 2 s ramp
+  double altitude_m = 1.5;  // of the path's mean height above the ground
   double camera_rate_hz = 15;
   double imu_rate_hz = 200;
   int width = 640, height = 480;
