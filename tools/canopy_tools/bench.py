@@ -5,9 +5,11 @@
 
 closed_loop flies 10 seeded missions (about half an hour on 2 cores); vio a 200 m flight
 (3 min); autonomy_cpu the default mission on estimator.vislam twice (depth at 5 and 15 Hz,
-a few minutes each); slam_mission the default mission (the modified lawnmower) on SLAM and
-on VIO, seed 1 (about 4 minutes); anchoring_missions the anchoring experiment with 4 seeds
-at 80 m (12 flights, about 25 minutes).
+a few minutes each); realtime_mission the default mission threaded on the wall clock 3 times
+(about 5 minutes; alone, as it measures whether the stack keeps up); slam_mission the
+default mission (the modified lawnmower) on SLAM and on VIO, seed 1 (about 4 minutes);
+anchoring_missions the anchoring experiment with 4 seeds at 80 m (12 flights, about 25
+minutes).
 """
 import os
 import subprocess
@@ -28,6 +30,7 @@ BENCHES = {
     "pose_graph": [os.path.join(BIN, "pose_graph_bench")],
     "closed_loop": [os.path.join(BIN, "closed_loop_bench")],
     "autonomy_cpu": [sys.executable, os.path.join(ROOT, "tools", "canopy_tools", "autonomy_cpu.py")],
+    "realtime_mission": [sys.executable, os.path.join(ROOT, "tools", "canopy_tools", "realtime_mission.py")],
     "slam_mission": [os.path.join(ROOT, "tools", "experiment"), "mapping", "--rows", "vio,slam", "--missions",
                      "lawnmower_modified", "--seeds", "1", "--jobs", "2", "--bench", "--out",
                      os.path.join(ROOT, "build", "bench-slam-mission")],
