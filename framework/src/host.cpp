@@ -58,6 +58,7 @@ RunSummary run_graph(BuiltGraph& graph, StopControl& stop, const ExecutionLimits
     bridge->set_clock([&executor] { return executor->now(); });
   }
   const auto began = std::chrono::steady_clock::now();
+  summary.began_at = executor->now();
   ExecutionReport report = executor->run(graph, stop, limits);
   summary.ended_at = executor->now();
   summary.stuck = std::move(report.stuck);
@@ -224,8 +225,8 @@ void write_run_stats_json(const std::string& path, const BuiltGraph& graph, cons
   out << "{\"graph\":" << json_string(graph.spec.name) << ",\"process\":" << json_string(graph.process)
       << ",\"reason\":" << json_string(summary.reason)
       << ",\"failed\":" << (summary.ending == Ending::failed ? "true" : "false")
-      << ",\"graph_time_s\":" << summary.ended_at.seconds() << ",\"wall_s\":" << summary.wall_s
-      << ",\"peak_rss_bytes\":" << peak_rss_bytes() << ",\"instances\":[";
+      << ",\"graph_time_s\":" << std::chrono::duration<double>(summary.ended_at - summary.began_at).count()
+      << ",\"wall_s\":" << summary.wall_s << ",\"peak_rss_bytes\":" << peak_rss_bytes() << ",\"instances\":[";
   bool first = true;
   for (const auto& runtime : graph.components) {
     out << (first ? "" : ",") << "{\"instance\":" << json_string(runtime->spec().name)

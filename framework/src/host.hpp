@@ -19,6 +19,7 @@ struct RunSummary {
   std::string reason;
   std::vector<std::string> stuck;  // not finished within stop_timeout: the process must not wait
   std::vector<BridgeStats> dds;    // per bridged topic
+  Time began_at{};                 // graph time when the executor started (system clock: now)
   Time ended_at{};                 // graph time when the executor returned
   double wall_s = 0;               // wall-clock duration of the run
 };

@@ -51,8 +51,8 @@ void print_altitude() {
       const test::VioRun r = test::run_vio(sequence, options);
       std::printf(
           "{\"bench\":\"vio_altitude\",\"altitude_m\":%.1f,\"forest_seed\":%llu,\"width\":%d,\"height\":%d,"
-          "\"distance_m\":%.1f,\"height_error_m\":%.3f,\"horizontal_error_m\":%.3f,\"ate_m\":%.3f,\"lost\":%"
-          "d}\n",
+          "\"distance_m\":%.1f,\"height_error_m\":%.3f,\"horizontal_error_m\":%.3f,\"ate_m\":%.3f,"
+          "\"lost\":%d}\n",
           altitude_m, static_cast<unsigned long long>(forest), so.width, so.height, r.distance_m,
           r.end_error_m.z(), r.end_error_m.head<2>().norm(), r.ate_m, r.lost);
     }

@@ -124,6 +124,28 @@ components:
   EXPECT_EQ(a.out, b.out);
 }
 
+// graph_time_s is how much graph time the run spanned, on the system clock too (not the
+// epoch's seconds: a CPU budget per graph second divided by those was 0).
+TEST(Cli, StatisticsJsonSpansTheRunOnTheSystemClock) {
+  test::TempDir dir;
+  const auto graph = dir.write("g.yaml", R"(graph: timed
+clock: system
+executor: threaded
+components:
+  src: {type: example.signal, outputs: {out: /raw}}
+  rec: {type: example.recorder, inputs: {in: /raw}}
+)");
+  const auto stats = (dir.path() / "stats.json").string();
+  const auto r = test::run_canopy({"run", graph, "--duration", "1", "--stats-json", stats});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = dir.read("stats.json");
+  const auto at = json.find("\"graph_time_s\":");
+  ASSERT_NE(at, std::string::npos) << json;
+  const double graph_time_s = std::stod(json.substr(at + 15));
+  EXPECT_GE(graph_time_s, 0.9) << json;
+  EXPECT_LT(graph_time_s, 30) << json;
+}
+
 // --stats-json: what ran, for how long, and how long each kind of callback took.
 TEST(Cli, RunWritesStatisticsJson) {
   test::TempDir dir;

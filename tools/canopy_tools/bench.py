@@ -5,11 +5,11 @@
 
 closed_loop flies 10 seeded missions (about half an hour on 2 cores); vio a 200 m flight
 (3 min); autonomy_cpu the default mission on estimator.vislam twice (depth at 5 and 15 Hz,
-a few minutes each); realtime_mission the default mission threaded on the wall clock 3 times
-(about 5 minutes; alone, as it measures whether the stack keeps up); slam_mission the
-default mission (the modified lawnmower) on SLAM and on VIO, seed 1 (about 4 minutes);
-anchoring_missions the anchoring experiment with 4 seeds at 80 m (12 flights, about 25
-minutes).
+a few minutes each); realtime_mission the default mission on the wall clock 3 times in one
+process and 3 times as two (about 10 minutes; alone, as it measures whether the stack keeps
+up); slam_mission the default mission (the modified lawnmower) on SLAM and on VIO, seed 1
+(about 4 minutes); anchoring_missions the anchoring experiment with 4 seeds at 80 m (12
+flights, about 25 minutes).
 """
 import os
 import subprocess
