@@ -1,7 +1,7 @@
 // tools/experiment density (canopy_tools.experiment.density): one run of the default
 // mission per density and seed, with the density set on the simulator's forest, and a
-// table that reports every run and each density's totals. The flights are replaced by
-// metrics in the shape canopy_tools.fly writes them, so the table logic runs in a second.
+// table that reports every run (a failed one with its folder) and each density's totals. The flights are
+// replaced by metrics in the shape canopy_tools.fly writes them, so the table logic runs in a second.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@ test::ProcessResult run_with_fake_flights(const std::string& body) {
       "flown = []\n"
       "def fake(runs, args, out):\n"
       "    flown.extend(runs)\n"
-      "    return [(run, metrics(run)) for run in runs]\n"
+      "    return [(run, None if run.name == 'trees467-seed2' else metrics(run)) for run in runs]\n"
       "experiment.run_experiment = fake\n" +
       body;
   return test::run_program("/usr/bin/python3", {"-c", script}, {});
@@ -51,8 +51,9 @@ TEST(DensityExperiment, FliesTheDefaultMissionAtEveryDensityAndSeed) {
   EXPECT_THAT(r.out, Not(HasSubstr("trees378")));  // only the densities asked for
   const std::string table = test::read_file(dir.path() / "table.md");
   EXPECT_THAT(table, HasSubstr("| 700 | 2 | no: collision | 5 / 7 | 1 |"));
-  EXPECT_THAT(table, HasSubstr("| **467: all seeds** | 2 runs | 2 | 14 / 14 | 0 |"));
-  EXPECT_THAT(table, HasSubstr("| **700: all seeds** | 2 runs | 1 | 12 / 14 | 1 |"));
+  EXPECT_THAT(table, HasSubstr("| 467 | 2 | run failed (see trees467-seed2/fly.log) |"));
+  EXPECT_THAT(table, HasSubstr("| **467: all seeds** | 1 of 2 evaluated | 1 | 7 / 7 | 0 |"));
+  EXPECT_THAT(table, HasSubstr("| **700: all seeds** | 2 of 2 evaluated | 1 | 12 / 14 | 1 |"));
 }
 
 TEST(DensityExperiment, ADensityThatIsNoNumberIsRefusedWithTheOption) {

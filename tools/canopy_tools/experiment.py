@@ -379,13 +379,18 @@ def slam_mission_lines(table, args):
     return lines
 
 
+def density_run_name(trees, seed):
+    return f"trees{trees:g}-seed{seed}"
+
+
 def density(args, out):
     """The default mission (launch/forest_mission.yaml as it is: SLAM, depth.sgbm) in forests
-    of each --densities, every seed: completion, collisions and speed, as issue 19 asks."""
+    of each --densities, every seed: completion, collisions and speed (denser forests leave
+    the planner narrower gaps)."""
     runs, keys = [], {}
     for trees in args.densities:
         for seed in range(args.first_seed, args.first_seed + args.seeds):
-            run = Run(f"trees{trees:g}-seed{seed}", DEFAULT_MISSION, (), seed,
+            run = Run(density_run_name(trees, seed), DEFAULT_MISSION, (), seed,
                       tuple([f"sim.forest.trees_per_hectare={trees:g}"] + EXTRA_SETS), mesh=False,
                       seed_estimator=False)
             runs.append(run)
@@ -398,7 +403,7 @@ def density(args, out):
         key = f"{trees:g}/seed{seed}"
         if not m:
             table[key] = {"error": "run or evaluation failed"}
-            md.append(f"| {trees:g} | {seed} | run failed (see {key.replace('/', '-')}/fly.log) | | | | | | | |")
+            md.append(f"| {trees:g} | {seed} | run failed (see {density_run_name(trees, seed)}/fly.log) | | | | | | | |")
             continue
         mission = m["mission"]
         entry = {"trees_per_hectare": trees, "seed": seed, "completed": mission["completed"],
@@ -415,7 +420,8 @@ def density(args, out):
     for trees in args.densities:
         rows = [e for k, e in table.items() if k.startswith(f"{trees:g}/") and "error" not in e]
         if rows:
-            md.append(f"| **{trees:g}: all seeds** | {len(rows)} runs | {sum(e['completed'] for e in rows)} | "
+            md.append(f"| **{trees:g}: all seeds** | {len(rows)} of {args.seeds} evaluated | "
+                      f"{sum(e['completed'] for e in rows)} | "
                       f"{sum(e['goals_reached'] or 0 for e in rows)} / {sum(e['goals_total'] or 0 for e in rows)} | "
                       f"{sum(e['collisions'] for e in rows)} | "
                       f"{sum(e['speed_mean'] for e in rows) / len(rows):.2f} (mean) | | | "
