@@ -1,8 +1,8 @@
 // A stereo + IMU sequence through the simulated forest, for the estimator's tests and
-// benchmark: a smooth figure-eight at 1.2–1.8 m, or at another altitude ± 0.3 m (or a nearly straight line,
-// which never revisits a place, or out and back), starting at rest (static initialisation), IMU from the
-// exact motion through the simulator's noise model, stereo frames rendered by the simulator on demand. Trunks
-// within 1.5 m of the path are left out.
+// benchmark: a smooth figure-eight (or a nearly straight line, which never revisits a
+// place, or out and back) at `altitude_m` ± 0.3 m, starting at rest (static
+// initialisation), IMU from the exact motion through the simulator's noise model, stereo
+// frames rendered by the simulator on demand. Trunks within 1.5 m of the path are left out.
 #pragma once
 
 #include <Eigen/Geometry>

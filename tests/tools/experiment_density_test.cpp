@@ -1,7 +1,8 @@
 // tools/experiment density (canopy_tools.experiment.density): one run of the default
 // mission per density and seed, with the density set on the simulator's forest, and a
-// table that reports every run (a failed one with its folder) and each density's totals. The flights are
-// replaced by metrics in the shape canopy_tools.fly writes them, so the table logic runs in a second.
+// table that reports every run (a failed one with its folder) and each density's totals.
+// The flights are replaced by metrics in the shape canopy_tools.fly writes them, so the
+// table logic runs in a second.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -14,10 +15,11 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 // Runs `body` in Python with canopy_tools.experiment imported as `experiment` and its
-// run_experiment replaced: every run gets the metrics `metrics(run)` returns.
+// run_experiment replaced: every run gets the metrics `metrics(run)` returns (trees700-seed2
+// collides), except trees467-seed2, which leaves none; `flown` lists the runs.
 test::ProcessResult run_with_fake_flights(const std::string& body) {
   const std::string script =
-      "import sys, types\n"
+      "import sys\n"
       "sys.path.insert(0, '" CANOPY_SOURCE_DIR
       "/tools')\n"
       "from canopy_tools import experiment\n"

@@ -469,8 +469,8 @@ def tree_densities(text):
         try:
             value = float(item)
         except ValueError:
-            value = None
-        if value is None or not value > 0:
+            value = float("nan")  # refused below, with the numbers that are not > 0
+        if not value > 0:
             raise argparse.ArgumentTypeError(f"'{item}' is not a number of trees per hectare (> 0), in '{text}'")
         densities.append(value)
     return densities
